@@ -46,7 +46,19 @@ def _error(message: str) -> None:
 
 
 def _load(path: str | None) -> Scenario:
-    return load_example(DEFAULT_EXAMPLE) if path is None else load_scenario(path)
+    """The scenario at ``path`` (default: the built-in example); ScenarioError if it is bad.
+
+    The TOML parser recurses once per nesting level: a file nested thousands of levels
+    deep exhausts Python's stack, which is reported as a problem of the file.
+    """
+    if path is None:
+        return load_example(DEFAULT_EXAMPLE)
+    try:
+        return load_scenario(path)
+    except RecursionError:
+        raise ScenarioError(
+            f"{path}: not a usable scenario: its tables or arrays are nested too deeply to read"
+        ) from None
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -96,7 +108,7 @@ def _run(args: argparse.Namespace) -> int:
 
 def _validate(args: argparse.Namespace) -> int:
     try:
-        scenario = load_scenario(args.scenario)
+        scenario = _load(args.scenario)
     except ScenarioError as exc:
         _error(str(exc))
         return EXIT_BAD_INPUT

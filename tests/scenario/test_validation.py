@@ -139,7 +139,7 @@ def test_missing_required_values():
         (("body", "mass"), -3.0, "body.mass: must be > 0, got -3.0 kg"),
         (("forces", 1, "cd"), -0.1, "forces[1].cd: must be >= 0, got -0.1"),
         (("forces", 2, "cmq"), 500.0, "forces[2].cmq: must be <= 0, got 500.0"),
-        (("integrator", "rtol"), 0.0, "integrator.rtol: must be > 0, got 0.0"),
+        (("integrator", "rtol"), 0.0, "integrator.rtol: must be >= 2.22507e-308, got 0.0"),
         (("forces", 0, "propellant_mass"), -1.0, "forces[0].propellant_mass: must be >= 0, got -1.0 kg"),
         (("forces", 0, "thrust"), [1000.0, -5.0, 0.0], "forces[0].thrust[1]: must be >= 0, got -5.0 N"),
         (("body", "mass"), float("inf"), "body.mass: must be finite, got inf"),

@@ -27,7 +27,10 @@ from ..forcemodels import ThrustCurve
 from ..inertia import Inertia
 from ..integrate.registry import get_tableau
 from ..vector import Vector
-from .validate import Problem
+from .validate import Problem, excerpt
+
+#: Longest part of a library error about a named file that a problem quotes.
+_MESSAGE_LENGTH = 300
 
 __all__ = ["Source", "check_semantics"]
 
@@ -73,15 +76,19 @@ def _inertia(mass: float, cg: Any, tensor: Any, key: str, add: Callable[[str, st
 
 def _read(source: Source, relative: str, key: str, add: Callable[[str, str], None], reader: Any) -> Any:
     """``reader(path)`` for a scenario-relative file, or a problem naming the file."""
+    name = excerpt(relative)
     try:
         with source.path(relative) as path:
             if not path.is_file():
-                add(key, f"file {relative!r} not found (looked for {str(path)!r}; relative paths are "
+                add(key, f"file {name} not found (looked for {excerpt(str(path))}; relative paths are "
                          "relative to the scenario file)")  # fmt: skip
                 return None
             return reader(path)
-    except (RigidMotionError, OSError, UnicodeDecodeError) as exc:
-        add(key, f"cannot read {relative!r}: {exc}")
+    except (RigidMotionError, OSError, UnicodeDecodeError, ValueError) as exc:
+        text = str(exc) if isinstance(exc, RigidMotionError) else type(exc).__name__
+        if len(text) > _MESSAGE_LENGTH:
+            text = text[: _MESSAGE_LENGTH - 3] + "..."
+        add(key, f"cannot read {name}: {text}")
         return None
 
 
@@ -159,6 +166,10 @@ def check_forces(data: dict, add: Callable[[str, str], None], source: Source, re
             what = f"type {ftype!r}" + (" with frame 'body'" if ftype == "constant_force" else "")
             add(f"{key}.type", f"{what} needs a 6dof body (body.kind = '3dof')")
         if ftype == "thrust":
+            direction = force["direction"]
+            if direction is not None and not any(direction):
+                add(f"{key}.direction", "must be a non-zero vector (the thrust axis in body axes), "
+                                        "got [0, 0, 0]")  # fmt: skip
             _check_thrust(force, key, kind, body_cg, add, source, resources)
 
 
@@ -219,10 +230,8 @@ def check_end_and_output(data: dict, add: Callable[[str, str], None]) -> None:
     end, initial, kind = data["end"], data["initial"], data["body"]["kind"]
     gravity = data["environment"]["gravity"]
     flat = not gravity or gravity["model"] == "uniform"
-    position, ground = initial["position"], end["ground_altitude"]
-    if end["ground_impact"] and flat and position is not None and ground is not None and position[2] < ground:
-        add("initial.position", f"starts below the ground: z = {position[2]!r} m < end.ground_altitude = "
-                                f"{ground!r} m (set end.ground_impact = false to fly below it)")  # fmt: skip
+    if end["ground_impact"]:
+        _check_start_above_ground(data, flat, add)
     interval, t0, t_end = data["output"]["interval"], initial["time"], end["t_end"]
     if (
         interval is not None
@@ -242,6 +251,34 @@ def check_end_and_output(data: dict, add: Callable[[str, str], None]) -> None:
             add(f"output.probes[{i}]", f"probe {name!r} needs a 6dof body (body.kind = '3dof')")
         if name == "thrust" and not any(f["type"] == "thrust" for f in data["forces"]):
             add(f"output.probes[{i}]", "probe 'thrust' needs a [[forces]] entry of type 'thrust'")
+
+
+def _check_start_above_ground(data: dict, flat: bool, add: Callable[[str, str], None]) -> None:
+    """A ground-impact run must start above the ground, or on it moving upwards."""
+    position, velocity = data["initial"]["position"], data["initial"]["velocity"]
+    ground, gravity = data["end"]["ground_altitude"], data["environment"]["gravity"]
+    if position is None or velocity is None or ground is None:
+        return
+    if flat:
+        altitude, climb, name = position[2], velocity[2], "z"
+    elif gravity and gravity["radius"] is not None:
+        r = math.hypot(*position)
+        if r <= gravity["radius"]:
+            return  # inside the planet: check_environment says so
+        altitude = r - gravity["radius"]
+        climb = sum(p * v for p, v in zip(position, velocity, strict=True)) / r
+        name = "the altitude |position| - radius"
+    else:
+        return
+    fix = "(set end.ground_impact = false to fly below it)"
+    if altitude < ground:
+        add("initial.position", f"starts below the ground: {name} = {altitude!r} m < end.ground_altitude = "
+                                f"{ground!r} m {fix}")  # fmt: skip
+    elif altitude == ground and not climb > 0.0:
+        add("initial.position", f"starts on the ground ({name} = {altitude!r} m = end.ground_altitude) "
+                                f"with a climb rate of {climb!r} m/s: the run would end by ground impact "
+                                "at once; start above the ground (e.g. the CG height on the pad) or "
+                                f"moving upwards {fix}")  # fmt: skip
 
 
 def check_semantics(data: dict, source: Source, rejected: set[str]) -> tuple[dict[str, Any], list[Problem]]:

@@ -8,6 +8,7 @@ tables, and :class:`ArrayOf` an array of tables (``[[forces]]``).
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -15,7 +16,30 @@ from typing import Any
 from ..environment.conditions import SphericalEarthAltitude
 from ..environment.gravity import STANDARD_GRAVITY, WGS84_GM, WGS84_J2, WGS84_SEMI_MAJOR_AXIS
 
-__all__ = ["KINDS", "PLOTS", "PROBES", "SCHEMA", "ArrayOf", "Key", "Table", "Union"]
+__all__ = ["KINDS", "MAX_SPEED", "PLOTS", "PROBES", "SCHEMA", "SMALLEST_TOLERANCE", "ArrayOf", "Key", "Table",
+           "Union"]  # fmt: skip
+
+#: Limits on magnitudes (``docs/scenarios.md``, "Limits"). A value beyond them is a
+#: mistake (a unit slip, a missing exponent sign): refused at validation, it would
+#: otherwise run for minutes before failing, or never end.
+MAX_SPEED = 1e6  # m/s: 25 times the fastest spacecraft's speed relative to the Sun
+MAX_DISTANCE = 1e12  # m: about 7 astronomical units
+MAX_LENGTH = 1e4  # m: CG, locations and reference lengths in body axes
+MAX_TIME = 1e9  # s: about 32 years
+MAX_MASS = 1e9  # kg: 300 times a Saturn V
+MAX_INERTIA = 1e15  # kg m^2
+MAX_FORCE = 1e9  # N: 30 times a Saturn V's lift-off thrust
+MAX_MOMENT = 1e10  # N m
+MAX_RATE = 1e5  # rad/s: about a million rpm
+MAX_ANGLE_DEG = 3600.0  # deg: ten turns
+#: Smallest tolerance: the smallest normal float; below it the error norm divides by a
+#: subnormal number or zero.
+SMALLEST_TOLERANCE = sys.float_info.min
+
+
+def _within(limit: float) -> dict[str, float]:
+    return {"minimum": -limit, "maximum": limit}
+
 
 #: Value kinds and how a message names them.
 KINDS = {
@@ -94,8 +118,8 @@ def _vector(doc: str, unit: str = "m", default: Any = None, **kw: Any) -> Key:
     return Key("vector", doc, unit, default=default, **kw)
 
 
-_LOCATION = _vector("point of application in body axes (default: the CG)", only="6dof")
-_AREA = Key("number", "reference area S", "m^2", required=True, above=0.0)
+_LOCATION = _vector("point of application in body axes (default: the CG)", only="6dof", **_within(MAX_LENGTH))
+_AREA = Key("number", "reference area S", "m^2", required=True, above=0.0, maximum=1e4)
 _OUTSIDE = Key(
     "choice", "outside the table or model range: hold the end values or fail", choices=("clamp", "raise")
 )
@@ -103,32 +127,36 @@ _OUTSIDE = Key(
 BODY = Table({
     "kind": Key("choice", "6dof (rigid body with attitude) or 3dof (point mass)", required=True,
                 choices=("6dof", "3dof")),
-    "mass": Key("number", "mass without propellant", "kg", required=True, above=0.0),
-    "cg": _vector("centre of gravity in body axes", default=[0.0, 0.0, 0.0], only="6dof"),
+    "mass": Key("number", "mass without propellant", "kg", required=True, above=0.0, maximum=MAX_MASS),
+    "cg": _vector("centre of gravity in body axes", default=[0.0, 0.0, 0.0], only="6dof",
+                  **_within(MAX_LENGTH)),
     "inertia": Key("tensor", "inertia tensor about the CG, body axes (off-diagonals are negated "
-                   "products of inertia)", "kg m^2", only="6dof"),
+                   "products of inertia)", "kg m^2", only="6dof", **_within(MAX_INERTIA)),
     "axes": Key("choice", "body axes: rocket (nose +z, MAPLEAF) or aircraft (x forward, z down)",
                 default="rocket", choices=("rocket", "aircraft"), only="6dof"),
 }, "the body and its dry mass properties", required=True)  # fmt: skip
 
 INITIAL = Table({
-    "time": Key("number", "start time", "s", default=0.0),
+    "time": Key("number", "start time", "s", default=0.0, **_within(MAX_TIME)),
     "position": _vector("CG position, global frame (flat Earth: x east, y north, z up)",
-                        default=[0.0, 0.0, 0.0]),
-    "velocity": _vector("CG velocity, global frame", "m/s", default=[0.0, 0.0, 0.0]),
-    "euler_deg": _vector("roll, pitch, yaw (z-y-x Tait-Bryan), degrees", "deg", only="6dof"),
-    "quaternion": Key("quaternion", "attitude w, x, y, z (body to global)", only="6dof"),
-    "angular_velocity": _vector("body rates p, q, r", "rad/s", only="6dof"),
-    "angular_velocity_deg": _vector("body rates p, q, r in degrees per second", "deg/s", only="6dof"),
+                        default=[0.0, 0.0, 0.0], **_within(MAX_DISTANCE)),
+    "velocity": _vector("CG velocity, global frame", "m/s", default=[0.0, 0.0, 0.0], **_within(MAX_SPEED)),
+    "euler_deg": _vector("roll, pitch, yaw (z-y-x Tait-Bryan), degrees", "deg", only="6dof",
+                         **_within(MAX_ANGLE_DEG)),
+    "quaternion": Key("quaternion", "attitude w, x, y, z (body to global)", only="6dof", **_within(1e6)),
+    "angular_velocity": _vector("body rates p, q, r", "rad/s", only="6dof", **_within(MAX_RATE)),
+    "angular_velocity_deg": _vector("body rates p, q, r in degrees per second", "deg/s", only="6dof",
+                                    **_within(MAX_RATE * 180.0 / 3.141592653589793)),
 }, "the initial state")  # fmt: skip
 
 ATMOSPHERE = Union("model", {
     "USSA76": Table({"outside": Key("choice", _OUTSIDE.doc, default="raise", choices=_OUTSIDE.choices)}),
     "constant": Table({
-        "temperature": Key("number", "temperature", "K", default=288.15, above=0.0),
-        "pressure": Key("number", "pressure", "Pa", default=101325.0, above=0.0),
-        "density": Key("number", "density (default: from p / (R T))", "kg/m^3", above=0.0),
-        "speed_of_sound": Key("number", "speed of sound (default: sqrt(gamma R T))", "m/s", above=0.0),
+        "temperature": Key("number", "temperature", "K", default=288.15, above=0.0, maximum=1e5),
+        "pressure": Key("number", "pressure", "Pa", default=101325.0, above=0.0, maximum=1e9),
+        "density": Key("number", "density (default: from p / (R T))", "kg/m^3", above=0.0, maximum=1e5),
+        "speed_of_sound": Key("number", "speed of sound (default: sqrt(gamma R T))", "m/s", above=0.0,
+                              maximum=MAX_SPEED),
     }),
     "table": Table({
         "file": Key("path", "CSV with columns altitude, temperature, pressure (SI) and optionally "
@@ -139,32 +167,38 @@ ATMOSPHERE = Union("model", {
 
 GRAVITY = Union("model", {
     "uniform": Table({"g": Key("number", "acceleration of gravity along -z", "m/s^2",
-                               default=STANDARD_GRAVITY, minimum=0.0)}),
+                               default=STANDARD_GRAVITY, minimum=0.0, maximum=1e4)}),
     "point_mass": Table({
-        "mu": Key("number", "gravitational parameter GM", "m^3/s^2", default=WGS84_GM, above=0.0),
+        "mu": Key("number", "gravitational parameter GM", "m^3/s^2", default=WGS84_GM, above=0.0,
+                  maximum=1e22),
         "radius": Key("number", "radius of the sphere that altitudes are measured from", "m",
-                      default=SphericalEarthAltitude().radius, above=0.0),
+                      default=SphericalEarthAltitude().radius, above=0.0, maximum=MAX_DISTANCE),
     }),
     "j2": Table({
-        "mu": Key("number", "gravitational parameter GM", "m^3/s^2", default=WGS84_GM, above=0.0),
+        "mu": Key("number", "gravitational parameter GM", "m^3/s^2", default=WGS84_GM, above=0.0,
+                  maximum=1e22),
         "radius": Key("number", "equatorial radius (also the altitude sphere)", "m",
-                      default=WGS84_SEMI_MAJOR_AXIS, above=0.0),
-        "j2": Key("number", "J2 zonal coefficient", default=WGS84_J2),
+                      default=WGS84_SEMI_MAJOR_AXIS, above=0.0, maximum=MAX_DISTANCE),
+        "j2": Key("number", "J2 zonal coefficient", default=WGS84_J2, **_within(1.0)),
     }),
 }, default="uniform", doc="gravity; point_mass and j2 use an Earth-centred global frame")  # fmt: skip
 
 WIND = Union("model", {
     "none": Table({}),
-    "constant": Table({"velocity": _vector("wind velocity (towards), global frame", "m/s", required=True)}),
+    "constant": Table({"velocity": _vector("wind velocity (towards), global frame", "m/s", required=True,
+                                          **_within(1e4))}),
     "profile": Table({
-        "altitudes": Key("numbers", "strictly increasing altitudes", "m", required=True),
-        "velocities": Key("vectors", "wind velocity at each altitude, global frame", "m/s", required=True),
+        "altitudes": Key("numbers", "strictly increasing altitudes", "m", required=True,
+                         **_within(MAX_DISTANCE)),
+        "velocities": Key("vectors", "wind velocity at each altitude, global frame", "m/s", required=True,
+                          **_within(1e4)),
         "outside": Key("choice", _OUTSIDE.doc, default="clamp", choices=_OUTSIDE.choices),
     }),
 }, default="none", doc="the wind")  # fmt: skip
 
 ENVIRONMENT = Table({
-    "elevation": Key("number", "altitude of the flat-Earth origin (launch site)", "m", default=0.0),
+    "elevation": Key("number", "altitude of the flat-Earth origin (launch site)", "m", default=0.0,
+                      **_within(1e6)),
     "atmosphere": ATMOSPHERE,
     "gravity": GRAVITY,
     "wind": WIND,
@@ -172,70 +206,87 @@ ENVIRONMENT = Table({
 
 FORCES = ArrayOf(Union("type", {
     "constant_force": Table({
-        "force": _vector("the force", "N", required=True),
+        "force": _vector("the force", "N", required=True, **_within(MAX_FORCE)),
         "frame": Key("choice", "frame of the force", default="body", choices=("body", "global")),
         "location": _LOCATION,
     }),
     "constant_moment": Table({
-        "moment": _vector("the couple", "N m", required=True),
+        "moment": _vector("the couple", "N m", required=True, **_within(MAX_MOMENT)),
         "frame": Key("choice", "frame of the couple", default="body", choices=("body", "global")),
     }),
     "drag": Table({
-        "cd": Key("coefficient", "drag coefficient, constant or against Mach", required=True, minimum=0.0),
+        "cd": Key("coefficient", "drag coefficient, constant or against Mach", required=True, minimum=0.0,
+                  maximum=1e3),
         "reference_area": _AREA,
-        "location": _vector("centre of pressure in body axes (default: the CG)", only="6dof"),
+        "location": _vector("centre of pressure in body axes (default: the CG)", only="6dof",
+                            **_within(MAX_LENGTH)),
     }),
     "normal_force": Table({
         "cn_alpha": Key("coefficient", "normal-force slope dCN/dalpha per radian, constant or against Mach",
-                        required=True, minimum=0.0),
+                        required=True, minimum=0.0, maximum=1e3),
         "reference_area": _AREA,
-        "location": _vector("centre of pressure in body axes (default: the CG)", only="6dof"),
+        "location": _vector("centre of pressure in body axes (default: the CG)", only="6dof",
+                            **_within(MAX_LENGTH)),
     }),
     "damping": Table({
         "reference_area": _AREA,
         "reference_length": Key("number", "reference length l for pitch and yaw (and roll)", "m",
-                                required=True, above=0.0),
-        "roll_reference_length": Key("number", "reference length for roll", "m", above=0.0),
-        "clp": Key("number", "roll damping derivative per radian of p l / 2V", default=0.0, maximum=0.0),
-        "cmq": Key("number", "pitch damping derivative per radian of q l / 2V", default=0.0, maximum=0.0),
-        "cnr": Key("number", "yaw damping derivative per radian of r l / 2V", default=0.0, maximum=0.0),
+                                required=True, above=0.0, maximum=MAX_LENGTH),
+        "roll_reference_length": Key("number", "reference length for roll", "m", above=0.0,
+                                     maximum=MAX_LENGTH),
+        "clp": Key("number", "roll damping derivative per radian of p l / 2V", default=0.0, maximum=0.0,
+                   minimum=-1e6),
+        "cmq": Key("number", "pitch damping derivative per radian of q l / 2V", default=0.0, maximum=0.0,
+                   minimum=-1e6),
+        "cnr": Key("number", "yaw damping derivative per radian of r l / 2V", default=0.0, maximum=0.0,
+                   minimum=-1e6),
     }),
     "thrust": Table({
         "curve": Key("path", "CSV file of (time since ignition s, thrust N) rows"),
-        "time": Key("numbers", "thrust curve times since ignition (instead of curve)", "s", minimum=0.0),
-        "thrust": Key("numbers", "thrust at each time (instead of curve)", "N", minimum=0.0),
-        "direction": _vector("thrust direction in body axes (default: the nose)", "-", only="6dof"),
-        "location": _vector("nozzle position in body axes (default: through the CG)", only="6dof"),
-        "ignition_time": Key("number", "simulation time of ignition", "s", default=0.0),
+        "time": Key("numbers", "thrust curve times since ignition (instead of curve)", "s", minimum=0.0,
+                    maximum=MAX_TIME),
+        "thrust": Key("numbers", "thrust at each time (instead of curve)", "N", minimum=0.0,
+                      maximum=MAX_FORCE),
+        "direction": _vector("thrust direction in body axes, non-zero (default: the nose)", "-",
+                             only="6dof", **_within(1e6)),
+        "location": _vector("nozzle position in body axes (default: through the CG)", only="6dof",
+                            **_within(MAX_LENGTH)),
+        "ignition_time": Key("number", "simulation time of ignition", "s", default=0.0, **_within(MAX_TIME)),
         "propellant_mass": Key("number", "propellant at ignition, burnt in proportion to impulse", "kg",
-                               default=0.0, minimum=0.0),
-        "propellant_cg": _vector("CG of the propellant in body axes (default: the body CG)", only="6dof"),
+                               default=0.0, minimum=0.0, maximum=MAX_MASS),
+        "propellant_cg": _vector("CG of the propellant in body axes (default: the body CG)", only="6dof",
+                                 **_within(MAX_LENGTH)),
         "propellant_inertia": Key("tensor", "tensor of the full propellant about its own CG",
-                                  "kg m^2", only="6dof"),
+                                  "kg m^2", only="6dof", **_within(MAX_INERTIA)),
     }),
 }), "force models, summed; gravity comes from [environment.gravity]")  # fmt: skip
 
 INTEGRATOR = Table({
     "method": Key("string", "integration method (see `rigidmotion methods`)", default="RK45"),
-    "rtol": Key("number", "relative tolerance (adaptive methods)", default=1e-6, above=0.0),
-    "atol": Key("number", "absolute tolerance (adaptive methods; attitude in rad)", default=1e-6, above=0.0),
-    "dt": Key("number", "step (fixed-step methods: required) or first step (adaptive)", "s", above=0.0),
-    "max_step": Key("number", "largest step (adaptive)", "s", above=0.0),
-    "min_step": Key("number", "smallest step (adaptive)", "s", above=0.0),
-    "max_steps": Key("integer", "safety limit on the number of steps", default=1_000_000, minimum=1),
+    "rtol": Key("number", "relative tolerance (adaptive methods)", default=1e-6, minimum=SMALLEST_TOLERANCE,
+                 maximum=1.0),
+    "atol": Key("number", "absolute tolerance (adaptive methods; attitude in rad)", default=1e-6,
+                minimum=SMALLEST_TOLERANCE, maximum=1e6),
+    "dt": Key("number", "step (fixed-step methods: required) or first step (adaptive)", "s",
+              minimum=SMALLEST_TOLERANCE, maximum=MAX_TIME),
+    "max_step": Key("number", "largest step (adaptive)", "s", minimum=SMALLEST_TOLERANCE, maximum=MAX_TIME),
+    "min_step": Key("number", "smallest step (adaptive)", "s", minimum=SMALLEST_TOLERANCE, maximum=MAX_TIME),
+    "max_steps": Key("integer", "safety limit on the number of steps", default=1_000_000, minimum=1,
+                     maximum=1e9),
 }, "the integrator")  # fmt: skip
 
 END = Table({
-    "t_end": Key("number", "end time (the run stops earlier at a terminal event)", "s", required=True),
+    "t_end": Key("number", "end time (the run stops earlier at a terminal event)", "s", required=True,
+                  **_within(MAX_TIME)),
     "ground_impact": Key("bool", "stop when the altitude falls to ground_altitude", default=True),
     "ground_altitude": Key("number", "ground altitude (flat Earth: z above the launch site)", "m",
-                           default=0.0),
+                           default=0.0, **_within(MAX_DISTANCE)),
     "apogee": Key("choice", "record the apogee, or stop there", default="record", choices=("record", "stop")),
 }, "end conditions", required=True)  # fmt: skip
 
 OUTPUT = Table({
     "interval": Key("number", "also record states every interval seconds (from dense output)", "s",
-                    above=0.0),
+                    above=0.0, maximum=MAX_TIME),
     "record_steps": Key("bool", "record every accepted step", default=True),
     "formats": Key("strings", "trajectory files to write (parquet needs pyarrow)", default=["csv", "parquet"],
                    choices=FORMATS),

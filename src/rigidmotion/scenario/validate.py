@@ -19,13 +19,14 @@ import datetime
 import difflib
 import itertools
 import math
+import reprlib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 from .schema import KINDS, SCHEMA, ArrayOf, Key, Table, Union
 
-__all__ = ["Problem", "check_schema", "did_you_mean", "toml_type"]
+__all__ = ["EXCERPT_LENGTH", "Problem", "check_schema", "did_you_mean", "excerpt", "toml_type"]
 
 
 @dataclass(frozen=True)
@@ -66,8 +67,29 @@ def did_you_mean(name: Any, allowed: list[str] | tuple[str, ...]) -> str:
     return f" did you mean {lowered[close[0]]!r}?" if close else ""
 
 
+#: Longest excerpt of a value (or of a file's content) that a message quotes.
+EXCERPT_LENGTH = 60
+_REPR = reprlib.Repr()  # keyword arguments need Python 3.12
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxdict = 3, 6, 4
+_REPR.maxstring = _REPR.maxother = EXCERPT_LENGTH
+#: Largest magnitude of an integer that a float-valued key accepts (a float beyond it is inf).
+_LARGEST_INTEGER = 2**1023
+
+
+def excerpt(value: Any) -> str:
+    """A short ``repr`` of ``value`` (at most about 60 characters, nesting cut off).
+
+    >>> excerpt("x" * 100)
+    "'xxxxxxxxxxxxxxxxxxxxxxxxxxx...xxxxxxxxxxxxxxxxxxxxxxxxxxxx'"
+    >>> excerpt([[[[1]]]])
+    '[[[[...]]]]'
+    """
+    text = _REPR.repr(value)
+    return text if len(text) <= 2 * EXCERPT_LENGTH else text[: 2 * EXCERPT_LENGTH - 3] + "..."
+
+
 def _show(value: Any) -> str:
-    return f"{value!r} ({toml_type(value)})"
+    return f"{excerpt(value)} ({toml_type(value)})"
 
 
 def _is_number(value: Any) -> bool:
@@ -123,8 +145,9 @@ class _Walker:
             if name not in allowed:
                 hint = did_you_mean(name, allowed)
                 listing = ", ".join(allowed) or "none"
-                self.add(_join(path, name), f"unknown key {name!r};{hint} (allowed: {listing})"
-                         if hint else f"unknown key {name!r} (allowed: {listing})")  # fmt: skip
+                shown = excerpt(name)
+                self.add(_join(path, shown[1:-1]), f"unknown key {shown};{hint} (allowed: {listing})"
+                         if hint else f"unknown key {shown} (allowed: {listing})")  # fmt: skip
         out: dict[str, Any] = {}
         for name, child in spec.keys.items():
             key = _join(path, name)
@@ -150,7 +173,7 @@ class _Walker:
         if tag is None:
             self.add(tag_path, f"missing required value (one of {', '.join(spec.variants)})")
             return None
-        if tag not in spec.variants:
+        if not isinstance(tag, str) or tag not in spec.variants:
             choices = list(spec.variants)
             self.add(tag_path, f"unknown {spec.tag} {_show(tag)};{did_you_mean(tag, choices)} "
                      f"allowed: {', '.join(choices)}")  # fmt: skip
@@ -180,13 +203,16 @@ class _Walker:
         if not _is_number(value):
             self.add(path, f"expected a number, got {_show(value)}")
             return None
+        if isinstance(value, int) and abs(value) >= _LARGEST_INTEGER:
+            self.add(path, f"is too large for a float (more than 2^1023), got {excerpt(value)}")
+            return None
         number = float(value)
         if not math.isfinite(number):
             self.add(path, f"must be finite, got {number!r}")
             return None
         bound = _range_problem(number, key)
         if bound:
-            self.add(path, f"{bound}, got {value!r}{_unit(key)}")
+            self.add(path, f"{bound}, got {excerpt(value)}{_unit(key)}")
             return None
         return number
 
