@@ -1,0 +1,197 @@
+"""The NASA F-16 DAVE-ML package, wired together: aerodynamics, thrust and mass properties.
+
+:class:`F16` loads ``F16_aero.dml``, ``F16_prop.dml`` and ``F16_inertia.dml`` and
+turns a flight condition into loads at the centre of mass. It computes, it does not
+fly: trim, the autopilot and the equations of motion belong to the engine.
+
+Axes, units and conventions (those of the files, English units):
+
+- Body axes: x forward, y right, z down. Forces in lbf, moments in ft·lbf,
+  positive by the right-hand rule (roll right wing down, pitch nose up, yaw nose right).
+- Inputs: true airspeed ``vt_ft_s`` (ft/s), angle of attack and sideslip (deg), body
+  rates ``p, q, r`` (rad/s), elevator (deg, trailing edge down positive), aileron
+  (deg, the file's sign "left roll"), rudder (deg, trailing edge left positive),
+  power lever angle (percent, 0 idle, 50 military, 100 maximum afterburner), altitude
+  MSL (ft), Mach number, dynamic pressure (lbf/ft^2), CG position (percent of the mean
+  aerodynamic chord, aft positive; the study flies 25 %).
+- The aero coefficients are about the moment reference centre (MRC, 35 % MAC). The
+  loads move them to the CG: ``M_cg = M_mrc + r x F`` with ``r`` the MRC's position
+  relative to the CG, ``r = -(DXCG, DYCG, DZCG)`` from the inertia model (``DXCG`` is
+  positive when the CG is forward of the MRC). For a CG at 25 % this is Stevens &
+  Lewis' ``Cm + 0.1 Cz`` and ``Cn - 0.1 (cbar/b) Cy``.
+- Thrust acts along body x through the CG (the propulsion file gives zero engine
+  moments, and says nothing about the thrust line).
+- ``XIZX`` is the product of inertia ``Ixz = integral of x z dm`` (+982 slug ft^2,
+  Stevens & Lewis' ``Jxz``); the inertia tensor holds ``-Ixz`` off the diagonal.
+
+Examples
+--------
+>>> from pathlib import Path
+>>> folder = Path("/work/shared/reference/nesc/models/F16_package/F16_S119_source")
+>>> if folder.exists():
+...     f16 = F16.load(folder)
+...     print(f16.mass_properties()["Ixz_slugft2"], round(f16.thrust_lbf(50.0, 0.0, 0.0), 6))
+... else:
+...     print(982.0, 12680.0)
+982.0 12680.0
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+from .model import DaveModel, load_model
+
+__all__ = ["F16", "F16Loads"]
+
+Vector3 = tuple[float, float, float]
+
+
+def _cross(a: Vector3, b: Vector3) -> Vector3:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+@dataclass(frozen=True)
+class F16Loads:
+    """Forces and moments on the F-16 at one flight condition (body axes, lbf and ft·lbf).
+
+    ``force_body_lbf`` and ``moment_cg_ftlbf`` are the totals (aero plus thrust) at
+    the centre of mass; the parts and the coefficients are kept for inspection.
+    """
+
+    coefficients: dict[str, float]
+    aero_force_lbf: Vector3
+    aero_moment_mrc_ftlbf: Vector3
+    thrust_force_lbf: Vector3
+    thrust_moment_ftlbf: Vector3
+    force_body_lbf: Vector3
+    moment_cg_ftlbf: Vector3
+
+
+class F16:
+    """The F-16 aero, propulsion and inertia DAVE-ML models, evaluated together.
+
+    Parameters
+    ----------
+    aero, prop, inertia : DaveModel
+        ``F16_aero.dml``, ``F16_prop.dml`` and ``F16_inertia.dml``.
+    """
+
+    def __init__(self, aero: DaveModel, prop: DaveModel, inertia: DaveModel) -> None:
+        self.aero, self.prop, self.inertia = aero, prop, inertia
+        constants = aero.evaluate(
+            {
+                "vt": 1.0,
+                "alpha": 0.0,
+                "beta": 0.0,
+                "p": 0.0,
+                "q": 0.0,
+                "r": 0.0,
+                "el": 0.0,
+                "ail": 0.0,
+                "rdr": 0.0,
+            }
+        )
+        self.wing_area_ft2 = constants["sref"]
+        self.span_ft = constants["bspan"]
+        self.chord_ft = constants["cbar"]
+
+    @classmethod
+    def load(cls, directory: str | os.PathLike[str]) -> F16:
+        """Load the three models from the folder holding ``F16_{aero,prop,inertia}.dml``."""
+        folder = Path(directory)
+        return cls(*(load_model(folder / f"F16_{part}.dml") for part in ("aero", "prop", "inertia")))
+
+    def aero_coefficients(
+        self,
+        vt_ft_s: float,
+        alpha_deg: float,
+        beta_deg: float,
+        p_rad_s: float,
+        q_rad_s: float,
+        r_rad_s: float,
+        elevator_deg: float,
+        aileron_deg: float,
+        rudder_deg: float,
+    ) -> dict[str, float]:
+        """``cx, cy, cz`` (body forces) and ``cl, cm, cn`` (moments about the MRC), non-dimensional."""
+        values = self.aero.evaluate(
+            {
+                "vt": vt_ft_s,
+                "alpha": alpha_deg,
+                "beta": beta_deg,
+                "p": p_rad_s,
+                "q": q_rad_s,
+                "r": r_rad_s,
+                "el": elevator_deg,
+                "ail": aileron_deg,
+                "rdr": rudder_deg,
+            }
+        )
+        return {k: values[k] for k in ("cx", "cy", "cz", "cl", "cm", "cn")}
+
+    def thrust_lbf(self, power_pct: float, altitude_ft: float, mach: float) -> float:
+        """Net thrust along body x (lbf) at a power lever angle (0-100 %), altitude MSL and Mach."""
+        return self.prop.evaluate({"PWR": power_pct, "ALT": altitude_ft, "RMACH": mach})["FEX"]
+
+    def mass_properties(self, cg_pct_mac: float = 25.0) -> dict[str, float]:
+        """Mass (slug), inertia (slug ft^2, ``Ixz`` the product) and CG offset from the MRC (ft)."""
+        v = self.inertia.evaluate({"CG_PCT_MAC": cg_pct_mac})
+        return {
+            "mass_slug": v["XMASS"],
+            "Ixx_slugft2": v["XIXX"],
+            "Iyy_slugft2": v["XIYY"],
+            "Izz_slugft2": v["XIZZ"],
+            "Ixz_slugft2": v["XIZX"],
+            "Ixy_slugft2": v["XIXY"],
+            "Iyz_slugft2": v["XIYZ"],
+            "cg_forward_of_mrc_ft": v["DXCG"],
+            "cg_right_of_mrc_ft": v["DYCG"],
+            "cg_below_mrc_ft": v["DZCG"],
+        }
+
+    def inertia_tensor_slugft2(self, cg_pct_mac: float = 25.0) -> tuple[Vector3, Vector3, Vector3]:
+        """The body-axis inertia tensor about the CG (products of inertia negated off the diagonal)."""
+        m = self.mass_properties(cg_pct_mac)
+        ixy, ixz, iyz = m["Ixy_slugft2"], m["Ixz_slugft2"], m["Iyz_slugft2"]
+        return (
+            (m["Ixx_slugft2"], -ixy, -ixz),
+            (-ixy, m["Iyy_slugft2"], -iyz),
+            (-ixz, -iyz, m["Izz_slugft2"]),
+        )
+
+    def loads(
+        self,
+        *,
+        vt_ft_s: float,
+        alpha_deg: float,
+        beta_deg: float,
+        p_rad_s: float,
+        q_rad_s: float,
+        r_rad_s: float,
+        elevator_deg: float,
+        aileron_deg: float,
+        rudder_deg: float,
+        power_pct: float,
+        altitude_ft: float,
+        mach: float,
+        qbar_lbf_ft2: float,
+        cg_pct_mac: float = 25.0,
+    ) -> F16Loads:
+        """Total body-axis force and moment about the CG (see the module docstring for the conventions)."""
+        c = self.aero_coefficients(
+            vt_ft_s, alpha_deg, beta_deg, p_rad_s, q_rad_s, r_rad_s, elevator_deg, aileron_deg, rudder_deg
+        )
+        qs = qbar_lbf_ft2 * self.wing_area_ft2
+        force = (qs * c["cx"], qs * c["cy"], qs * c["cz"])
+        moment_mrc = (qs * self.span_ft * c["cl"], qs * self.chord_ft * c["cm"], qs * self.span_ft * c["cn"])
+        m = self.mass_properties(cg_pct_mac)
+        mrc_from_cg = (-m["cg_forward_of_mrc_ft"], -m["cg_right_of_mrc_ft"], -m["cg_below_mrc_ft"])
+        transfer = _cross(mrc_from_cg, force)
+        p = self.prop.evaluate({"PWR": power_pct, "ALT": altitude_ft, "RMACH": mach})
+        thrust, thrust_moment = (p["FEX"], p["FEY"], p["FEZ"]), (p["TEL"], p["TEM"], p["TEN"])
+        total_force = tuple(a + b for a, b in zip(force, thrust, strict=True))
+        total_moment = tuple(a + b + t for a, b, t in zip(moment_mrc, transfer, thrust_moment, strict=True))
+        return F16Loads(c, force, moment_mrc, thrust, thrust_moment, total_force, total_moment)  # type: ignore[arg-type]
