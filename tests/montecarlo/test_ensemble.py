@@ -112,7 +112,7 @@ def test_interrupted_then_resumed_gives_the_same_file(scenario, reference, tmp_p
 
     with pytest.raises(KeyboardInterrupt):
         run_ensemble(scenario, DISPERSIONS, RUNS, 42, out, executor=InProcessExecutor(), flush_every=2,
-                     progress=stop_after_three)  # fmt: skip
+                     chunk_size=1, progress=stop_after_three)  # fmt: skip
     assert not out.exists()
     assert sorted(read_results(out)["run"]) == [0, 1, 2]  # every finished run was kept
     resumed = []
@@ -133,14 +133,15 @@ def test_failed_runs_are_recorded_and_the_rest_complete(scenario, tmp_path) -> N
     dispersions = {"body.mass": UserSampler(flaky_mass)}
     path = run_ensemble(scenario, dispersions, 12, 3, tmp_path / "flaky.parquet", executor="inprocess")
     df = read_results(path)
-    failed = df[df["status"] == "error"]
+    failed = df[df["status"] == "invalid"]
     assert 0 < len(failed) < 12 and set(df.loc[df["status"] == "ok", "reason"]) == {"ground_impact"}
+    assert set(df["status"]) == {"ok", "invalid"}
     assert all("sampled value must be finite" in e for e in failed["error"])
     assert set(failed["seed"]) == {3}
     again = run_one(scenario, dispersions, 3, int(failed["run"].iloc[0]))
-    assert again["status"] == "error" and again["error"] == failed["error"].iloc[0]
+    assert again["status"] == "invalid" and again["error"] == failed["error"].iloc[0]
     summary = summarize(df)
-    assert summary["failed"] == len(failed) and summary["runs"] == 12
+    assert summary["invalid"] == len(failed) and summary["failed"] == 0 and summary["runs"] == 12
 
 
 def test_dispersion_ellipse_holds_its_probability() -> None:

@@ -1,7 +1,25 @@
-"""Streaming ensemble rows to Parquet part files, resuming, and merging (private; pyarrow)."""
+"""Part files, manifests, checksums, the writer lock and the merge of an ensemble (private; pyarrow).
+
+Layout, for ``output = mc.parquet``:
+
+- ``mc.parquet.parts/``: the unfinished ensemble. ``ensemble.json`` holds its
+  fingerprint, ``manifest.json`` lists every part file with its run indices and the
+  SHA-256 of its bytes, ``lock`` is the writer lock (:mod:`._lock`), and
+  ``part-*.parquet`` hold the rows. A part file is only counted once the manifest,
+  rewritten atomically after it, lists it; a part that is not listed (a crash
+  between the two) is ignored and its runs are run again.
+- ``mc.parquet``: the finished ensemble, rows sorted by run, and
+  ``mc.parquet.manifest.json``: its SHA-256, row count and fingerprint.
+
+Every file is written to a unique temporary name in its folder and moved into
+place with :func:`os.replace`; every file is checked against its SHA-256 before it
+is parsed, so a corrupted or edited file is refused naming the file, never read as
+other data. Symlinked outputs, sidecars and parts folders are refused.
+"""
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import shutil
@@ -10,101 +28,258 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidValueError
+from ..simulation import atomic_write
+from ._lock import EnsembleLock
+from .fingerprint import FORMAT, describe_changes
 
-__all__ = ["PartStore", "read_results", "schema"]
+__all__ = ["EnsembleStore", "read_results", "row_schema", "store_paths"]
 
 _INT = ("run", "seed", "steps")
 _TEXT = ("status", "error", "reason")
+_META_KEY = b"rigidmotion.ensemble"
 
 
-def schema(paths: list[str]) -> Any:
-    """The fixed Arrow schema of the rows (so that every part and the merged file agree)."""
+def row_schema(paths: list[str], fingerprint_sha: str = "") -> Any:
+    """The fixed Arrow schema of the rows (every part and the merged file agree)."""
     import pyarrow as pa
 
-    from .ensemble import COLUMNS
+    from .chunks import COLUMNS
 
     fields = []
     for name in COLUMNS:
         kind = pa.int64() if name in _INT else pa.string() if name in _TEXT else pa.float64()
         fields.append(pa.field(name, kind))
     fields += [pa.field(f"value:{p}", pa.float64()) for p in paths]
-    return pa.schema(fields)
+    return pa.schema(fields, metadata={_META_KEY: fingerprint_sha.encode()})
 
 
-class PartStore:
-    """The part files of one ensemble next to its output: ``<output>.parts/``."""
-
-    def __init__(self, output: Path, meta: dict[str, Any]) -> None:
-        self.output = output
-        self.parts = output.with_name(output.name + ".parts")
-        self.meta = meta
-        if output.exists() and not self.parts.exists():
-            raise InvalidValueError(f"{output} already exists; delete it or choose another output file")
-        self.parts.mkdir(parents=True, exist_ok=True)
-        meta_file = self.parts / "ensemble.json"
-        if meta_file.exists():
-            old = json.loads(meta_file.read_text())
-            if old != meta:
-                raise InvalidValueError(
-                    f"{self.parts} holds an unfinished ensemble with other settings ({old}); "
-                    f"delete it or run with those settings to resume (got {meta})"
-                )
-        else:
-            meta_file.write_text(json.dumps(meta))
-
-    def _files(self) -> list[Path]:
-        return sorted(self.parts.glob("part-*.parquet"))
-
-    def done(self) -> set[int]:
-        """Indices of the runs already recorded."""
-        import pyarrow.parquet as pq
-
-        done: set[int] = set()
-        for file in self._files():
-            done.update(pq.read_table(file, columns=["run"]).column("run").to_pylist())
-        return done
-
-    def write(self, rows: list[dict[str, Any]]) -> None:
-        """Write ``rows`` as one new part file (atomically)."""
-        if not rows:
-            return
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-
-        table = pa.Table.from_pylist(rows, schema=schema(self.meta["paths"]))
-        name = f"part-{min(r['run'] for r in rows):09d}-{uuid.uuid4().hex[:8]}"
-        tmp = self.parts / f".{name}.tmp"
-        pq.write_table(table, tmp)
-        os.replace(tmp, self.parts / f"{name}.parquet")
-
-    def merge(self, paths: list[str]) -> Path:
-        """Merge the parts, sorted by run, into the output file and remove them."""
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-
-        tables = [pq.read_table(f) for f in self._files()]
-        table = pa.concat_tables(tables) if tables else schema(paths).empty_table()
-        table = table.sort_by("run")
-        runs = table.column("run").to_pylist()
-        if runs != list(range(self.meta["runs"])):
-            missing = sorted(set(range(self.meta["runs"])) - set(runs))
-            raise InvalidValueError(f"the ensemble is incomplete: runs {missing[:10]} are missing")
-        tmp = self.output.with_name(f".{self.output.name}.tmp")
-        pq.write_table(table, tmp)
-        os.replace(tmp, self.output)
-        shutil.rmtree(self.parts)
-        return self.output
+def store_paths(output: str | os.PathLike[str]) -> tuple[Path, Path, Path]:
+    """``(output, parts folder, manifest of the merged file)``."""
+    output = Path(output)
+    return output, output.with_name(output.name + ".parts"), output.with_name(output.name + ".manifest.json")
 
 
-def read_results(path: str | os.PathLike[str]) -> Any:
-    """The rows of an ensemble file (or of the parts of an unfinished one) as a pandas DataFrame."""
+def _sha256(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def _read_bytes(path: Path) -> bytes:
+    """The bytes of ``path``, refusing a symlink (``O_NOFOLLOW``)."""
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+    except OSError as exc:
+        what = "is a symlink (refused)" if path.is_symlink() else f"cannot be read: {exc.strerror}"
+        raise InvalidValueError(f"{path} {what}") from None
+    with os.fdopen(fd, "rb") as handle:
+        return handle.read()
+
+
+def _read_json(path: Path, what: str, fix: str) -> dict[str, Any]:
+    try:
+        value = json.loads(_read_bytes(path).decode("utf-8"))
+    except (UnicodeDecodeError, ValueError) as exc:
+        raise InvalidValueError(f"{path} is not a valid {what} ({exc}); {fix}") from None
+    if not isinstance(value, dict):
+        raise InvalidValueError(f"{path} is not a valid {what} (not a JSON object); {fix}")
+    return value
+
+
+def _write_json(path: Path, value: Any) -> None:
+    atomic_write(path, json.dumps(value, sort_keys=True, indent=1, allow_nan=False) + "\n")
+
+
+def _table_bytes(rows_or_table: Any, schema: Any) -> bytes:
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    path = Path(path)
-    if path.exists():
-        return pq.read_table(path).to_pandas()
-    parts = sorted(path.with_name(path.name + ".parts").glob("part-*.parquet"))
-    if not parts:
-        raise InvalidValueError(f"no ensemble results at {path} (nor unfinished parts next to it)")
-    return pa.concat_tables([pq.read_table(p) for p in parts]).sort_by("run").to_pandas()
+    table = (
+        rows_or_table if isinstance(rows_or_table, pa.Table) else pa.Table.from_pylist(rows_or_table, schema)
+    )
+    sink = pa.BufferOutputStream()
+    pq.write_table(table.cast(schema).combine_chunks(), sink)
+    return sink.getvalue().to_pybytes()
+
+
+def _verified_table(path: Path, sha256: str, manifest: Path, schema: Any = None) -> Any:
+    """The Parquet table in ``path`` after checking its bytes against ``sha256``."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    data = _read_bytes(path)
+    actual = _sha256(data)
+    if actual != sha256:
+        raise InvalidValueError(
+            f"{path} is corrupted or was edited: its SHA-256 is {actual[:16]}..., {manifest} records "
+            f"{str(sha256)[:16]}...; delete it (and {manifest}) to start over"
+        )
+    try:
+        table = pq.read_table(pa.BufferReader(data))
+    except (pa.ArrowException, OSError, ValueError) as exc:  # pragma: no cover - the checksum matched
+        raise InvalidValueError(f"{path} is not a readable ensemble Parquet file: {exc}") from None
+    if schema is not None and not table.schema.equals(schema):
+        raise InvalidValueError(f"{path} does not hold the rows of this ensemble (other columns)")
+    return table
+
+
+def _refuse_symlinks(*paths: Path) -> None:
+    for path in paths:
+        if path.is_symlink():
+            raise InvalidValueError(
+                f"{path} is a symlink; refused (give the real path of the ensemble output)"
+            )
+
+
+class EnsembleStore:
+    """The files of one ensemble: verify, lock, stream parts, merge (see the module docs)."""
+
+    def __init__(self, output: str | os.PathLike[str], fingerprint: dict[str, Any]) -> None:
+        self.output, self.parts, self.sidecar = store_paths(output)
+        self.fingerprint = fingerprint
+        self.paths = [d["path"] for d in fingerprint["dispersions"]]
+        self.schema = row_schema(self.paths, fingerprint["sha256"])
+        self.lock = EnsembleLock(self.parts / "lock")
+        self._manifest: dict[str, Any] = {"format": FORMAT, "parts": []}
+        _refuse_symlinks(self.output, self.parts, self.sidecar)
+
+    # ------------------------------------------------------------------ finished output
+    def complete(self) -> int | None:
+        """The run count if ``output`` already holds this finished ensemble, else None.
+
+        Raises if ``output`` holds something else: another ensemble (saying what
+        differs) or a file without its manifest.
+        """
+        if not self.output.exists() or self.parts.exists():
+            return None
+        fix = f"delete {self.output} and {self.sidecar}, or choose another output file"
+        if not self.sidecar.exists():
+            raise InvalidValueError(
+                f"{self.output} exists but is not a finished ensemble (no {self.sidecar}); "
+                "delete it or choose another output file"
+            )
+        manifest = _read_json(self.sidecar, "ensemble manifest", fix)
+        changes = describe_changes(manifest.get("fingerprint", {}), self.fingerprint)
+        if changes:
+            raise InvalidValueError(f"{self.output} holds a finished ensemble with other settings: "
+                                    f"{'; '.join(changes)}; {fix}")  # fmt: skip
+        table = _verified_table(self.output, manifest.get("sha256", ""), self.sidecar, self.schema)
+        return table.num_rows
+
+    # ------------------------------------------------------------------ unfinished parts
+    def open(self) -> None:
+        """Create or reopen the parts folder, take the lock, check the fingerprint."""
+        try:
+            self.parts.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise InvalidValueError(f"cannot create the parts folder {self.parts}: {exc.strerror}") from None
+        self.lock.acquire()
+        try:
+            self._check_fingerprint()
+        except BaseException:
+            self.lock.release()
+            raise
+
+    def _check_fingerprint(self) -> None:
+        meta, manifest = self.parts / "ensemble.json", self.parts / "manifest.json"
+        fix = f"delete {self.parts} to start over"
+        _refuse_symlinks(meta, manifest)
+        if meta.exists():
+            old = _read_json(meta, "ensemble fingerprint", fix)
+            changes = describe_changes(old, self.fingerprint)
+            if changes:
+                raise InvalidValueError(
+                    f"{self.parts} holds an unfinished ensemble with other settings: "
+                    f"{'; '.join(changes)}; delete {self.parts} or restore the settings"
+                )
+        else:
+            _write_json(meta, self.fingerprint)
+        if manifest.exists():
+            self._manifest = _read_json(manifest, "parts manifest", fix)
+            if not isinstance(self._manifest.get("parts"), list):
+                raise InvalidValueError(f"{manifest} is not a valid parts manifest (no 'parts' list); {fix}")
+        else:
+            _write_json(manifest, self._manifest)
+
+    def close(self) -> None:
+        """Release the lock."""
+        self.lock.release()
+
+    def done(self) -> set[int]:
+        """Indices of the runs already recorded (from the manifest)."""
+        return {int(run) for part in self._manifest["parts"] for run in part["runs"]}
+
+    def write(self, rows: list[dict[str, Any]]) -> None:
+        """Write ``rows`` as one new part file, then list it in the manifest (each atomically)."""
+        if not rows:
+            return
+        data = _table_bytes(rows, self.schema)
+        name = f"part-{min(r['run'] for r in rows):09d}-{uuid.uuid4().hex[:8]}.parquet"
+        atomic_write(self.parts / name, data)
+        entry = {"file": name, "sha256": _sha256(data), "runs": sorted(int(r["run"]) for r in rows)}
+        self._manifest = {**self._manifest, "parts": [*self._manifest["parts"], entry]}
+        _write_json(self.parts / "manifest.json", self._manifest)
+
+    def tables(self) -> list[Any]:
+        """The verified tables of every listed part."""
+        manifest = self.parts / "manifest.json"
+        return [_verified_table(self.parts / p["file"], p["sha256"], manifest, self.schema)
+                for p in self._manifest["parts"]]  # fmt: skip
+
+    def merge(self) -> Path:
+        """Merge the parts, sorted by run, into the output (with its manifest) and remove them."""
+        import pyarrow as pa
+
+        tables = self.tables()
+        table = pa.concat_tables(tables) if tables else self.schema.empty_table()
+        table = table.sort_by("run")
+        runs = table.column("run").to_pylist()
+        expected = list(range(self.fingerprint["runs"]))
+        if runs != expected:
+            missing = sorted(set(expected) - set(runs))
+            raise InvalidValueError(f"the ensemble in {self.parts} is incomplete or has duplicate runs "
+                                    f"(missing {missing[:10]}); delete it to start over")  # fmt: skip
+        data = _table_bytes(table, self.schema)
+        _refuse_symlinks(self.output, self.sidecar)
+        atomic_write(self.output, data)
+        _write_json(self.sidecar, {"format": FORMAT, "file": self.output.name, "sha256": _sha256(data),
+                                   "rows": len(runs), "fingerprint": self.fingerprint})  # fmt: skip
+        shutil.rmtree(self.parts)  # the lock goes with it: this writer is done
+        self.lock.release()
+        return self.output
+
+
+def saved_runs(output: str | os.PathLike[str]) -> int:
+    """How many runs are saved for ``output`` (finished or in parts); 0 if none or unreadable."""
+    output, parts, sidecar = store_paths(output)
+    try:
+        if output.exists() and sidecar.exists():
+            return int(json.loads(sidecar.read_text())["rows"])
+        manifest = json.loads((parts / "manifest.json").read_text())
+        return sum(len(p["runs"]) for p in manifest["parts"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return 0
+
+
+def read_results(path: str | os.PathLike[str]) -> Any:
+    """The rows of an ensemble file (or of the parts of an unfinished one) as a pandas DataFrame.
+
+    Every file is checked against the SHA-256 its manifest records before it is
+    read; a corrupted or edited file raises :class:`~rigidmotion.errors.InvalidValueError`
+    naming it.
+    """
+    import pyarrow as pa
+
+    output, parts, sidecar = store_paths(path)
+    _refuse_symlinks(output, parts, sidecar)
+    if output.exists():
+        if not sidecar.exists():
+            raise InvalidValueError(f"cannot verify {output}: its manifest {sidecar} is missing")
+        manifest = _read_json(sidecar, "ensemble manifest", f"delete {output} and {sidecar}")
+        return _verified_table(output, manifest.get("sha256", ""), sidecar).to_pandas()
+    listing = parts / "manifest.json"
+    if not listing.exists():
+        raise InvalidValueError(f"no ensemble results at {output} (nor unfinished parts in {parts})")
+    manifest = _read_json(listing, "parts manifest", f"delete {parts} to start over")
+    tables = [_verified_table(parts / p["file"], p["sha256"], listing) for p in manifest.get("parts", [])]
+    if not tables:
+        raise InvalidValueError(f"the unfinished ensemble in {parts} has no finished runs yet")
+    return pa.concat_tables(tables).sort_by("run").to_pandas()

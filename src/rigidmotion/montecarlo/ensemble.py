@@ -3,11 +3,12 @@
 Run ``i`` of an ensemble with seed ``s`` draws its dispersions from
 ``numpy.random.default_rng(SeedSequence(s).spawn(n)[i])``, the same generator as
 ``SeedSequence(s, spawn_key=(i,))``: its result depends only on ``(scenario,
-dispersions, s, i)``, never on the number of workers, the executor or the order of
-completion, and :func:`run_one` re-runs it alone.
+dispersions, s, i)``, never on the number of workers, the executor, the chunk size
+or the order of completion, and :func:`run_one` re-runs it alone.
 
-Each finished run is one row (see :data:`COLUMNS`); a run that raises records its
-error text with its seed and index, and the ensemble goes on.
+Each run is one row (see :data:`COLUMNS`): status ``"ok"``, ``"invalid"`` (the
+dispersed scenario fails validation: the message says why) or ``"failed"`` (the
+run raised), and the ensemble goes on.
 
 >>> from rigidmotion.scenario import parse_scenario
 >>> sc = parse_scenario('''
@@ -23,83 +24,40 @@ error text with its seed and index, and the ensemble goes on.
 >>> row = run_one(sc, {"initial.velocity.2": Normal(1.0)}, seed=1, index=0)
 >>> row["status"], row["reason"], round(row["value:initial.velocity.2"], 2)  # vz drawn around 40
 ('ok', 'ground_impact', 39.36)
+>>> round(row["apogee_altitude_agl_m"], 3)  # vz^2 / 2g with vz = 39.36..., g = 9.80665
+78.986
 """
 
 from __future__ import annotations
 
+import math
 import os
-import traceback
-from collections.abc import Callable, Mapping
+import pickle
+import sys
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidTypeError, InvalidValueError, ScenarioError
+from ..errors import InvalidTypeError, InvalidValueError
 from ..scenario import Scenario
-from ..scenario.checks import check_semantics
-from . import _storage
-from .dispersions import Dispersion, apply_dispersions
-from .executors import Executor, get_executor
+from .chunks import COLUMNS, ChunkTask, run_chunk, run_scenarios
+from .dispersions import Dispersion
+from .executors import Executor, InProcessExecutor, get_executor
+from .fingerprint import ensemble_fingerprint
+from .progress import EnsembleProgress
 
-__all__ = ["COLUMNS", "run_ensemble", "run_one", "run_task"]
+__all__ = ["COLUMNS", "run_ensemble", "run_one"]
 
-#: Columns of every row, before the drawn values (one ``"value:<path>"`` column each).
-COLUMNS = (
-    "run", "seed", "status", "error", "reason", "t_final_s", "steps", "apogee_m", "apogee_time_s",
-    "impact_x_m", "impact_y_m", "impact_time_s",
-)  # fmt: skip
-
-
-def _task(scenario: Scenario, dispersions: Mapping[str, Dispersion], seed: int, index: int) -> tuple:
-    return (scenario.data, scenario.source, dict(dispersions), int(seed), int(index))
+#: Largest default chunk: on the Python path a run takes about a second, and Ctrl-C
+#: drops the chunks in flight.
+_DEFAULT_MAX_CHUNK = 8
 
 
-def _dispersed(data: dict[str, Any], source: Any) -> Scenario:
-    """The scenario of dispersed (normalized) data, its physics re-checked like a loaded one."""
-    resources, problems = check_semantics(data, source, set())
-    if problems:
-        error = ScenarioError("dispersed scenario: " + "; ".join(p.format(source.name) for p in problems))
-        error.problems = problems  # type: ignore[attr-defined]
-        raise error
-    return Scenario(data, source, resources)
-
-
-def run_task(task: tuple) -> dict[str, Any]:
-    """Run one task ``(data, source, dispersions, seed, index)`` (module level: workers import it)."""
-    data, source, dispersions, seed, index = task
-    row: dict[str, Any] = dict.fromkeys(COLUMNS)
-    row.update(run=index, seed=seed, status="ok", error="")
-    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
-    try:
-        dispersed, values = apply_dispersions(data, dispersions, rng)
-        for path, value in values.items():
-            row[f"value:{path}"] = value
-        result = _dispersed(dispersed, source).run()
-        row.update(_summary(result))
-    except Exception as exc:
-        row["status"] = "error"
-        row["error"] = "".join(traceback.format_exception_only(type(exc), exc)).strip()
-        for path in dispersions:
-            row.setdefault(f"value:{path}", None)
-    return row
-
-
-def _summary(result: Any) -> dict[str, Any]:
-    traj = result.trajectory
-    z = traj.position[:, 2]
-    top = int(np.argmax(z))
-    out = {
-        "reason": result.reason,
-        "t_final_s": float(traj.t[-1]),
-        "steps": int(result.steps),
-        "apogee_m": float(z[top]),
-        "apogee_time_s": float(traj.t[top]),
-    }
-    if result.reason == "ground_impact":
-        out.update(impact_x_m=float(traj.position[-1, 0]), impact_y_m=float(traj.position[-1, 1]),
-                   impact_time_s=float(traj.t[-1]))  # fmt: skip
-    return out
+def _task(scenario: Scenario, dispersions: Mapping[str, Dispersion], seed: int, indices: Sequence[int],
+          runner: Callable[..., list[Any]]) -> ChunkTask:  # fmt: skip
+    return ChunkTask(scenario.data, scenario.source, dict(dispersions), int(seed), tuple(indices), runner)
 
 
 def run_one(
@@ -107,7 +65,7 @@ def run_one(
 ) -> dict[str, Any]:
     """Run ``index`` of the ensemble with ``seed`` alone (the same row the ensemble records)."""
     _check(scenario, dispersions, seed)
-    return run_task(_task(scenario, dispersions, seed, index))
+    return run_chunk(_task(scenario, dispersions, seed, [int(index)], run_scenarios))[0]
 
 
 def _check(scenario: Any, dispersions: Any, seed: Any) -> None:
@@ -117,21 +75,66 @@ def _check(scenario: Any, dispersions: Any, seed: Any) -> None:
         raise InvalidTypeError(
             f"dispersions must map scenario paths to Dispersion objects, got {dispersions!r}"
         )
+    for path, dispersion in dispersions.items():
+        if not isinstance(dispersion, Dispersion):
+            raise InvalidTypeError(f"dispersion of {path!r} must be a Dispersion, got {dispersion!r}")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise InvalidValueError(f"seed must be a non-negative integer, got {seed!r}")
 
 
+def _positive(value: Any, name: str, allow_none: bool = False) -> None:
+    if value is None and allow_none:
+        return
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise InvalidValueError(f"{name} must be a positive integer, got {value!r}")
+
+
+def check_picklable(scenario: Scenario, dispersions: Mapping[str, Dispersion], runner: Any) -> None:
+    """Raise at once if a task could not be sent to worker processes (instead of hanging)."""
+    items = [(f"dispersion {path!r} ({d!r})", d) for path, d in dispersions.items()]
+    items += [(f"the scenario {scenario.name!r}", (scenario.data, scenario.source)), ("the runner", runner)]
+    for what, value in items:
+        try:
+            pickle.dumps(value)
+        except Exception as exc:
+            raise InvalidValueError(
+                f"{what} cannot be sent to worker processes: {exc}; define samplers and runners at module "
+                "level (not as lambdas or local functions), or use executor='inprocess'"
+            ) from None
+
+
+def _chunks(todo: list[int], size: int) -> list[list[int]]:
+    return [todo[i : i + size] for i in range(0, len(todo), size)]
+
+
+def _progress(progress: Any, total: int, already: int) -> tuple[Callable[[dict], Any] | None, Any]:
+    """(row callback, reporter to close) for the ``progress`` argument."""
+    if callable(progress):
+        return progress, None
+    if progress is True or (progress is None and sys.stderr.isatty()):
+        reporter = EnsembleProgress(total, already)
+        return reporter.update, reporter
+    if progress is None or progress is False:
+        return None, None
+    raise InvalidTypeError(f"progress must be None, True, False or a callable(row), got {progress!r}")
+
+
 def run_ensemble(scenario: Scenario, dispersions: Mapping[str, Dispersion], runs: int, seed: int,
                  output: str | os.PathLike[str], *, executor: Executor | str | None = None,
-                 workers: int | None = None, flush_every: int = 16,
-                 progress: Callable[[dict[str, Any]], Any] | None = None) -> Path:  # fmt: skip
+                 workers: int | None = None, chunk_size: int | None = None, flush_every: int = 16,
+                 progress: bool | Callable[[dict[str, Any]], Any] | None = None,
+                 runner: Callable[[Sequence[Scenario]], list[Any]] = run_scenarios) -> Path:  # fmt: skip
     """Run (or resume) an ensemble of ``runs`` runs and write the results to the Parquet file ``output``.
 
-    Finished runs are streamed to part files in ``<output>.parts/`` (every
-    ``flush_every`` runs); a run already there is not run again, so calling this
-    again after an interruption resumes the ensemble. When every run is done the
-    parts are merged, sorted by run index, into ``output`` (identical whatever the
-    executor or the interruptions) and removed.
+    Finished runs are streamed to part files in ``<output>.parts/`` (at least every
+    ``flush_every`` runs, and on interruption), each listed with its SHA-256 in the
+    parts manifest; the folder records the ensemble's fingerprint and holds a writer
+    lock. Calling this again resumes: recorded runs are not run again, and a change
+    in anything that determines the results (scenario, data files, dispersions,
+    seed, runs, versions) is refused, naming what changed. When every run is done
+    the parts are merged, sorted by run, into ``output`` (byte-identical whatever
+    the executor, chunk size or interruptions), with ``<output>.manifest.json``;
+    calling it again then only verifies ``output``.
 
     Parameters
     ----------
@@ -141,36 +144,74 @@ def run_ensemble(scenario: Scenario, dispersions: Mapping[str, Dispersion], runs
         Dotted scenario paths and their distributions (drawn in this order).
     runs, seed : int
         Size of the ensemble and its master seed.
+    output : path
+        The results file (Parquet).
     executor : Executor, "inprocess", "processes" or None
-        Where runs execute (default: local processes, ``workers`` of them).
-    progress : callable, optional
-        Called with every finished row (in completion order).
+        Where chunks execute (default: local processes, ``workers`` of them).
+    chunk_size : int, optional
+        Runs per executor task (default: up to 8, so that every worker gets several).
+    progress : bool or callable, optional
+        True shows progress on standard error (a bar on a terminal, plain lines
+        otherwise), False nothing, None a bar only on a terminal; a callable is
+        called with every finished row instead (in completion order).
+    runner : callable
+        The batch runner of a chunk (see :mod:`rigidmotion.montecarlo.chunks`).
 
     Returns
     -------
     pathlib.Path
         ``output``.
     """
+    from ._storage import EnsembleStore
+
     _check(scenario, dispersions, seed)
-    if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
-        raise InvalidValueError(f"runs must be a positive integer, got {runs!r}")
-    output = Path(output)
-    store = _storage.PartStore(output, {"runs": runs, "seed": int(seed), "paths": list(dispersions)})
-    todo = [i for i in range(runs) if i not in store.done()]
-    tasks = (_task(scenario, dispersions, seed, i) for i in todo)
-    own = not isinstance(executor, Executor)
-    runner = get_executor(executor, workers)
+    _positive(runs, "runs")
+    _positive(chunk_size, "chunk_size", allow_none=True)
+    _positive(flush_every, "flush_every")
+    store = EnsembleStore(output, ensemble_fingerprint(scenario, dispersions, runs, seed))
+    if store.complete() is not None:
+        return store.output
+    runner_obj = get_executor(executor, workers)
+    if not isinstance(runner_obj, InProcessExecutor):
+        check_picklable(scenario, dispersions, runner)
+    store.open()
+    try:
+        done = store.done()
+        todo = [i for i in range(runs) if i not in done]
+        size = chunk_size or max(1, min(_DEFAULT_MAX_CHUNK, math.ceil(len(todo) / (4 * _width(runner_obj)))))
+        tasks = (_task(scenario, dispersions, seed, chunk, runner) for chunk in _chunks(todo, size))
+        callback, reporter = _progress(progress, runs, runs - len(todo))
+        try:
+            _stream(runner_obj.imap_unordered(run_chunk, tasks), store, flush_every, callback)
+        finally:
+            if reporter is not None:
+                reporter.close()
+            if not isinstance(executor, Executor):
+                runner_obj.close()
+        return store.merge()
+    finally:
+        store.close()
+
+
+def _width(executor: Executor) -> int:
+    return int(getattr(executor, "workers", 1) or 1)
+
+
+def _stream(results: Iterator[list[dict[str, Any]]], store: Any, flush_every: int,
+            callback: Callable[[dict], Any] | None) -> None:  # fmt: skip
+    """Write the rows of finished chunks to the store, keeping every finished run on interruption."""
     buffer: list[dict[str, Any]] = []
     try:
-        for row in runner.imap_unordered(run_task, tasks):
-            buffer.append(row)
-            if progress is not None:
-                progress(row)
+        for rows in results:
+            buffer += rows
             if len(buffer) >= flush_every:
                 store.write(buffer)
                 buffer = []
-    finally:  # an interruption keeps every finished run
+            if callback is not None:
+                for row in rows:
+                    callback(row)
+    finally:
+        close = getattr(results, "close", None)
+        if close is not None:
+            close()  # cancel what is queued before anything else
         store.write(buffer)
-        if own:
-            runner.close()
-    return store.merge(list(dispersions))

@@ -13,6 +13,7 @@ method.
 from __future__ import annotations
 
 import os
+import signal
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any
@@ -46,11 +47,18 @@ class InProcessExecutor(Executor):
             yield function(item)
 
 
+def _ignore_interrupts() -> None:
+    """Worker initializer: Ctrl-C is for the parent, which saves the finished runs."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 class ProcessExecutor(Executor):
     """A pool of local worker processes (the default); ``workers`` defaults to the CPU count.
 
     At most ``2 * workers`` items are in flight, so a long ensemble does not queue
-    every task at once and an interruption loses little.
+    every task at once and an interruption loses little. Workers ignore Ctrl-C
+    (SIGINT): the parent handles it, cancels the queued items and does not wait
+    for the running ones.
     """
 
     def __init__(self, workers: int | None = None) -> None:
@@ -61,8 +69,13 @@ class ProcessExecutor(Executor):
 
     def imap_unordered(self, function: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(self.workers)
-        yield from _bounded(self._pool.submit, function, items, 2 * self.workers)
+            self._pool = ProcessPoolExecutor(self.workers, initializer=_ignore_interrupts)
+        try:
+            yield from _bounded(self._pool.submit, function, items, 2 * self.workers)
+        except BaseException:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+            raise
 
     def close(self) -> None:
         if self._pool is not None:

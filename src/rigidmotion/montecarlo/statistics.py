@@ -67,14 +67,21 @@ def summarize(results: Any, probability: float = 0.95) -> dict[str, Any]:
     """Counts, apogee and impact statistics, and the impact dispersion ellipse of a results DataFrame.
 
     >>> import pandas as pd
-    >>> df = pd.DataFrame({"status": ["ok", "error"], "apogee_m": [10.0, None],
-    ...                    "impact_x_m": [1.0, None], "impact_y_m": [2.0, None]})
-    >>> s = summarize(df); s["runs"], s["failed"], s["apogee_m"]["mean"]
-    (2, 1, 10.0)
+    Runs whose status is not ``"ok"`` (``"invalid"`` draws, ``"failed"`` runs) are
+    counted, not included in the statistics.
+
+    >>> import pandas as pd
+    >>> df = pd.DataFrame({"status": ["ok", "failed", "invalid"], "apogee_altitude_asl_m": [10.0, None, None],
+    ...                    "apogee_altitude_agl_m": [9.0, None, None], "apogee_time_s": [1.0, None, None],
+    ...                    "impact_x_m": [1.0, None, None], "impact_y_m": [2.0, None, None]})
+    >>> s = summarize(df); s["runs"], s["failed"], s["invalid"], s["apogee_altitude_asl_m"]["mean"]
+    (3, 1, 1, 10.0)
     """
     ok = results[results["status"] == "ok"]
-    out: dict[str, Any] = {"runs": len(results), "failed": int((results["status"] != "ok").sum())}
-    out["apogee_m"] = _stats(ok["apogee_m"].dropna().to_numpy(dtype=np.float64))
+    out: dict[str, Any] = {"runs": len(results), "failed": int((results["status"] == "failed").sum()),
+                           "invalid": int((results["status"] == "invalid").sum())}  # fmt: skip
+    for column in ("apogee_altitude_asl_m", "apogee_altitude_agl_m", "apogee_time_s"):
+        out[column] = _stats(ok[column].dropna().to_numpy(dtype=np.float64))
     impacts = ok[["impact_x_m", "impact_y_m"]].dropna().to_numpy(dtype=np.float64)
     out["impact_x_m"] = _stats(impacts[:, 0]) if impacts.size else {}
     out["impact_y_m"] = _stats(impacts[:, 1]) if impacts.size else {}
@@ -102,10 +109,10 @@ def plot_ensemble(results: Any, probability: float = 0.95, path: Any = None) -> 
     ax_map.set_ylabel("y (north), m")
     ax_map.set_aspect("equal", adjustable="datalim")
     ax_map.legend()
-    ax_hist.hist(ok["apogee_m"].dropna(), bins=30)
-    ax_hist.set_xlabel("apogee, m")
+    ax_hist.hist(ok["apogee_altitude_agl_m"].dropna(), bins=30)
+    ax_hist.set_xlabel("apogee above the launch site, m")
     ax_hist.set_ylabel("runs")
-    fig.suptitle(f"{summary['runs']} runs, {summary['failed']} failed")
+    fig.suptitle(f"{summary['runs']} runs, {summary['failed']} failed, {summary['invalid']} invalid draws")
     fig.tight_layout()
     if path is not None:
         fig.savefig(path)
