@@ -109,8 +109,9 @@ def test_results_do_not_depend_on_the_chunk_size(tmp_path) -> None:
     files = []
     samplers.CHUNKS.clear()
     for size in (1, 7, 64):
-        files.append(run_ensemble(scenario, disp, 10, 5, tmp_path / f"c{size}.parquet", executor="inprocess",
-                                  chunk_size=size, runner=samplers.recording_runner).read_bytes())  # fmt: skip
+        out = run_ensemble(scenario, disp, 10, 5, tmp_path / f"c{size}.parquet", executor="inprocess",
+                           chunk_size=size, runner=samplers.recording_runner)  # fmt: skip
+        files.append(out.read_bytes())
     assert files[0] == files[1] == files[2]
     assert samplers.CHUNKS == [1] * 10 + [7, 3] + [10]  # the seam gets whole chunks
 
