@@ -1,25 +1,28 @@
-"""The compiled engine (numba): the Python path's tableaus, stepper, controllers and
-equations of motion, jitted together with compiled force models.
+"""The compiled engine (numba): the Python path's tableaus, step-control core, layout,
+chart and equations of motion, jitted together with compiled force models.
 
 See ``docs/compiled.md``. Needs numba (the ``compiled`` extra).
 """
 
 from __future__ import annotations
 
-from .api import CompiledResult, engine_for, simulate_compiled, solver_arguments
+from .api import GROUND_IMPACT, CompiledResult, apogee, engine_for, simulate_compiled
 from .batch import BatchResult, pad_parameters, simulate_batch
-from .engine import MODEL_OUTPUTS
-from .models import StandardModel, standard_model
+from .engine import MODEL_OUTPUTS, make_engine
+from .models import StandardModel, no_probes, standard_model
 
 __all__ = [
+    "GROUND_IMPACT",
     "MODEL_OUTPUTS",
     "BatchResult",
     "CompiledResult",
     "StandardModel",
+    "apogee",
     "engine_for",
+    "make_engine",
+    "no_probes",
     "pad_parameters",
     "simulate_batch",
     "simulate_compiled",
-    "solver_arguments",
     "standard_model",
 ]

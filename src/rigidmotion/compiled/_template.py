@@ -1,11 +1,13 @@
 """Template of the generated engine modules (private): edit here, never the generated files.
 
 :func:`rigidmotion.compiled.engine.make_engine` copies this file into the engine
-cache folder once per model and kind, replacing the two lines marked ``# @model``
-and ``# @six_dof``, so that numba caches the whole loop on disk with the model
-inlined (numba cannot cache a function that receives a jitted function as an
-argument or closes over one). See :mod:`rigidmotion.compiled.engine` for what the
-loop does. Numba-compiled code: arguments are untyped on purpose.
+cache folder once per (model, probes, kind), replacing each line marked ``# @model``,
+``# @probes`` and ``# @six_dof`` exactly once, so that numba caches the whole loop
+on disk with the model inlined (numba cannot cache a function that receives a
+jitted function as an argument). The step control is the core's
+(:mod:`rigidmotion.integrate.control`), the layout and chart the bodies'
+(:mod:`rigidmotion.bodies.layout`); this file holds only the stepper (stage sums
+as scalar loops) and the driver loop. Numba-compiled code: arguments are untyped.
 """
 
 from __future__ import annotations
@@ -14,356 +16,445 @@ import math
 
 import numpy as np
 from numba import prange
+from numba.typed import List
 
-from rigidmotion.bodies.kernels import (
-    angular_acceleration,
-    chart_attitude,
-    chart_rate,
-    inverse_symmetric,
-    rotate,
-)
+from rigidmotion.bodies.kernels import angular_acceleration, chart_rate, inverse_symmetric, rotate
+from rigidmotion.bodies.layout import begin_step, chart_from_physical, physical_from_chart
 from rigidmotion.compiled._jit import njit
+from rigidmotion.compiled._loop import INFO_SIZE, bracket, crossing, grow, stage_sum
+from rigidmotion.compiled.models import no_probes as probes  # @probes
 from rigidmotion.compiled.models import standard_model as model  # @model
-from rigidmotion.integrate.controllers import filter_factor
+from rigidmotion.integrate.control import (
+    Status,
+    accept_factor,
+    brent_next,
+    brent_start,
+    brent_update,
+    clip_step,
+    dense_coefficients,
+    dense_value,
+    error_norm,
+    first_step,
+    first_step_trial,
+    next_step,
+    retry_step,
+)
 
 six_dof = True  # @six_dof
-MODEL_OUTPUTS = 22
+N = 12 if six_dof else 6  # integration array
+NP = 13 if six_dof else 6  # physical state
+MODEL_OUTPUTS = 24
+_FAULT = 22
 _EPS = float(np.finfo(np.float64).eps)
 
 
-@njit
-def rhs6(t, y, q0, p, s, out, dy):
-    tx, ty, tz = y[6], y[7], y[8]
-    if tx == 0.0 and ty == 0.0 and tz == 0.0:
-        qw, qx, qy, qz = q0[0], q0[1], q0[2], q0[3]
-    else:
-        qw, qx, qy, qz = chart_attitude(q0[0], q0[1], q0[2], q0[3], tx, ty, tz)
-    for i in range(6):
-        s[i] = y[i]
-    s[6], s[7], s[8], s[9] = qw, qx, qy, qz
-    wx, wy, wz = y[9], y[10], y[11]
-    s[10], s[11], s[12] = wx, wy, wz
-    model(t, s, p, out)
-    j = (out[10], out[11], out[12], out[13], out[14], out[15])
-    j_dot = (out[16], out[17], out[18], out[19], out[20], out[21])
-    j_inv = inverse_symmetric(out[10], out[11], out[12], out[13], out[14], out[15])
-    gfx, gfy, gfz = rotate(qw, qx, qy, qz, out[0], out[1], out[2])
-    dwx, dwy, dwz = angular_acceleration(j, j_inv, j_dot, wx, wy, wz, out[3], out[4], out[5])
-    inv_m = 1.0 / out[9]
-    dtx, dty, dtz = chart_rate(tx, ty, tz, wx, wy, wz)
-    dy[0], dy[1], dy[2] = y[3], y[4], y[5]
-    dy[3], dy[4], dy[5] = gfx * inv_m + out[6], gfy * inv_m + out[7], gfz * inv_m + out[8]
-    dy[6], dy[7], dy[8] = dtx, dty, dtz
-    dy[9], dy[10], dy[11] = dwx, dwy, dwz
-
-
-@njit
-def rhs3(t, y, q0, p, s, out, dy):
-    for i in range(6):
-        s[i] = y[i]
-    model(t, s, p, out)
-    inv_m = 1.0 / out[9]
-    dy[0], dy[1], dy[2] = y[3], y[4], y[5]
-    dy[3], dy[4], dy[5] = out[0] * inv_m + out[6], out[1] * inv_m + out[7], out[2] * inv_m + out[8]
-
-
-rhs = rhs6 if six_dof else rhs3
-
-
-@njit
-def rms(e, scale):
-    """Weighted RMS norm, as :func:`rigidmotion.integrate.norms.rms_norm`."""
-    total = 0.0
-    for i in range(e.shape[0]):
-        w = e[i] / scale[i]
-        total += w * w
-    return math.sqrt(total / e.shape[0])
-
-
-@njit
-def _stage_sum(y, hcoef, k, m, out):
-    """``out = y + sum_{l<m} hcoef[l] k[l]``."""
-    for j in range(y.shape[0]):
-        acc = y[j]
-        for col in range(m):
-            acc += hcoef[col] * k[col, j]
-        out[j] = acc
-
-
-@njit
-def attempt(t, h, y, q0, p, s, out, k, tab_a, tab_c, ytmp, hcoef):
-    stages = tab_c.shape[0]
-    for i in range(1, stages):
-        for col in range(i):
-            hcoef[col] = h * tab_a[i, col]
-        _stage_sum(y, hcoef, k, i, ytmp)
-        rhs(t + tab_c[i] * h, ytmp, q0, p, s, out, k[i])
-
-
-@njit
-def recentre(y, q0, f, f_valid):
-    if not six_dof:
-        return
-    if y[6] == 0.0 and y[7] == 0.0 and y[8] == 0.0:
-        return
-    q0[0], q0[1], q0[2], q0[3] = chart_attitude(q0[0], q0[1], q0[2], q0[3], y[6], y[7], y[8])
-    y[6] = y[7] = y[8] = 0.0
-    if f_valid:
-        f[6], f[7], f[8] = y[9], y[10], y[11]
-
-
-@njit
-def physical(y, q0, dest):
+@njit(inline="always")
+def rhs(t, y, q0, p, s, out, dy):
+    """``dy = f(t, y)`` in the chart of ``q0``; returns the model's fault code (0: none)."""
     if six_dof:
-        qw, qx, qy, qz = chart_attitude(q0[0], q0[1], q0[2], q0[3], y[6], y[7], y[8])
-        for i in range(6):
-            dest[i] = y[i]
-        dest[6], dest[7], dest[8], dest[9] = qw, qx, qy, qz
-        dest[10], dest[11], dest[12] = y[9], y[10], y[11]
+        physical_from_chart(y, q0, s)
+        model(t, s, p, out)
+        j = (out[10], out[11], out[12], out[13], out[14], out[15])
+        j_dot = (out[16], out[17], out[18], out[19], out[20], out[21])
+        j_inv = inverse_symmetric(out[10], out[11], out[12], out[13], out[14], out[15])
+        gfx, gfy, gfz = rotate(s[6], s[7], s[8], s[9], out[0], out[1], out[2])
+        wx, wy, wz = y[9], y[10], y[11]
+        dwx, dwy, dwz = angular_acceleration(j, j_inv, j_dot, wx, wy, wz, out[3], out[4], out[5])
+        dtx, dty, dtz = chart_rate(y[6], y[7], y[8], wx, wy, wz)
+        inv_m = 1.0 / out[9]
+        dy[3], dy[4], dy[5] = gfx * inv_m + out[6], gfy * inv_m + out[7], gfz * inv_m + out[8]
+        dy[6], dy[7], dy[8] = dtx, dty, dtz
+        dy[9], dy[10], dy[11] = dwx, dwy, dwz
     else:
         for i in range(6):
-            dest[i] = y[i]
+            s[i] = y[i]
+        model(t, s, p, out)
+        inv_m = 1.0 / out[9]
+        dy[3], dy[4], dy[5] = out[0] * inv_m + out[6], out[1] * inv_m + out[7], out[2] * inv_m + out[8]
+    dy[0], dy[1], dy[2] = y[3], y[4], y[5]
+    return out[_FAULT]
 
 
 @njit
-def initial_step(t, y, f, q0, p, s, out, ytmp, ftmp, rtol, atol, q, max_step):
-    n = y.shape[0]
-    scale = np.empty(n)
-    for i in range(n):
-        scale[i] = atol[i] + abs(y[i]) * rtol[i]
-    d0 = rms(y, scale)
-    d1 = rms(f, scale)
-    h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
-    h0 = min(h0, max_step)
-    for i in range(n):
-        ytmp[i] = y[i] + h0 * f[i]
-    rhs(t + h0, ytmp, q0, p, s, out, ftmp)
-    for i in range(n):
-        ftmp[i] = ftmp[i] - f[i]
-    d2 = rms(ftmp, scale) / h0
-    if not math.isfinite(d2):
-        d2 = 0.0
-    d12 = max(d1, d2)
-    h1 = max(1e-6, h0 * 1e-3) if d12 <= 1e-15 else (0.01 / d12) ** (1.0 / (q + 1))
-    return min(100.0 * h0, h1, max_step)
-
-
-@njit
-def integrate(t0, state0, p, t_end, first_step, adaptive, rtol, atol, min_step, max_step,
-              ctrl, tab_a, tab_b, tab_c, tab_e, tab_e_low, fsal, q, ground, max_steps,
-              out_t, out_y):  # fmt: skip
-    """Integrate one body from ``t0`` to ``t_end``; returns ``(n_out, status, n_accepted, n_rejected)``.
-
-    ``out_t``/``out_y`` receive the initial state and every accepted step (at most
-    their length minus one; the last row is then the end state). ``ground``: stop when
-    ``z`` crosses 0 downwards (ground impact), the final state localised on ``z = 0``.
-    ``ctrl``: beta1, beta2, beta3, safety, min_factor, max_factor, reject_max.
-    """
-    n = 12 if six_dof else 6
-    stages = tab_c.shape[0]
-    k = np.zeros((stages, n))
-    y = np.zeros(n)
-    q0 = np.zeros(4)
+def physical(y, q0, s):
+    """The physical state ``s`` of the integration array ``y`` (chart centre ``q0``)."""
     if six_dof:
-        y[0:6] = state0[0:6]
-        y[9:12] = state0[10:13]
-        q0[:] = state0[6:10]
+        physical_from_chart(y, q0, s)
     else:
-        y[:] = state0[0:6]
-    s = np.zeros(13)
-    out = np.zeros(MODEL_OUTPUTS)
-    ytmp = np.zeros(n)
-    ynew = np.zeros(n)
-    ysave = np.zeros(n)
-    q0save = np.zeros(4)
-    err_vec = np.zeros(n)
-    scale = np.zeros(n)
-    hcoef = np.zeros(stages)
-    zero = np.zeros(n)
-    n_rows = out_t.shape[0]
-    out_t[0] = t0
-    physical(y, q0, out_y[0])
-    n_out = 1
-    written = True
-    t = t0
-    rhs(t, y, q0, p, s, out, k[0])
-    f_valid = True
-    h = first_step
-    if adaptive and h <= 0.0:
-        h = initial_step(t, y, k[0], q0, p, s, out, ytmp, ynew, rtol, atol, q, min(max_step, t_end - t))
-        h = max(h, min_step, 1e-300)
-    err1 = 1.0
-    err2 = 1.0
-    n_acc = 0
-    n_rej = 0
-    status = 0
-    low = tab_e_low.shape[0] > 0
-    while t != t_end:
-        if n_acc >= max_steps:
-            status = 2
-            break
-        recentre(y, q0, k[0], f_valid)
-        if not f_valid:
-            rhs(t, y, q0, p, s, out, k[0])
-            f_valid = True
-        ysave[:] = y
-        q0save[:] = q0
-        if adaptive:
-            h = min(max(h, min_step), max_step)
-        rejected = 0
-        while True:
-            h_try = h
-            t_new = t + h
-            if (t_new - t_end) * h >= 0.0:
-                h_try = t_end - t
-                t_new = t_end
-            attempt(t, h_try, y, q0, p, s, out, k, tab_a, tab_c, ytmp, hcoef)
-            if fsal:
-                ynew[:] = ytmp
-            else:
-                for col in range(stages):
-                    hcoef[col] = h_try * tab_b[col]
-                _stage_sum(y, hcoef, k, stages, ynew)
-            finite = True
-            for i in range(n):
-                if not math.isfinite(ynew[i]):
-                    finite = False
-            if not adaptive:
-                err = 0.0
-                if not finite:
-                    status = 4
-                break
-            for col in range(stages):
-                hcoef[col] = h_try * tab_e[col]
-            _stage_sum(zero, hcoef, k, stages, err_vec)
-            for i in range(n):
-                scale[i] = rtol[i] * max(abs(y[i]), abs(ynew[i])) + atol[i]
-            err = rms(err_vec, scale)
-            if low:
-                for col in range(stages):
-                    hcoef[col] = h_try * tab_e_low[col]
-                _stage_sum(zero, hcoef, k, stages, err_vec)
-                err_low = rms(err_vec, scale)
-                den = err * err + 0.01 * err_low * err_low
-                err = err * err / math.sqrt(den) if den > 0.0 else 0.0
-            if not (finite and math.isfinite(err)):
-                err = math.inf
-            if err <= 1.0:
-                break
-            rejected += 1
-            n_rej += 1
-            if h_try <= min_step:
-                status = 3
-                break
-            h_new = h_try * filter_factor(err, 1.0, 1.0, 1.0, 0.0, 0.0, q + 1.0, ctrl[3], ctrl[4], ctrl[6])
-            if h_new < min_step:
-                h_new = min_step
-            if h_new <= 4.0 * _EPS * abs(t) or t + h_new == t:
-                status = 3
-                break
-            h = h_new
-        if status >= 3:
-            break
-        if adaptive:
-            factor = filter_factor(err, err1, err2, ctrl[0], ctrl[1], ctrl[2], q + 1.0,
-                                   ctrl[3], ctrl[4], ctrl[5])  # fmt: skip
-            err2 = err1
-            err1 = err
-            if rejected:
-                factor = min(factor, 1.0)
-            h_abs = h_try * factor
-            if h_try != h and not rejected:
-                h_abs = max(h_abs, h)
-            h_next = min(max(h_abs, min_step), max_step)
-        else:
-            h_next = h
-        if fsal:
-            k[0, :] = k[stages - 1, :]
-        else:
-            f_valid = False
-        t_old = t
-        y[:] = ynew
-        t = t_new
-        n_acc += 1
-        h = h_next
-        if ground and y[2] < 0.0 and ysave[2] >= 0.0 and t != t_old:
-            t = _localise(t_old, ysave, q0save, p, s, out, k, tab_a, tab_b, tab_c, fsal, h_try,
-                          ytmp, ynew, hcoef, y, q0)  # fmt: skip
-            status = 1
-        written = n_out < n_rows - 1  # the last row is kept for the end state
-        if written:
-            out_t[n_out] = t
-            physical(y, q0, out_y[n_out])
-            n_out += 1
-        if status == 1:
-            break
-    if not written:
-        out_t[n_out] = t
-        physical(y, q0, out_y[n_out])
-        n_out += 1
-    return n_out, status, n_acc, n_rej
+        for i in range(6):
+            s[i] = y[i]
 
 
 @njit
-def _step_from(t0, y0, q0_start, h, p, s, out, k, tab_a, tab_b, tab_c, fsal, ytmp, ynew, hcoef, q0):
-    """One step of ``h`` from the saved start ``(t0, y0, q0_start)`` into ``ynew`` (``q0`` set)."""
-    q0[:] = q0_start
-    rhs(t0, y0, q0, p, s, out, k[0])
-    attempt(t0, h, y0, q0, p, s, out, k, tab_a, tab_c, ytmp, hcoef)
-    if fsal:
+def attempt(t, h, y, q0, p, s, out, k, a, c, first, last, ytmp):
+    """Stages ``first .. last - 1`` of a step of ``h`` from ``(t, y)``; returns ``(fault, t_fault)``."""
+    for i in range(first, last):
+        stage_sum(y, h, a[i], k, i, ytmp)
+        t_stage = t + c[i] * h
+        fault = rhs(t_stage, ytmp, q0, p, s, out, k[i])
+        if fault != 0.0:
+            return fault, t_stage
+    return 0.0, t
+
+
+@njit
+def try_step(t, h, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, adaptive):
+    """One attempt of ``h``: ``(err, fault, t_fault, finite)``; ``ynew`` the new integration array."""
+    fault, t_fault = attempt(t, h, y, q0, p, s, out, k, tab.a, tab.c, 1, tab.stages, ytmp)
+    if fault != 0.0:
+        return math.inf, fault, t_fault, True
+    if tab.fsal:
         ynew[:] = ytmp
     else:
-        for col in range(tab_c.shape[0]):
-            hcoef[col] = h * tab_b[col]
-        _stage_sum(y0, hcoef, k, tab_c.shape[0], ynew)
+        stage_sum(y, h, tab.b, k, tab.stages, ynew)
+    total = 0.0
+    for i in range(N):
+        total += ynew[i] + k[tab.stages - 1, i]
+    if not adaptive:
+        return 0.0, 0.0, t, math.isfinite(total)
+    stage_sum(np.zeros(N), h, tab.e, k, tab.stages, err_vec)
+    if tab.has_low:
+        stage_sum(np.zeros(N), h, tab.e_low, k, tab.stages, ytmp)
+        err = error_norm(err_vec, y, ynew, config, ytmp)
+    else:
+        err = error_norm(err_vec, y, ynew, config)
+    return err, 0.0, t, math.isfinite(total)
 
 
 @njit
-def _localise(t0, y0, q0_start, p, s, out, k, tab_a, tab_b, tab_c, fsal, h, ytmp, ynew, hcoef, y, q0):
-    """Time where ``z = 0`` inside the step ``[t0, t0 + h]``: regula falsi (Illinois) on the
-    step length, each trial a full step of the method from the step start."""
-    lo, z_lo = 0.0, y0[2]
-    hi, z_hi = h, y[2]
-    side = 0
-    y_end = y.copy()
-    h_root = h
-    for _ in range(60):
-        h_root = hi - z_hi * (hi - lo) / (z_hi - z_lo)
-        if not (lo < h_root < hi):
-            h_root = 0.5 * (lo + hi)
-        _step_from(t0, y0, q0_start, h_root, p, s, out, k, tab_a, tab_b, tab_c, fsal, ytmp, ynew,
-                   hcoef, q0)  # fmt: skip
-        z = ynew[2]
-        y_end[:] = ynew
-        if abs(z) <= 1e-12 * (1.0 + abs(y0[2])) or hi - lo <= 4.0 * _EPS * (abs(t0) + hi):
+def take_step(t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, adaptive, counts):
+    """One accepted step from ``t`` trying ``h`` first: ``(h, h_try, t_new, err, rejected, status, t_fault)``
+    with ``h`` the last proposal (``h_try`` is it clipped at ``t_end``).
+
+    ``counts``: [n_rejected, nfev, fault code] (updated). Rejected attempts retry with
+    the core's :func:`retry_step`; a step that does not advance ``t`` is refused.
+    """
+    if adaptive:
+        h = math.copysign(min(max(abs(h), config.min_step), config.max_step), h)
+    rejected = 0
+    while True:
+        h_try, t_new = clip_step(t, h, t_end)
+        if t_new == t:
+            return h, h_try, t_new, 0.0, rejected, int(Status.STALLED.value), t
+        err, fault, t_fault, finite = try_step(t, h_try, y, q0, p, s, out, k, tab, config, ytmp, ynew,
+                                               err_vec, adaptive)  # fmt: skip
+        counts[1] += tab.stages - 1
+        if fault != 0.0:
+            counts[2] = fault
+            return h, h_try, t_new, err, rejected, int(Status.MODEL_FAULT.value), t_fault
+        if not finite:
+            return h, h_try, t_new, err, rejected, int(Status.NON_FINITE.value), t
+        if err <= 1.0:
+            return h, h_try, t_new, err, rejected, 0, t
+        rejected += 1
+        counts[0] += 1
+        h, status = retry_step(t, h_try, err, config)
+        if status != Status.OK:
+            return h, h_try, t_new, err, rejected, int(status.value), t
+
+
+@njit
+def start_step(t, t_end, y, q0, p, s, out, k, config, ytmp, ynew, spec, counts):
+    """The signed first step: ``spec.first_step`` or the core's automatic first step."""
+    direction = 1.0 if t_end > t else -1.0
+    if spec.first_step > 0.0:
+        return math.copysign(spec.first_step, direction)
+    span = min(config.max_step, abs(t_end - t))
+    h0 = first_step_trial(y, k[0], config, span)
+    for i in range(N):
+        ytmp[i] = y[i] + (h0 * direction) * k[0, i]
+    rhs(t + h0 * direction, ytmp, q0, p, s, out, ynew)
+    counts[1] += 1
+    return math.copysign(first_step(y, k[0], ynew, h0, config, span), direction)
+
+
+@njit
+def sample(t, y, q0, p, s, vals, n_probes):
+    """Physical state (into ``s``) and probe values (into ``vals``) at ``(t, y)``."""
+    physical(y, q0, s)
+    if n_probes:
+        probes(t, s, p, vals)
+
+
+@njit
+def push(rows, n, lead, t, s, vals, n_probes):
+    """Append ``[lead?] t, s, vals`` as row ``n`` (``lead < 0``: no lead column); returns ``rows``."""
+    rows = grow(rows, n)
+    col = 0
+    if lead >= 0.0:
+        rows[n, 0] = lead
+        col = 1
+    rows[n, col] = t
+    for i in range(NP):
+        rows[n, col + 1 + i] = s[i]
+    for i in range(n_probes):
+        rows[n, col + 1 + NP + i] = vals[i]
+    return rows
+
+
+@njit
+def dense_stages(t, h, y, q0, p, s, out, k, tab, counts):
+    """The step's continuous extension: extra stages, then the coefficients ``Q`` (core)."""
+    fault, _ = attempt(t, h, y, q0, p, s, out, k, tab.a, tab.c, tab.stages, tab.total_stages, np.empty(N))
+    counts[1] += tab.total_stages - tab.stages
+    if fault != 0.0:
+        counts[2] = fault
+    return dense_coefficients(tab.dense_pt, k, h)
+
+
+@njit
+def dense_sample(t, t_old, t_new, y, coef, q0, p, s, vals, n_probes):
+    """Sample the step's dense output at ``t`` (physical state in ``s``)."""
+    span = t_new - t_old
+    theta = (t - t_old) / span if span != 0.0 else 0.0
+    sample(t, dense_value(y, coef, theta), q0, p, s, vals, n_probes)
+
+
+@njit
+def g_values(events, t, s, vals, g):
+    """``g = quantity - value`` of every event row at the sampled point."""
+    for e in range(events.shape[0]):
+        kind, index = events[e, 0], int(events[e, 1])
+        quantity = t if kind == 0.0 else (s[index] if kind == 1.0 else vals[index])
+        g[e] = quantity - events[e, 2]
+
+
+@njit
+def locate(e, t_old, t_new, y, coef, q0, p, s, vals, spec, g_old, g_new):
+    """Time of event ``e``'s zero in the step, by the core's Brent iterates on the dense output."""
+    if g_new == 0.0:
+        return t_new
+    lo, hi, g_lo, g_hi, xtol = bracket(t_old, t_new, g_old, g_new)
+    g = np.empty(spec.events.shape[0])
+    state = brent_start(lo, g_lo, hi, g_hi)
+    for _ in range(200):
+        state, done = brent_next(state, xtol, 4.0 * _EPS)
+        if done:
             break
-        if z > 0.0:
-            lo, z_lo = h_root, z
-            if side == -1:
-                z_hi *= 0.5
-            side = -1
+        t = state[2]
+        if t == lo:
+            value = g_lo
+        elif t == hi:
+            value = g_hi
         else:
-            hi, z_hi = h_root, z
-            if side == 1:
-                z_lo *= 0.5
-            side = 1
-    y[:] = y_end
-    return t0 + h_root
+            dense_sample(t, t_old, t_new, y, coef, q0, p, s, vals, spec.n_probes)
+            g_values(spec.events, t, s, vals, g)
+            value = g[e]
+        state = brent_update(state, value)
+    return state[2]
+
+
+@njit
+def find_events(t_old, t_new, y, coef, q0, p, s, vals, spec, g, found):
+    """Located crossings of the step in time order into ``found[:, 0:2]`` (time, index); returns
+    their number. ``g[0]`` holds the event values at the step start, ``g[1]`` at its end."""
+    events = spec.events
+    n = 0
+    for e in range(events.shape[0]):
+        if crossing(events[e, 3], g[0, e], g[1, e]):
+            found[n, 0] = locate(e, t_old, t_new, y, coef, q0, p, s, vals, spec, g[0, e], g[1, e])
+            found[n, 1] = e
+            n += 1
+    for i in range(1, n):  # insertion sort by distance from the step start, then index
+        key0, key1 = found[i, 0], found[i, 1]
+        j = i - 1
+        while j >= 0 and (abs(found[j, 0] - t_old), found[j, 1]) > (abs(key0 - t_old), key1):
+            found[j + 1, 0], found[j + 1, 1] = found[j, 0], found[j, 1]
+            j -= 1
+        found[j + 1, 0], found[j + 1, 1] = key0, key1
+    return n
+
+
+@njit
+def any_crossing(t_new, ynew, q0, p, s, vals, spec, g):
+    """Event values at the step end into ``g[1]``; whether any event crosses zero in the step."""
+    events = spec.events
+    sample(t_new, ynew, q0, p, s, vals, spec.n_probes)
+    g_values(events, t_new, s, vals, g[1])
+    for e in range(events.shape[0]):
+        if crossing(events[e, 3], g[0, e], g[1, e]):
+            return True
+    g[0, :] = g[1, :]
+    return False
+
+
+@njit
+def record_events(t_old, t_new, y, ynew, coef, q0, p, s, vals, spec, g, hits, ev, n_ev):
+    """Count and record the step's events; returns ``(ev, n_ev, t_stop, stopped)``.
+
+    A terminal event (its count reached) cuts the step: ``ynew`` becomes the state there.
+    """
+    found = np.empty((spec.events.shape[0], 2))
+    n = find_events(t_old, t_new, y, coef, q0, p, s, vals, spec, g, found)
+    for i in range(n):
+        t_e, e = found[i, 0], int(found[i, 1])
+        hits[e] += 1
+        if t_e == t_new:
+            sample(t_e, ynew, q0, p, s, vals, spec.n_probes)
+        else:
+            dense_sample(t_e, t_old, t_new, y, coef, q0, p, s, vals, spec.n_probes)
+        ev = push(ev, n_ev, float(e), t_e, s, vals, spec.n_probes)
+        n_ev += 1
+        terminal = spec.events[e, 4]
+        if terminal > 0.0 and hits[e] >= terminal:
+            span = t_new - t_old
+            ynew[:] = dense_value(y, coef, (t_e - t_old) / span) if t_e != t_new else ynew
+            return ev, n_ev, t_e, True
+    g[0, :] = g[1, :]
+    return ev, n_ev, t_new, False
+
+
+@njit
+def record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows, n_rows, pending):
+    """Record the output times in ``(t_old, t_stop]`` from the dense output; returns
+    ``(rows, n_rows, pending)`` with ``pending`` the index of the next output time."""
+    times = spec.output_times
+    forward = t_stop > t_old
+    while pending < times.shape[0]:
+        t = times[pending]
+        if not ((t_old < t <= t_stop) if forward else (t_stop <= t < t_old)):
+            break
+        dense_sample(t, t_old, t_new, y, coef, q0, p, s, vals, spec.n_probes)
+        rows = push(rows, n_rows, -1.0, t, s, vals, spec.n_probes)
+        n_rows += 1
+        pending += 1
+    return rows, n_rows, pending
+
+
+@njit
+def needs_dense(t_old, t_new, spec, pending):
+    """Whether the step needs its dense output (events to check, or an output time inside)."""
+    if spec.events.shape[0]:
+        return True
+    if pending < spec.output_times.shape[0]:
+        t = spec.output_times[pending]
+        return (t_old < t <= t_new) if t_new > t_old else (t_new <= t < t_old)
+    return False
+
+
+@njit
+def after_step(t_old, t_new, h, y, ynew, q0, p, s, out, vals, k, tab, spec, g, hits, rows, ev, cnt,
+               counts):  # fmt: skip
+    """Events, output times and the record of an accepted step; returns ``(rows, ev, t_stop, status)``.
+
+    ``cnt``: [n_rows, n_events found, next output time, end stage valid] (updated).
+    """
+    crossed = spec.events.shape[0] > 0 and any_crossing(t_new, ynew, q0, p, s, vals, spec, g)
+    t_stop, status = t_new, 0
+    cnt[3] = 0
+    if crossed or needs_dense(t_old, t_new, spec, cnt[2]):
+        coef = dense_stages(t_old, h, y, q0, p, s, out, k, tab, counts)
+        if counts[2] != 0.0:
+            return rows, ev, t_old, int(Status.MODEL_FAULT.value)
+        cnt[3] = 1
+        if crossed:
+            ev, cnt[1], t_stop, stopped = record_events(t_old, t_new, y, ynew, coef, q0, p, s, vals, spec, g,
+                                                        hits, ev, cnt[1])  # fmt: skip
+            status = int(Status.EVENT.value) if stopped else 0
+        rows, cnt[0], cnt[2] = record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows,
+                                              cnt[0], cnt[2])  # fmt: skip
+    if status or ((spec.record_steps or t_new == spec.t_end) and rows[cnt[0] - 1, 0] != t_new):
+        sample(t_stop, ynew, q0, p, s, vals, spec.n_probes)
+        rows = push(rows, cnt[0], -1.0, t_stop, s, vals, spec.n_probes)
+        cnt[0] += 1
+    return rows, ev, t_stop, status
+
+
+@njit
+def start(state0, p, spec, tab, k, y, q0, s, out, vals, g):
+    """Set up the run at ``t0``: chart, first record, event values, ``f(t0, y0)``; returns
+    ``(rows, fault)``."""
+    if six_dof:
+        chart_from_physical(state0, y, q0)
+    else:
+        for i in range(6):
+            y[i] = state0[i]
+    cap = 64 if spec.record_steps else spec.output_times.shape[0] + 2
+    rows = np.empty((cap, 1 + NP + spec.n_probes))
+    sample(spec.t0, y, q0, p, s, vals, spec.n_probes)
+    rows = push(rows, 0, -1.0, spec.t0, s, vals, spec.n_probes)
+    g_values(spec.events, spec.t0, s, vals, g[0])
+    return rows, rhs(spec.t0, y, q0, p, s, out, k[0])
+
+
+@njit
+def integrate(state0, p, spec, config, tab):
+    """One body from ``spec.t0`` to ``spec.t_end`` or a terminal event.
+
+    Returns ``(rows, events, info)``: ``rows`` (n, 1 + n_state + n_probes) the
+    recorded samples ``t, s, probes``; ``events`` (m, 2 + n_state + n_probes) the
+    events found ``index, t, s, probes``; ``info`` (``INFO_SIZE``) status, accepted
+    and rejected steps, nfev, the time reached (or of the failure) and the fault code.
+    """
+    k = np.zeros((tab.total_stages, N))
+    y, q0, s, out = np.zeros(N), np.zeros(4), np.zeros(NP), np.zeros(MODEL_OUTPUTS)
+    vals = np.zeros(spec.n_probes)
+    ytmp, ynew, err_vec = np.zeros(N), np.zeros(N), np.zeros(N)
+    n_events = spec.events.shape[0]
+    g, hits = np.zeros((2, n_events)), np.zeros(n_events)
+    ev = np.empty((2, 2 + NP + spec.n_probes))
+    cnt, counts = np.zeros(4, dtype=np.int64), np.zeros(3)
+    cnt[0] = 1
+    rows, counts[2] = start(state0, p, spec, tab, k, y, q0, s, out, vals, g)
+    counts[1] = 1
+    t, t_end = spec.t0, spec.t_end
+    status = int(Status.MODEL_FAULT.value) if counts[2] != 0.0 else 0
+    if status == 0:
+        h = start_step(t, t_end, y, q0, p, s, out, k, config, ytmp, ynew, spec, counts)
+    err1 = err2 = 1.0
+    n_acc = 0
+    f_valid = True
+    while status == 0 and t != t_end:
+        if n_acc >= spec.max_steps:
+            status = int(Status.MAX_STEPS.value)
+            break
+        if six_dof:
+            begin_step(y, q0, k[0], f_valid)
+        if not f_valid:
+            counts[1] += 1
+            counts[2] = rhs(t, y, q0, p, s, out, k[0])
+            if counts[2] != 0.0:
+                status = int(Status.MODEL_FAULT.value)
+                break
+        h, h_try, t_new, err, rejected, status, t_fail = take_step(
+            t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, spec.adaptive, counts
+        )
+        if status:
+            t = t_fail
+            break
+        if spec.adaptive:
+            factor = accept_factor(err, err1, err2, config)
+            err2, err1 = err1, err
+            h = next_step(h, h_try, factor, rejected, config)
+        rows, ev, t_stop, status = after_step(t, t_new, h_try, y, ynew, q0, p, s, out, vals, k, tab, spec, g,
+                                              hits, rows, ev, cnt, counts)  # fmt: skip
+        if status == int(Status.MODEL_FAULT.value):
+            break
+        f_valid = tab.fsal or (cnt[3] == 1 and tab.end_stage >= 0)
+        if f_valid:
+            k[0, :] = k[tab.stages - 1 if tab.fsal else tab.end_stage, :]
+        y[:] = ynew
+        t = t_stop
+        n_acc += 1
+    info = np.array([float(status), float(n_acc), counts[0], counts[1], t, counts[2]])
+    return rows[: cnt[0]].copy(), ev[: cnt[1]].copy(), info
 
 
 @njit(parallel=True)
-def integrate_batch(t0, states, params, t_end, first_step, adaptive, rtol, atol, min_step, max_step,
-                    ctrl, tab_a, tab_b, tab_c, tab_e, tab_e_low, fsal, q, ground, max_steps,
-                    out_t, out_y, counts):  # fmt: skip
+def integrate_batch(states, params, spec, config, tab):
     """:func:`integrate` for every row of ``states``/``params``, in parallel over the bodies.
 
-    ``counts[i]`` receives ``(n_out, status, n_accepted, n_rejected)`` of body ``i``.
+    Returns typed lists of every body's ``rows`` and ``events`` and the ``(N, INFO_SIZE)`` info.
     """
-    for i in prange(states.shape[0]):
-        n, status, n_acc, n_rej = integrate(t0, states[i], params[i], t_end, first_step, adaptive, rtol, atol,
-                                            min_step, max_step, ctrl, tab_a, tab_b, tab_c, tab_e, tab_e_low,
-                                            fsal, q, ground, max_steps, out_t[i], out_y[i])  # fmt: skip
-        counts[i, 0] = n
-        counts[i, 1] = status
-        counts[i, 2] = n_acc
-        counts[i, 3] = n_rej
+    n = states.shape[0]
+    rows, events = List(), List()
+    for _ in range(n):
+        rows.append(np.empty((0, 0)))
+        events.append(np.empty((0, 0)))
+    info = np.empty((n, INFO_SIZE))
+    for i in prange(n):
+        r, e, body_info = integrate(states[i], params[i], spec, config, tab)
+        rows[i] = r
+        events[i] = e
+        info[i, :] = body_info
+    return rows, events, info

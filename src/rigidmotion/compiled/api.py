@@ -1,12 +1,11 @@
 """Running the compiled engine: :func:`simulate_compiled` and :class:`CompiledResult`.
 
->>> import numpy as np
->>> from rigidmotion.compiled import StandardModel, simulate_compiled, standard_model
+>>> from rigidmotion.compiled import GROUND_IMPACT, StandardModel, simulate_compiled, standard_model
 >>> p = StandardModel(mass=1.0).vector()               # uniform gravity, no drag
 >>> res = simulate_compiled(standard_model, [0, 0, 0, 30, 0, 40], p, 100.0, six_dof=False,
-...                         method="RK4", dt=0.01, ground_impact=True)
+...                         method="RK4", dt=0.01, events=[GROUND_IMPACT], progress=False)
 >>> res.reason, round(float(res.t[-1]), 9)  # lands at t = 2 vz / g
-('ground_impact', 8.157729704)
+('event', 8.157729704)
 """
 
 from __future__ import annotations
@@ -17,29 +16,51 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import finite_array, finite_float, positive_float
-from ..errors import IntegrationError, InvalidTypeError, InvalidValueError, StepSizeError
-from ..integrate.controllers import ConstantController, Controller, IController
-from ..integrate.registry import get_tableau
+from ..errors import IntegrationError, InvalidTypeError, InvalidValueError, RigidMotionError, StepSizeError
+from ._options import RunOptions, prepare
 from .engine import STATUS, make_engine
 
-__all__ = ["CompiledResult", "engine_for", "simulate_compiled", "solver_arguments"]
+__all__ = ["GROUND_IMPACT", "CompiledResult", "apogee", "engine_for", "simulate_compiled"]
+
+#: Event row: the altitude ``z`` (state component 2) falls through 0, terminal.
+GROUND_IMPACT = (1.0, 2.0, 0.0, -1.0, 1.0)
 
 
-def engine_for(model: Any, six_dof: bool) -> Any:
-    """The engine module of ``model`` (its jitted ``rhs`` and ``integrate``), built once per process."""
-    return make_engine(model, bool(six_dof))
+def apogee(terminal: int = 0) -> tuple[float, float, float, float, float]:
+    """Event row: the vertical velocity ``vz`` (component 5) changes from up to down.
+
+    >>> apogee(terminal=1)
+    (1.0, 5.0, 0.0, -1.0, 1.0)
+    """
+    return (1.0, 5.0, 0.0, -1.0, float(terminal))
+
+
+def engine_for(model: Any, six_dof: bool, probes: Any = None, progress: bool = True) -> Any:
+    """The engine module of ``model`` (its jitted ``integrate``), built once per process."""
+    return make_engine(model, bool(six_dof), probes, progress=progress)
 
 
 @dataclass(frozen=True)
 class CompiledResult:
-    """States of one compiled run: ``t`` (n,), ``states`` (n, 13 or 6), and counters."""
+    """One compiled run.
+
+    ``t`` (n,) and ``states`` (n, 13 or 6) the recorded samples, ``probes`` (n, n_probes)
+    the probe values there; ``events`` the events found as ``(index, time)`` in time
+    order, ``event_states`` (m, 13 or 6) the states there and ``event_probes``
+    (m, n_probes); ``reason`` ``"t_end"`` or ``"event"`` (a terminal event, the last of
+    ``events``); counters of accepted and rejected steps and derivative evaluations.
+    """
 
     t: np.ndarray
     states: np.ndarray
+    probes: np.ndarray
+    events: list[tuple[int, float]]
+    event_states: np.ndarray
+    event_probes: np.ndarray
     reason: str
     n_accepted: int
     n_rejected: int
+    nfev: int
 
     def trajectory(self, metadata: dict[str, Any] | None = None) -> Any:
         """The run as a :class:`~rigidmotion.simulation.Trajectory`."""
@@ -52,68 +73,84 @@ class CompiledResult:
         return Trajectory(self.t, s[:, 0:3], s[:, 3:6], metadata=meta)
 
 
-def _controller_array(controller: Any, adaptive: bool) -> np.ndarray:
-    if controller is None:
-        controller = IController() if adaptive else ConstantController()
-    if isinstance(controller, ConstantController):
-        return np.array([0.0, 0.0, 0.0, 1.0, 1.0, 1.0, controller.reject_factor])
-    if not isinstance(controller, Controller):
-        raise InvalidTypeError(
-            f"controller must be a rigidmotion Controller for the compiled engine, got {controller!r}"
+def result_of(rows: np.ndarray, events: np.ndarray, info: np.ndarray, n_state: int) -> CompiledResult:
+    """A :class:`CompiledResult` from the engine's arrays (``info`` as returned by ``integrate``)."""
+    found = [(int(e), float(t)) for e, t in events[:, 0:2]]
+    return CompiledResult(rows[:, 0], rows[:, 1 : 1 + n_state], rows[:, 1 + n_state :], found,
+                          events[:, 2 : 2 + n_state], events[:, 2 + n_state :], STATUS[int(info[0])],
+                          int(info[1]), int(info[2]), int(info[3]))  # fmt: skip
+
+
+def raise_failure(info: np.ndarray, options: RunOptions) -> None:
+    """Raise the library error of a failed run (``info[0]`` not OK or EVENT); else return."""
+    status, t = int(info[0]), float(info[4])
+    if status <= 1:
+        return
+    if status == 2:
+        raise IntegrationError(
+            f"the run reached max_steps={options.max_steps} at t={t!r}; raise max_steps or look for what "
+            "keeps the steps small (a stiff problem, a tolerance too tight, a discontinuity)"
         )
-    c = controller
-    return np.array([c.beta1, c.beta2, c.beta3, c.safety, c.min_factor, c.max_factor, c.reject_max])
+    if status in (3, 4):
+        what = "at min_step" if status == 3 else "above the step size t can resolve (step size underflow)"
+        raise StepSizeError(
+            f"cannot meet the tolerance {what} at t={t!r} (rtol={options.rtol!r}, atol={options.atol!r}, "
+            f"min_step={options.min_step!r}); loosen the tolerances, lower min_step, or look for a "
+            "discontinuity or a non-finite value in the model"
+        )
+    if status == 5:
+        raise IntegrationError(
+            f"non-finite state or derivative in the step from t={t!r}: the solution overflows or the model "
+            "returns a non-finite value there; check the model and its parameters, or reduce the step"
+        )
+    if status == 6:
+        raise StepSizeError(
+            f"the step from t={t!r} does not advance time (t + h == t); use a larger dt or start nearer 0"
+        )
+    code = info[5]
+    meaning = " (outside a table whose policy is raise)" if code == 1.0 else ""
+    raise RigidMotionError(f"the compiled model reported fault code {code:g}{meaning} at t={t!r}")
 
 
-def solver_arguments(method: str, n: int, *, dt: float | None = None, rtol: float = 1e-6,
-                     atol: float = 1e-9, min_step: float = 0.0, max_step: float = math.inf,
-                     controller: Any = None) -> tuple[Any, ...]:  # fmt: skip
-    """The tableau and option arguments of the jitted ``integrate`` (after ``t_end``).
-
-    Returns ``(first_step, adaptive, rtol, atol, min_step, max_step, ctrl, a, b, c, e, e_low, fsal, q)``.
-    """
-    tableau = get_tableau(method)
-    adaptive = tableau.adaptive
-    if not adaptive and dt is None:
-        raise InvalidValueError(f"the fixed-step method {tableau.name!r} needs dt")
-    first = positive_float(dt, "dt") if dt is not None else 0.0
-    s = tableau.stages
-    e = np.zeros(s) if tableau.b_error is None else np.array(tableau.b_error, dtype=np.float64)
-    e_low = np.zeros(0) if tableau.b_error_low is None else np.array(tableau.b_error_low, dtype=np.float64)
-    q = tableau.error_order if adaptive else tableau.order
-    return (
-        first, adaptive, np.full(n, float(rtol)), np.full(n, positive_float(atol, "atol")),
-        float(min_step), float(max_step), _controller_array(controller, adaptive),
-        np.array(tableau.a, dtype=np.float64), np.array(tableau.b, dtype=np.float64),
-        np.array(tableau.c, dtype=np.float64), e, e_low, tableau.fsal, float(q),
-    )  # fmt: skip
-
-
-def simulate_compiled(model: Any, state: Any, params: Any, t_end: float, *, six_dof: bool = True,
-                      t0: float = 0.0, method: str = "RK45", dt: float | None = None, rtol: float = 1e-6,
-                      atol: float = 1e-9, min_step: float = 0.0, max_step: float = math.inf,
-                      controller: Any = None, ground_impact: bool = False, max_steps: int = 1_000_000,
-                      max_output: int = 100_000) -> CompiledResult:  # fmt: skip
-    """Integrate one body with a compiled model from ``t0`` to ``t_end`` (forwards).
+def simulate_compiled(model: Any, state: Any, params: Any, t_end: float, *, probes: Any = None,
+                      n_probes: int = 0, events: Any = None, output_times: Any = None,
+                      record_steps: bool = True, six_dof: bool = True, t0: float = 0.0, method: str = "RK45",
+                      dt: float | None = None, rtol: Any = 1e-6, atol: Any = 1e-9, norm: str = "rms",
+                      min_step: float = 0.0, max_step: float = math.inf, controller: Any = None,
+                      max_steps: int = 1_000_000, progress: bool = True) -> CompiledResult:  # fmt: skip
+    """Integrate one body with a compiled model from ``t0`` to ``t_end`` (either direction).
 
     Parameters
     ----------
     model : numba dispatcher
-        ``model(t, s, p, out)`` (see :mod:`rigidmotion.compiled.models`).
+        ``model(t, s, p, out)`` defined at module level (see :mod:`rigidmotion.compiled.models`).
     state : array_like
-        13 values ``r, v, q, w_body`` (6-DoF) or 6 values ``r, v`` (3-DoF).
+        13 values ``r, v, q, w_body`` (6-DoF; ``q`` a unit quaternion) or 6 values ``r, v``.
     params : array_like
         The model's parameter vector ``p``.
     t_end : float
-        End time (s), after ``t0``; the run stops earlier at ground impact
-        (``z`` crossing 0 downwards) if ``ground_impact``.
-    method, dt, rtol, atol, min_step, max_step, controller
-        As for :class:`~rigidmotion.bodies.RigidBody` (scalar tolerances; the
-        controller a :class:`~rigidmotion.integrate.controllers.Controller` or
-        ``ConstantController``); ``dt`` is the step of fixed-step methods and the
-        first step of adaptive ones (default: automatic).
-    max_steps, max_output : int
-        Limits on accepted steps and on recorded rows (the last row is the end state).
+        End time (s), before or after ``t0``; a terminal event may stop the run earlier.
+    probes : numba dispatcher, optional
+        ``probes(t, s, p, values)`` filling ``values[0:n_probes]`` at every recorded sample.
+    events : array_like, shape (n_events, 5), optional
+        One row per event: ``kind`` (0 time, 1 physical state component, 2 probe column),
+        ``index``, ``value``, ``direction`` (-1, 0, +1), ``terminal`` count (0 records
+        only; k stops at the k-th occurrence); ``g = quantity - value``. Events are
+        located on each step's dense output as on the Python path. See :data:`GROUND_IMPACT`
+        and :func:`apogee`.
+    output_times : array_like, optional
+        Times inside the run to record from the dense output.
+    record_steps : bool
+        Record every accepted step (start and end are always recorded).
+    method, dt, rtol, atol, norm, min_step, max_step, controller
+        As for :class:`~rigidmotion.bodies.RigidBody`: ``rtol``/``atol`` scalars, arrays of
+        12 (6-DoF: position, velocity, attitude angle, angular velocity) or 6 values, or
+        ``{group: value}`` mappings; ``dt`` the step of fixed-step methods and the first
+        trial step of adaptive ones (default: automatic).
+    max_steps : int
+        Limit on accepted steps; reaching it raises.
+    progress : bool
+        Say so on standard error when the engine compiles for the first time.
 
     Returns
     -------
@@ -121,33 +158,39 @@ def simulate_compiled(model: Any, state: Any, params: Any, t_end: float, *, six_
 
     Raises
     ------
+    InvalidValueError, InvalidTypeError
+        A bad argument (checked before any compiled code runs).
     StepSizeError
-        An adaptive step cannot meet the tolerance at ``min_step``.
+        An adaptive step cannot meet the tolerance, or a step does not advance time.
     IntegrationError
-        A fixed step produced a non-finite state.
+        A non-finite state, or ``max_steps`` reached.
+    RigidMotionError
+        The model reported a fault (its code and ``t`` in the message).
     """
-    n_state = 13 if six_dof else 6
-    s0 = finite_array(state, "state", shape=(n_state,))
-    p = np.ascontiguousarray(finite_array(params, "params"))
-    t0 = finite_float(t0, "t0")
-    t_end = finite_float(t_end, "t_end")
-    if not t_end > t0:
-        raise InvalidValueError(f"t_end must be after t0={t0!r}, got {t_end!r}")
-    integrate = engine_for(model, six_dof).integrate
-    args = solver_arguments(method, 12 if six_dof else 6, dt=dt, rtol=rtol, atol=atol, min_step=min_step,
-                            max_step=max_step, controller=controller)  # fmt: skip
-    out_t = np.zeros(max_output)
-    out_y = np.zeros((max_output, n_state))
-    n, status, n_acc, n_rej = integrate(t0, s0, p, t_end, *args, ground_impact, max_steps, out_t, out_y)
-    t_stop = float(out_t[n - 1])
-    if status == 3:
-        raise StepSizeError(
-            f"cannot meet the tolerance at t={t_stop!r} (rtol={rtol!r}, atol={atol!r}, "
-            f"min_step={min_step!r}); loosen the tolerances, lower min_step, or look for a discontinuity "
-            "in the model"
-        )
-    if status == 4:
-        raise IntegrationError(
-            f"non-finite state in the step from t={t_stop!r}: check the model and its parameters there"
-        )
-    return CompiledResult(out_t[:n].copy(), out_y[:n].copy(), STATUS[status], int(n_acc), int(n_rej))
+    options = prepare(state, t_end, six_dof=six_dof, n_probes=n_probes, events=events,
+                      output_times=output_times, record_steps=record_steps, t0=t0, method=method, dt=dt,
+                      rtol=rtol, atol=atol, norm=norm, min_step=min_step, max_step=max_step,
+                      controller=controller, max_steps=max_steps)  # fmt: skip
+    p = _parameters(params)
+    engine = make_engine(model, bool(six_dof), probes, progress=progress)
+    rows, found, info = engine.integrate(options.state, p, options.spec, options.config, options.tableau)
+    raise_failure(info, options)
+    return result_of(rows, found, info, options.state.shape[-1])
+
+
+def _parameters(params: Any) -> np.ndarray:
+    fast = type(params) is np.ndarray and params.dtype == np.float64 and params.ndim == 1
+    if fast and params.flags.c_contiguous:
+        p = params
+    else:
+        try:
+            p = np.ascontiguousarray(params, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise InvalidTypeError(f"params must be an array of real numbers, got {params!r}") from None
+        if p.ndim != 1:
+            raise InvalidValueError(f"params must be one-dimensional, got shape {p.shape}")
+    if not math.isfinite(float(np.sum(p))) and not np.all(np.isfinite(p)):
+        bad = np.flatnonzero(~np.isfinite(p)).tolist()
+        raise InvalidValueError(f"params must be finite, got non-finite entries at {bad}")
+    return p
+

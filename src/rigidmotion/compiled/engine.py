@@ -1,52 +1,61 @@
 """The compiled integrator: one jitted explicit Runge-Kutta loop for any registered tableau.
 
-It is the Python path (:class:`~rigidmotion.integrate.Integrator` driving a
-:class:`~rigidmotion.bodies.RigidBody`) written as one numba loop: the same tableau
-arrays, the same stage sums, the same Hairer-Wanner initial step, the same error
-norm (weighted RMS), the same filter controller (:func:`~rigidmotion.integrate.controllers.filter_factor`
-jitted from its own source) and the same equations of motion (the kernels of
-:mod:`rigidmotion.bodies.kernels`, including the attitude chart ``q0 * exp(theta)``
-re-centred at the start of every step). Results agree with the Python path to
-round-off; they are not bit-identical only because NumPy's ``dot`` may sum in
-another order.
+The loop (:mod:`rigidmotion.compiled._template`) is the Python path's engine written
+for numba: its step control is the core's (:mod:`rigidmotion.integrate.control`:
+error norm, controller factors, retry, clipping, first step, dense output, Brent's
+event search), its state layout and attitude chart the bodies'
+(:mod:`rigidmotion.bodies.layout`), its equations the kernels of
+:mod:`rigidmotion.bodies.kernels`; only the stage sums are its own scalar loops.
 
 A *model* is a jitted function ``model(t, s, p, out)`` (see :mod:`rigidmotion.compiled.models`):
 ``s`` the physical state (13 values ``r, v, q, w`` for 6-DoF, 6 values ``r, v`` for
 3-DoF), ``p`` the float64 parameter vector of the body, and ``out`` a float64
-buffer of :data:`MODEL_OUTPUTS` values that the model fills.
+buffer of :data:`MODEL_OUTPUTS` values that the model fills. *Probes* are a jitted
+``probes(t, s, p, values)`` filling ``values[0:n_probes]`` at every recorded sample.
+
+Engines are generated source files in :func:`cache_folder`, one per (model,
+probes, kind), so that numba caches them on disk with the model compiled in. The
+file name and its first line carry a key derived from every source compiled into
+the engine (the template, the modules registered in :mod:`rigidmotion.compiled._jit`,
+and the modules of the model and probes with everything they import from their own
+package); a cached file is checked against the expected text before it is imported.
 """
 
 from __future__ import annotations
 
+import glob
 import hashlib
 import importlib.util
-import inspect
 import os
 import sys
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from ..errors import InvalidTypeError
-from ._jit import require_numba
+from ..errors import InvalidTypeError, RigidMotionError
+from ._jit import plain_modules, require_numba
 
-__all__ = ["MODEL_OUTPUTS", "STATUS", "cache_folder", "make_engine"]
+__all__ = ["MODEL_OUTPUTS", "STATUS", "cache_folder", "engine_source", "make_engine", "write_checked"]
 
 #: Length of the model's output buffer: force (3), moment about the CG (3), gravity
-#: acceleration (3, global), mass, tensor about the CG (6 unique entries xx, xy, xz,
-#: yy, yz, zz), its rate (6).
-MODEL_OUTPUTS = 22
+#: acceleration (3, global), mass, tensor about the CG (6: xx, xy, xz, yy, yz, zz),
+#: its rate (6), a fault code (0: none) and one reserved entry.
+MODEL_OUTPUTS = 24
 
-#: Status codes of a compiled run.
-STATUS = {0: "t_end", 1: "ground_impact", 2: "max_steps", 3: "step_size", 4: "non_finite"}
+#: Reasons of the :class:`~rigidmotion.integrate.control.Status` codes a run ends with.
+STATUS = {0: "t_end", 1: "event", 2: "max_steps", 3: "min_step", 4: "underflow", 5: "non_finite",
+          6: "stalled", 7: "model_fault", 8: "stiff"}  # fmt: skip
 
 _HERE = Path(__file__).resolve().parent
-_ROOT = _HERE.parent
-# The sources compiled into the loop: a change to any of them (or to the model's own
-# file) gives a new engine file and so a fresh numba cache, which numba alone would
-# not notice (it checks only the file of the function it caches).
-_SOURCES = ("compiled/_template.py", "compiled/_jit.py", "compiled/models.py", "compiled/blocks.py",
-            "bodies/kernels.py", "integrate/controllers.py", "forcemodels/formulas.py")  # fmt: skip
+_MARKERS = {
+    "model": "from rigidmotion.compiled.models import standard_model as model  # @model",
+    "probes": "from rigidmotion.compiled.models import no_probes as probes  # @probes",
+    "six_dof": "six_dof = True  # @six_dof",
+}
+_KEY_LINE = "# rigidmotion engine key: "
+_ENGINES: dict[tuple[Any, Any, bool], ModuleType] = {}
+# Seconds a cold compile of one engine takes on the reference machine (benchmarks/bench_compiled.py).
+_COMPILE_SECONDS = 20
 
 
 def cache_folder() -> Path:
@@ -60,51 +69,114 @@ def cache_folder() -> Path:
     return Path(folder)
 
 
-def _model_origin(model: Any) -> tuple[str, str]:
-    func = getattr(model, "py_func", None)
+def _origin(function: Any, what: str, signature: str) -> tuple[str, str]:
+    func = getattr(function, "py_func", None)
     if func is None:
-        raise InvalidTypeError(f"model must be a numba-jitted function model(t, s, p, out), got {model!r}")
+        raise InvalidTypeError(f"{what} must be a numba-jitted function {signature}, got {function!r}")
     module, name = func.__module__, func.__qualname__
-    if (
-        module == "__main__"
-        or "<locals>" in name
-        or getattr(sys.modules.get(module), name, None) is not model
-    ):
+    defined = getattr(sys.modules.get(module), name, None) is function
+    if module == "__main__" or "<locals>" in name or not defined:
         raise InvalidTypeError(
-            f"model {name!r} must be defined at module level in an importable module "
-            f"(got module {module!r}), "
-            "so that every process can import it and its compiled code can be cached"
+            f"{what} {name!r} must be defined at module level in an importable module "
+            f"(got module {module!r}), so that every process can import it and its compiled code is cached"
         )
     return module, name
 
 
-def make_engine(model: Any, six_dof: bool) -> ModuleType:
-    """The generated engine module of ``model``: its ``integrate`` and ``rhs`` are jitted."""
-    require_numba()
-    module, name = _model_origin(model)
-    template = (_HERE / "_template.py").read_text()
-    text = template.replace(
-        "from rigidmotion.compiled.models import standard_model as model  # @model",
-        f"from {module} import {name} as model",
-    ).replace("six_dof = True  # @six_dof", f"six_dof = {bool(six_dof)}")
+def _closure(module_name: str) -> set[str]:
+    """``module_name`` and every module of its own top-level package that it uses, recursively."""
+    package = module_name.split(".")[0]
+    seen: set[str] = set()
+    todo = [module_name]
+    while todo:
+        name = todo.pop()
+        if name in seen or name not in sys.modules:
+            continue
+        seen.add(name)
+        for value in vars(sys.modules[name]).values():
+            target = getattr(getattr(value, "py_func", value), "__module__", None)
+            if isinstance(value, ModuleType):
+                target = value.__name__
+            if isinstance(target, str) and target.split(".")[0] == package and target not in seen:
+                todo.append(target)
+    return seen
+
+
+def _substitute(template: str, replacements: dict[str, str]) -> str:
+    for marker, line in _MARKERS.items():
+        count = template.count(line)
+        if count != 1:
+            raise RigidMotionError(
+                f"the engine template must contain the {marker!r} marker line exactly once, found {count}"
+            )
+        template = template.replace(line, replacements[marker])
+    return template
+
+
+def engine_source(model: Any, six_dof: bool, probes: Any = None) -> tuple[str, str]:
+    """``(stem, text)`` of the engine module of ``model`` and ``probes``; the text starts with its key."""
+    module, name = _origin(model, "model", "model(t, s, p, out)")
+    if probes is None:
+        from .models import no_probes as probes
+    p_module, p_name = _origin(probes, "probes", "probes(t, s, p, values)")
+    text = _substitute((_HERE / "_template.py").read_text(), {
+        "model": f"from {module} import {name} as model",
+        "probes": f"from {p_module} import {p_name} as probes",
+        "six_dof": f"six_dof = {bool(six_dof)}",
+    })  # fmt: skip
     digest = hashlib.sha256(text.encode())
-    for relative in _SOURCES[1:]:
-        digest.update((_ROOT / relative).read_bytes())
-    model_file = inspect.getsourcefile(model.py_func)  # the model's own module (numba's cache misses it)
-    if model_file is not None:
-        digest.update(Path(model_file).read_bytes())
-    stem = f"rm_engine_{name}_{'6' if six_dof else '3'}_{digest.hexdigest()[:16]}"
-    if stem in sys.modules:
-        return sys.modules[stem]
-    folder = cache_folder()
+    modules = set(plain_modules()) | {"rigidmotion.compiled._jit", "rigidmotion.compiled._loop"}
+    modules |= _closure(module) | _closure(p_module)
+    for dependency in sorted(modules):
+        path = getattr(sys.modules.get(dependency), "__file__", None)
+        if path is not None:
+            digest.update(dependency.encode() + b"\0" + Path(path).read_bytes())
+    key = digest.hexdigest()
+    stem = f"rm_engine_{name}_{p_name}_{'6' if six_dof else '3'}_{key[:16]}"
+    return stem, f"{_KEY_LINE}{key}\n{text}"
+
+
+def write_checked(folder: Path, stem: str, text: str) -> Path:
+    """The engine file ``folder/stem.py`` holding exactly ``text``, (re)written atomically if not."""
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / f"{stem}.py"
-    if not path.exists():  # written once, atomically: its mtime keys numba's cache
+    try:
+        current = path.read_text()
+    except (OSError, UnicodeDecodeError):
+        current = None
+    if current != text:  # missing, stale or tampered with: numba's cache keys on its mtime
         tmp = folder / f".{stem}.{os.getpid()}.tmp"
         tmp.write_text(text)
         os.replace(tmp, path)
+    return path
+
+
+def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool = True) -> ModuleType:
+    """The engine module of ``model`` (and ``probes``): its jitted ``integrate`` and ``integrate_batch``.
+
+    Memoized per process on ``(model, probes, six_dof)``: a warm call is one dict look-up.
+    The first compile of an engine prints one line to standard error unless ``progress=False``.
+    """
+    memo = (model, probes, bool(six_dof))
+    engine = _ENGINES.get(memo)
+    if engine is not None:
+        return engine
+    require_numba()
+    stem, text = engine_source(model, six_dof, probes)
+    folder = cache_folder()
+    path = write_checked(folder, stem, text)
+    loaded = sys.modules.get(stem)
+    if loaded is not None and Path(getattr(loaded, "__file__", "")) == path:
+        _ENGINES[memo] = loaded
+        return loaded
+    if progress and not glob.glob(str(folder / "__pycache__" / f"{stem}.integrate-*.nbi")):
+        label = getattr(model, "__name__", repr(model))
+        print(f"compiling the compiled engine for {label} (first run, about {_COMPILE_SECONDS} s; "
+              f"cached in {folder} for next time)", file=sys.stderr)  # fmt: skip
     spec = importlib.util.spec_from_file_location(stem, path)
     engine = importlib.util.module_from_spec(spec)
     sys.modules[stem] = engine
     spec.loader.exec_module(engine)
+    _ENGINES[memo] = engine
     return engine
+

@@ -10,12 +10,18 @@ A compiled model is a jitted function ``model(t, s, p, out)``:
 ``p``
     the body's float64 parameter vector (read-only by convention);
 ``out``
-    float64 buffer of :data:`~rigidmotion.compiled.engine.MODEL_OUTPUTS` = 22 values
+    float64 buffer of :data:`~rigidmotion.compiled.engine.MODEL_OUTPUTS` = 24 values
     to fill: ``out[0:3]`` the force (body axes for 6-DoF, global for 3-DoF),
     ``out[3:6]`` the moment about the CG (body axes), ``out[6:9]`` a global
     acceleration added to ``F/m`` (gravity), ``out[9]`` the mass, ``out[10:16]`` the
     tensor about the CG and ``out[16:22]`` its rate (6 unique entries
-    ``xx, xy, xz, yy, yz, zz``).
+    ``xx, xy, xz, yy, yz, zz``), ``out[22]`` a fault code (0: none; nonzero stops the
+    run with ``Status.MODEL_FAULT``, and the Python wrapper raises naming the code
+    and ``t``; 1 means "outside an atmosphere or wind table whose policy is raise"),
+    ``out[23]`` reserved. ``out`` is reused between calls: write every entry you use.
+
+Probes are a jitted ``probes(t, s, p, values)`` filling ``values[0:n_probes]``
+(evaluated at recorded samples and events only); :func:`no_probes` is the default.
 
 :func:`standard_model` composes the blocks of :mod:`rigidmotion.compiled.blocks`
 (gravity, atmosphere, drag, damping, thrust with mass depletion, wind), each
@@ -44,7 +50,7 @@ from .blocks import (
     wind_profile,
 )
 
-__all__ = ["StandardModel", "standard_model"]
+__all__ = ["StandardModel", "no_probes", "standard_model"]
 
 # Header of the parameter vector (offsets are float-encoded integers).
 _MASS, _J, _GKIND, _G = 0, 1, 7, 8  # mass, tensor (6), gravity kind, gravity values (3)
@@ -106,12 +112,18 @@ def _thrust_table(p: Any, t: float) -> tuple[float, float]:
 
 
 @njit
+def no_probes(t: float, s: Any, p: Any, values: Any) -> None:
+    """The default probes: none."""
+
+
+@njit
 def standard_model(t: float, s: Any, p: Any, out: Any) -> None:
     """The composed model (6-DoF when ``s`` has 13 values, else 3-DoF); see the module docstring.
 
-    6-DoF: drag along the body-axis air velocity, thrust along body +x, damping
-    moments about the body axes. 3-DoF: drag along the air velocity, thrust along
-    the velocity.
+    6-DoF: drag along the body-axis air velocity, thrust along body +z (the
+    rocket axis of the scenarios and of MAPLEAF: the nose points along body +z),
+    damping moments about the body axes. 3-DoF: drag along the air velocity, thrust
+    along the velocity.
     """
     z = s[2]
     rho, sound = (p[_RHO], p[_SOUND]) if p[_AKIND] == 0.0 else _air_table(p, z)
@@ -137,7 +149,7 @@ def standard_model(t: float, s: Any, p: Any, out: Any) -> None:
         speed = np.sqrt(bx * bx + by * by + bz * bz)
         mx, my, mz = damping_moments(rho, speed, p[_AREA], p[_LENGTH], p[_CLP], p[_CMQ], p[_CNR],
                                      s[10], s[11], s[12])  # fmt: skip
-        fx += thrust
+        fz += thrust
     else:
         if dkind == 1.0:
             fx, fy, fz = drag_force(rho, ux, uy, uz, cd_area)
@@ -158,6 +170,7 @@ def standard_model(t: float, s: Any, p: Any, out: Any) -> None:
     for i in range(6):
         out[10 + i] = p[_J + i]
         out[16 + i] = 0.0
+    out[22] = 0.0  # tables are held at their ends: no fault
 
 
 _GRAVITY_KINDS = {"none": 0.0, "uniform": 1.0, "point_mass": 2.0, "j2": 3.0}
