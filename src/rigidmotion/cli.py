@@ -2,7 +2,8 @@
 
 Commands::
 
-    rigidmotion run [SCENARIO] [--output DIR] [--no-plots]   run a scenario (default: the built-in example)
+    rigidmotion run [SCENARIO] [--output DIR] [--no-plots] [--overwrite]
+                                                             run a scenario (default: the built-in example)
     rigidmotion validate SCENARIO                            check a scenario without running it
     rigidmotion methods                                      list the integration methods
     rigidmotion example [NAME] [--output DIR] [--force]      write an example scenario to start from
@@ -19,6 +20,8 @@ examples (write one with: rigidmotion example NAME):
 from __future__ import annotations
 
 import argparse
+import contextlib
+import importlib
 import sys
 import time
 from collections.abc import Sequence
@@ -29,6 +32,7 @@ from .errors import RigidMotionError, ScenarioError
 from .examples import DEFAULT_EXAMPLE, example_names, example_text, load_example, write_example
 from .integrate.registry import methods
 from .scenario import Scenario, load_scenario
+from .scenario.folder import OutputFolderError, check_output_folder, replace_output_folder
 from .scenario.outputs import write_outputs
 from .scenario.summary import format_summary, summarize
 
@@ -71,14 +75,18 @@ def _run(args: argparse.Namespace) -> int:
     except RigidMotionError as exc:
         _error(f"{args.scenario or '<built-in example>'}: {exc}")
         return EXIT_BAD_INPUT
-    output = Path(args.output)
     try:
-        output.mkdir(parents=True, exist_ok=True)
+        output = check_output_folder(args.output, overwrite=args.overwrite)
+        output.parent.mkdir(parents=True, exist_ok=True)
+    except OutputFolderError as exc:
+        _error(f"--output: {exc}")
+        return EXIT_BAD_INPUT
     except OSError as exc:
-        _error(f"--output {str(output)!r}: cannot create the output folder: {exc.strerror or exc}")
+        _error(f"--output {args.output!r}: cannot create the output folder: {exc.strerror or exc}")
         return EXIT_BAD_INPUT
     label = "built-in example" if args.scenario is None else args.scenario
     print(f"running {scenario.name} ({label}) ...", file=sys.stderr)
+    _import_what_runs_need()
     start = time.perf_counter()
     try:
         result = run.run()
@@ -89,10 +97,17 @@ def _run(args: argparse.Namespace) -> int:
     try:
         summary = summarize(result, run, scenario)
         summary["run_time_s"] = elapsed
-        data = scenario.data
-        written, notes = write_outputs(
-            data["output"], result.trajectory, summary, output, plots=not args.no_plots
-        )
+        notes: list[str] = []
+
+        def write(folder: Path) -> list[Path]:
+            files, more = write_outputs(
+                scenario.data["output"], result.trajectory, summary, folder, plots=not args.no_plots
+            )
+            notes.extend(more)
+            return files
+
+        described = {"scenario": scenario.name, "source": label, "reason": result.reason}
+        written = replace_output_folder(output, write, described)
     except Exception as exc:  # writing the results failed (disk full, permissions, ...)
         _error(f"{label}: writing the results to {str(output)!r} failed: {type(exc).__name__}: {exc}")
         return EXIT_RUN_FAILED
@@ -104,6 +119,16 @@ def _run(args: argparse.Namespace) -> int:
     for note in notes:
         print(f"note: {note}", file=sys.stderr)
     return EXIT_OK
+
+
+def _import_what_runs_need() -> None:
+    """Import, before the clock starts, what a run imports on first use.
+
+    Event location imports ``scipy.optimize`` on its first call (about 0.5 s, once per
+    process); the printed run time measures the run, not that import.
+    """
+    with contextlib.suppress(ImportError):
+        importlib.import_module("scipy.optimize")
 
 
 def _validate(args: argparse.Namespace) -> int:
@@ -174,6 +199,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("-o", "--output", default=DEFAULT_OUTPUT,
                      help=f"output folder (default: ./{DEFAULT_OUTPUT})")  # fmt: skip
     run.add_argument("--no-plots", action="store_true", help="do not draw the PNG plots")
+    run.add_argument("--overwrite", action="store_true",
+                     help="replace the output folder even if it holds files other than a run's "
+                          "results (the whole folder is replaced)")  # fmt: skip
     run.set_defaults(handler=_run)
     validate = commands.add_parser("validate", help="check a scenario file without running it")
     validate.add_argument("scenario", help="scenario TOML file")

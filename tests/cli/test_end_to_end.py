@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from rigidmotion import examples
+from rigidmotion.cli import EXIT_BAD_INPUT, main
 from rigidmotion.environment import StandardAtmosphere1976
 from rigidmotion.simulation import Trajectory, TrajectoryFileError
 
@@ -191,10 +192,9 @@ plots = []
 """
 
 
-def temporaries(folder: Path) -> list[Path]:
-    if not folder.exists():
-        return []
-    return [p for p in folder.iterdir() if p.name.startswith(".") and p.name.endswith(".tmp")]
+def temporaries(parent: Path) -> list[Path]:
+    """Temporary files being written in the run's staging folder(s) ``.out.new-*``."""
+    return [p for folder in parent.glob(".out.new-*") for p in folder.iterdir() if p.name.endswith(".tmp")]
 
 
 def test_a_run_killed_while_writing_leaves_no_truncated_file_that_loads(tmp_path):
@@ -206,7 +206,7 @@ def test_a_run_killed_while_writing_leaves_no_truncated_file_that_loads(tmp_path
     deadline = time.monotonic() + 120.0
     try:
         while process.poll() is None and time.monotonic() < deadline:
-            if temporaries(out):
+            if temporaries(tmp_path):
                 seen = True
                 break
             time.sleep(0.0005)
@@ -214,21 +214,15 @@ def test_a_run_killed_while_writing_leaves_no_truncated_file_that_loads(tmp_path
         process.send_signal(signal.SIGKILL)
         process.wait()
     assert seen, "never saw the trajectory being written"
-    final = out / "trajectory.csv"
-    if final.exists():  # the kill came after the atomic rename: the file must be complete
-        complete = Trajectory.load(final)
+    if out.exists():  # the kill came after the swap: the folder must be complete
+        complete = Trajectory.load(out)
         assert complete.t[-1] == 31.0 and len(complete) > 30_000
-    for leftover in temporaries(out):
-        with pytest.raises(TrajectoryFileError, match=r"unknown extension '\.tmp'"):
-            Trajectory.load(leftover)
-        renamed = leftover.with_name("partial.csv")
-        leftover.rename(renamed)
-        try:
-            partial = Trajectory.load(renamed)
-        except TrajectoryFileError:
-            continue  # truncated: refused (header row count and checksum)
-        # Killed after the data were complete but before the rename: then it is the whole run.
-        assert partial.t[-1] == 31.0 and len(partial) > 30_000
+    for staging in tmp_path.glob(".out.new-*"):  # an unfinished result set has no manifest
+        with pytest.raises(TrajectoryFileError, match=r"a folder without a manifest.json"):
+            Trajectory.load(staging)
+        for leftover in staging.glob(".*.tmp"):
+            with pytest.raises(TrajectoryFileError, match=r"unknown extension '\.tmp'"):
+                Trajectory.load(leftover)
 
 
 def test_the_examples_are_package_data_found_from_a_zipped_package(tmp_path):
@@ -253,3 +247,75 @@ def test_the_examples_are_package_data_found_from_a_zipped_package(tmp_path):
     assert Trajectory.load(tmp_path / "out" / "trajectory.csv").probes["mass"][0] == pytest.approx(
         15.5, rel=1e-15
     )
+
+
+# ---------------------------------------------------------------------- output folders
+SCENARIO_A = """
+[scenario]
+name = "A"
+[body]
+kind = "3dof"
+mass = 1.0
+[initial]
+velocity = [10.0, 0.0, 20.0]
+[end]
+t_end = 100.0
+[output]
+formats = ["csv", "parquet"]
+plots = ["altitude"]
+"""
+SCENARIO_B = SCENARIO_A.replace('name = "A"', 'name = "B"').replace(
+    'formats = ["csv", "parquet"]\nplots = ["altitude"]', 'formats = ["csv"]\nplots = []'
+)
+
+
+def test_a_second_run_replaces_the_whole_result_set(tmp_path, capsys):
+    pytest.importorskip("pyarrow")
+    pytest.importorskip("matplotlib")
+    (tmp_path / "a.toml").write_text(SCENARIO_A)
+    (tmp_path / "b.toml").write_text(SCENARIO_B)
+    out = tmp_path / "out"
+    assert main(["run", str(tmp_path / "a.toml"), "-o", str(out)]) == 0
+    a_files = {p.name for p in out.iterdir()}
+    assert {
+        "trajectory.csv",
+        "trajectory.json",
+        "trajectory.parquet",
+        "altitude.png",
+        "manifest.json",
+    } <= a_files
+    assert main(["run", str(tmp_path / "b.toml"), "-o", str(out)]) == 0
+    b_files = {p.name for p in out.iterdir()}
+    assert b_files == {"trajectory.csv", "trajectory.json", "summary.json", "manifest.json"}
+    assert Trajectory.load(out).metadata["scenario"] == "B"
+    assert Trajectory.load(out / "trajectory.csv").metadata["scenario"] == "B"
+    assert not list(tmp_path.glob(".out.*"))  # no staging or old folder left behind
+    capsys.readouterr()
+
+
+def test_a_stale_file_is_never_loaded_as_current(tmp_path):
+    (tmp_path / "b.toml").write_text(SCENARIO_B)
+    out = tmp_path / "out"
+    assert main(["run", str(tmp_path / "b.toml"), "-o", str(out)]) == 0
+    stale = Trajectory.load(out / "trajectory.csv")
+    stale.to_csv(out / "old.csv")  # a file that is not part of the run
+    with pytest.raises(
+        TrajectoryFileError, match=r"'old.csv' is not part of the run recorded in manifest.json"
+    ):
+        Trajectory.load(out / "old.csv")
+    (out / "trajectory.csv").write_bytes((out / "trajectory.csv").read_bytes() + b"\n")
+    with pytest.raises(TrajectoryFileError, match=r"differs from the file the run recorded in manifest.json"):
+        Trajectory.load(out / "trajectory.csv")
+
+
+def test_a_folder_with_other_files_is_refused_unless_overwrite(tmp_path, capsys):
+    (tmp_path / "b.toml").write_text(SCENARIO_B)
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "notes.txt").write_text("precious")
+    assert main(["run", str(tmp_path / "b.toml"), "-o", str(out)]) == EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert "holds files that are not a rigidmotion run's results (notes.txt)" in err and "--overwrite" in err
+    assert (out / "notes.txt").read_text() == "precious"
+    assert main(["run", str(tmp_path / "b.toml"), "-o", str(out), "--overwrite"]) == 0
+    assert not (out / "notes.txt").exists() and Trajectory.load(out).metadata["scenario"] == "B"

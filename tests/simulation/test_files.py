@@ -137,18 +137,30 @@ def test_csv_round_trip_is_bitwise_for_any_floats(data):
     assert np.array_equal(loaded.probes["p"], traj.probes["p"], equal_nan=True)
 
 
-def test_csv_layout_and_pandas_can_read_it(tmp_path):
+def test_csv_layout_and_pandas_can_read_it_with_no_options(tmp_path):
     traj = stateful_6dof()
     path = traj.to_csv(tmp_path / "run.csv")
-    first, names = path.read_text(encoding="utf-8").splitlines()[:2]
-    header = json.loads(first.removeprefix("# rigidmotion-trajectory "))
-    assert (
-        header["rows"] == 30 and header["version"] == 1 and header["variables"]["spin"] == "angular_velocity"
-    )
-    assert names.startswith("t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,speed_m_s,qw,qx,qy,qz,p_rad_s")
+    names = path.read_text(encoding="utf-8").splitlines()[0]
+    header = json.loads((tmp_path / "run.json").read_text(encoding="utf-8"))
+    assert header["rows"] == 30 and header["version"] == 2
+    assert header["variables"]["spin"] == "angular_velocity" and header["columns"] == names.split(",")
+    assert names.startswith("t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,speed_m_s,qw_-,qx_-,qy_-,qz_-,p_rad_s")
+    assert "#" not in path.read_text(encoding="utf-8")
     pd = pytest.importorskip("pandas")
-    frame = pd.read_csv(path, comment="#")
+    frame = pd.read_csv(path)
+    assert frame.shape == (30, len(header["columns"]))
     assert frame["x_m"].tolist() == traj.position[:, 0].tolist()
+
+
+def test_every_column_name_carries_a_unit_probes_included(tmp_path):
+    traj = Trajectory(
+        [0.0, 1.0], [[0, 0, 0], [1, 0, 0]], [[1, 0, 0], [1, 0, 0]],
+        probes={"altitude": [0.0, 0.0], "mach": [0.1, 0.1], "wind": [[0, 0, 0], [1, 1, 1]], "raw": [1, 2]},
+        metadata={"units": {"altitude": "m", "mach": "-", "wind": "m/s", "density": "kg/m^3"}},
+    )  # fmt: skip
+    names = traj.to_csv(tmp_path / "run.csv").read_text().splitlines()[0].split(",")
+    assert names[8:] == ["altitude_m", "mach_-", "wind_x_m_s", "wind_y_m_s", "wind_z_m_s", "raw_-"]
+    assert Trajectory.load(tmp_path / "run.csv") == traj
 
 
 # ---------------------------------------------------------------------- atomic writes
@@ -174,7 +186,7 @@ def test_an_exception_mid_write_keeps_the_previous_file(tmp_path):
     with pytest.raises(BoomError):
         atomic_write(path, failing_writer)
     assert path.read_bytes() == before and Trajectory.load(path) == previous
-    assert list(tmp_path.iterdir()) == [path]
+    assert sorted(tmp_path.iterdir()) == [path, tmp_path / "run.json"]
 
 
 def test_an_exception_inside_a_trajectory_writer_keeps_the_previous_file(tmp_path, monkeypatch):
@@ -188,7 +200,8 @@ def test_an_exception_inside_a_trajectory_writer_keeps_the_previous_file(tmp_pat
     with pytest.raises(OSError, match="simulated"):
         build(100).to_csv(path)
     monkeypatch.undo()
-    assert Trajectory.load(path) == previous and list(tmp_path.iterdir()) == [path]
+    assert Trajectory.load(path) == previous
+    assert sorted(tmp_path.iterdir()) == [tmp_path / "run.csv", tmp_path / "run.json"]
 
 
 def test_atomic_write_content_kinds_and_modes(tmp_path):
@@ -287,7 +300,9 @@ def test_a_trajectory_writer_killed_mid_write_never_leaves_a_loadable_partial_fi
     )
     process = subprocess.Popen([sys.executable, "-c", script, str(destination), str(n)])
     try:
-        assert run_until(destination.exists, process), "the writer never finished a first file"
+        # A CSV file is complete with its sidecar (written second): wait for both.
+        complete = destination.with_suffix(".json") if fmt == "csv" else destination
+        assert run_until(complete.exists, process), "the writer never finished a first file"
         assert run_until(lambda: bool(temporaries(tmp_path)), process), "never saw a write in progress"
     finally:
         process.send_signal(signal.SIGKILL)
@@ -303,11 +318,12 @@ def csv_bytes(tmp_path) -> bytes:
     return build(20).to_csv(tmp_path / "good.csv").read_bytes()
 
 
-def cut_inside_header(data):
-    return data[:50]
+@pytest.fixture
+def sidecar_bytes(tmp_path, csv_bytes) -> bytes:
+    return (tmp_path / "good.json").read_bytes()
 
 
-def cut_after_header(data):
+def cut_after_names(data):
     return data[: data.index(b"\n") + 1]
 
 
@@ -324,48 +340,85 @@ def cut_mid_row(data):
 
 
 def change_a_digit(data):
-    i = data.index(b"\n", data.index(b"\n") + 1) + 40
+    i = data.index(b"\n") + 40
     return data[:i] + (b"7" if data[i : i + 1] != b"7" else b"3") + data[i + 1 :]
 
 
 @pytest.mark.parametrize(
     ("damage", "message"),
     [
-        (cut_inside_header, r"header or body is not valid \(truncated or corrupt file\)"),
-        (cut_after_header, r"columns \[''\] do not match the header"),
+        (cut_after_names, r"it holds 0 rows of data; its header promises 20"),
         (cut_rows, r"it holds 17 rows of data; its header promises 20"),
-        (cut_mid_number, r"do not match the checksum in its header \(truncated or corrupt file\)"),
+        (cut_mid_number, r"do not match the checksum in its header \(truncated, corrupt or edited file\)"),
         (cut_mid_row, r"data rows do not parse \(truncated or corrupt file\)"),
         (change_a_digit, r"do not match the checksum"),
         (lambda d: d.replace(b"x_m,", b"X_m,", 1), r"columns .* do not match the header"),
-        (lambda d: d.replace(b'"version": 1', b'"version": 2'), r"format version 2 is not supported"),
-        (lambda d: d.replace(b'"kind": "6dof"', b'"kind": "7dof"'), r"header kind '7dof'"),
-        (lambda d: d.replace(b'"rows": 20', b'"rows": "20"'), r"header entry 'rows' is missing or not a int"),
-        (lambda d: d.split(b"\n", 1)[1], r"not a rigidmotion trajectory CSV"),
-        (lambda d: b"", r"not a rigidmotion trajectory CSV"),
+        (lambda d: b"# rigidmotion-trajectory {}\n" + d, r"a version 1 file .* older rigidmotion"),
+        (lambda d: b"\xff\xfe" + d, r"not UTF-8 text"),
+        (lambda d: b"", r"columns \[''\] do not match the header"),
     ],
 )
-def test_load_rejects_truncated_or_corrupt_csv(tmp_path, csv_bytes, damage, message):
+def test_load_rejects_truncated_or_corrupt_csv(tmp_path, csv_bytes, sidecar_bytes, damage, message):
     path = tmp_path / "bad.csv"
     path.write_bytes(damage(csv_bytes))
+    (tmp_path / "bad.json").write_bytes(sidecar_bytes)
     with pytest.raises(TrajectoryFileError, match=message) as info:
         Trajectory.load(path)
     assert isinstance(info.value, InvalidValueError) and "bad.csv" in str(info.value)
 
 
-def test_load_rejects_invalid_data_behind_a_valid_checksum(tmp_path, csv_bytes):
-    lines = csv_bytes.decode().splitlines()
-    header = json.loads(lines[0].removeprefix("# rigidmotion-trajectory "))
-    rows = [line.split(",") for line in lines[2:]]
-    rows[5][8] = "2.0"  # qw = 2: not a unit quaternion
-    matrix = np.array(rows, dtype=np.float64)
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda h: h["metadata"].update(reason="end_time"), r"data or header do not match the checksum"),
+        (
+            lambda h: h["metadata"]["events"].append({"name": "apogee", "time": 9.0}),
+            r"do not match the checksum",
+        ),
+        (lambda h: h.update(version=1), r"format version 1 is not supported"),
+        (lambda h: h.update(kind="7dof"), r"header kind '7dof'"),
+        (lambda h: h.update(rows="20"), r"header entry 'rows' is missing or not a int"),
+        (lambda h: h.update(format="other"), r"does not describe a 'rigidmotion.trajectory' file"),
+    ],
+)
+def test_load_rejects_an_edited_sidecar(tmp_path, csv_bytes, sidecar_bytes, edit, message):
+    header = json.loads(sidecar_bytes)
+    header["metadata"]["events"] = header["metadata"].get("events", [])
+    edit(header)
+    (tmp_path / "good.json").write_text(json.dumps(header))
+    with pytest.raises(TrajectoryFileError, match=message):
+        Trajectory.load(tmp_path / "good.csv")
+
+
+def test_an_edited_reason_in_a_real_run_is_refused(tmp_path):
+    metadata = {"reason": "ground_impact", "events": [{"name": "ground", "time": 1.0}]}
+    traj = Trajectory([0.0, 1.0], [[0, 0, 1], [0, 0, 0]], [[0, 0, -1], [0, 0, -1]], metadata=metadata)
+    traj.to_csv(tmp_path / "run.csv")
+    sidecar = tmp_path / "run.json"
+    sidecar.write_text(sidecar.read_text().replace("ground_impact", "end_time"))
+    with pytest.raises(TrajectoryFileError, match="edited file"):
+        Trajectory.load(tmp_path / "run.csv")
+
+
+def test_load_rejects_a_missing_or_corrupt_sidecar(tmp_path, csv_bytes):
+    (tmp_path / "good.json").unlink()
+    with pytest.raises(TrajectoryFileError, match=r"its header file '.*good.json' is missing"):
+        Trajectory.load(tmp_path / "good.csv")
+    (tmp_path / "good.json").write_text("{not json")
+    with pytest.raises(TrajectoryFileError, match=r"good.json' cannot be read \(truncated or corrupt file\)"):
+        Trajectory.load(tmp_path / "good.csv")
+
+
+def test_load_rejects_invalid_data_behind_a_valid_checksum(tmp_path, csv_bytes, sidecar_bytes):
     from rigidmotion.simulation._formats import _digest
 
-    header["sha256"] = _digest(matrix)
-    text = "\n".join(
-        ["# rigidmotion-trajectory " + json.dumps(header), lines[1], *(",".join(r) for r in rows)]
-    )
-    (tmp_path / "bad.csv").write_text(text + "\n")
+    lines = csv_bytes.decode().splitlines()
+    header = json.loads(sidecar_bytes)
+    rows = [line.split(",") for line in lines[1:]]
+    rows[5][8] = "2.0"  # qw = 2: not a unit quaternion
+    header["sha256"] = _digest(header, np.array(rows, dtype=np.float64))
+    (tmp_path / "bad.csv").write_text("\n".join([lines[0], *(",".join(r) for r in rows)]) + "\n")
+    (tmp_path / "bad.json").write_text(json.dumps(header))
     with pytest.raises(TrajectoryFileError, match=r"not a valid trajectory: quaternion rows must be unit"):
         Trajectory.load(tmp_path / "bad.csv")
 
@@ -373,8 +426,13 @@ def test_load_rejects_invalid_data_behind_a_valid_checksum(tmp_path, csv_bytes):
 def test_load_rejects_unknown_extensions_and_missing_files(tmp_path):
     with pytest.raises(TrajectoryFileError, match=r"unknown extension '.txt'; expected one of \['.csv'"):
         Trajectory.load(tmp_path / "run.txt")
-    with pytest.raises(FileNotFoundError, match="no trajectory file at"):
+    with pytest.raises(TrajectoryFileError, match=r"'.*absent.csv': there is no such file") as info:
         Trajectory.load(tmp_path / "absent.csv")
+    assert not isinstance(info.value, FileNotFoundError)
+    with pytest.raises(TrajectoryFileError, match=r"a folder without a manifest.json"):
+        Trajectory.load(tmp_path)
+    with pytest.raises(InvalidValueError, match=r"cannot be named .*run.json.*: .json is its sidecar"):
+        three_dof().to_csv(tmp_path / "run.json")
 
 
 def test_load_rejects_truncated_or_foreign_parquet(tmp_path):
@@ -395,6 +453,12 @@ def test_load_rejects_truncated_or_foreign_parquet(tmp_path):
     pq.write_table(changed.replace_schema_metadata(table.schema.metadata), tmp_path / "changed.parquet")
     with pytest.raises(TrajectoryFileError, match="do not match the checksum"):
         Trajectory.load(tmp_path / "changed.parquet")
+    header = json.loads(table.schema.metadata[b"rigidmotion.trajectory"])
+    header["metadata"]["scenario"] = "edited"
+    edited = table.replace_schema_metadata({b"rigidmotion.trajectory": json.dumps(header).encode()})
+    pq.write_table(edited, tmp_path / "edited.parquet")
+    with pytest.raises(TrajectoryFileError, match="data or header do not match the checksum"):
+        Trajectory.load(tmp_path / "edited.parquet")
     ints = table.set_column(1, "x_m", pa.array(np.zeros(20, dtype=np.int64)))
     pq.write_table(ints.replace_schema_metadata(table.schema.metadata), tmp_path / "ints.parquet")
     with pytest.raises(TrajectoryFileError, match="column 'x_m' has type int64, expected double"):

@@ -185,12 +185,15 @@ class Trajectory:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Trajectory:
-        """Read a trajectory written by :meth:`to_csv` or :meth:`to_parquet`.
+        """Read a trajectory written by :meth:`to_csv` or :meth:`to_parquet`, or a run's folder.
 
-        The format follows the extension (``.csv``, ``.parquet`` or ``.pq``). A
-        truncated, corrupt or foreign file raises
-        :class:`~rigidmotion.simulation.TrajectoryFileError`; a missing file raises
-        :class:`FileNotFoundError`.
+        The format follows the extension (``.csv``, ``.parquet`` or ``.pq``); a CSV
+        file needs its sidecar ``<name>.json`` (the header and checksum). ``path`` may
+        be a run's output folder: the trajectory its ``manifest.json`` lists is read.
+        A file in a folder with a manifest loads only if the manifest lists it with
+        its current content (a file left by an earlier run is refused). A missing,
+        truncated, corrupt, edited or foreign file raises
+        :class:`~rigidmotion.simulation.TrajectoryFileError` naming the path.
         """
         return _formats.load(cls, path)
 
@@ -346,11 +349,13 @@ class Trajectory:
     def to_dataframe(self) -> Any:
         """A pandas DataFrame with one column per component, units in the names.
 
-        Columns: ``t_s``, ``x_m y_m z_m``, ``vx_m_s vy_m_s vz_m_s``, ``speed_m_s``,
-        then for 6-DoF ``qw qx qy qz``, ``p_rad_s q_rad_s r_rad_s``, ``roll_rad
-        pitch_rad yaw_rad``, then each variable and probe (``name`` or
-        ``name_x name_y name_z``; quaternions ``name_w ... name_z``). The metadata
-        are in ``DataFrame.attrs["metadata"]``. Needs the ``data`` extra (pandas).
+        Columns are named ``<quantity>_<unit>`` (``/`` written ``_``, ``^`` dropped, ``-``
+        for dimensionless or no unit): ``t_s``, ``x_m y_m z_m``, ``vx_m_s vy_m_s
+        vz_m_s``, ``speed_m_s``, then for 6-DoF ``qw_- qx_- qy_- qz_-``, ``p_rad_s
+        q_rad_s r_rad_s``, ``roll_rad pitch_rad yaw_rad``, then each variable and probe
+        (``name_<unit>`` or ``name_x_<unit> name_y_<unit> name_z_<unit>``; quaternions
+        ``name_w_-`` ...), the unit from ``metadata["units"]``. The metadata are in
+        ``DataFrame.attrs["metadata"]``. Needs the ``data`` extra (pandas).
 
         >>> Trajectory([0.0], [[0, 0, 0]], [[0, 0, 0]]).to_dataframe().columns[:4].tolist()  # doctest: +SKIP
         ['t_s', 'x_m', 'y_m', 'z_m']
@@ -358,12 +363,13 @@ class Trajectory:
         return _formats.to_dataframe(self)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
-        """Write a CSV file atomically (no extra needed); returns the path.
+        """Write a CSV file and its sidecar ``<name>.json``, atomically; returns the CSV path.
 
-        The first line is ``# rigidmotion-trajectory {json}`` (format version, kinds,
-        row count, a SHA-256 of the data and the metadata); the second holds the
-        column names of :meth:`to_dataframe`; floats are written with ``repr`` so
-        they read back exactly. ``pandas.read_csv(path, comment="#")`` reads it too.
+        The CSV file holds one line of column names (those of :meth:`to_dataframe`)
+        and one line of values per sample, written with ``repr`` so that they read
+        back exactly: ``pandas.read_csv(path)`` and spreadsheets read it with no
+        options. The sidecar holds the format version, kinds, row count, metadata and
+        a SHA-256 of the header and the data; :meth:`load` needs both files.
 
         >>> import tempfile, pathlib
         >>> path = pathlib.Path(tempfile.mkdtemp()) / "run.csv"
