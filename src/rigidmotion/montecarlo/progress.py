@@ -10,7 +10,7 @@ ensemble does not look faster than it is).
 >>> p = EnsembleProgress(total=4, already=2, stream=out, bar=False, clock=iter(range(100)).__next__)
 >>> p.update({"status": "ok"}); p.update({"status": "failed"}); p.close()
 >>> print(out.getvalue().strip().splitlines()[-1])
-montecarlo: 4/4 runs (1 failed), 0.67 runs/s, done in 3 s
+montecarlo: 4/4 runs (1 failed), 0.50 runs/s, done in 4 s
 """
 
 from __future__ import annotations

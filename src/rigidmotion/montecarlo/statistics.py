@@ -66,9 +66,10 @@ def _stats(values: np.ndarray) -> dict[str, float]:
 def summarize(results: Any, probability: float = 0.95) -> dict[str, Any]:
     """Counts, apogee and impact statistics, and the impact dispersion ellipse of a results DataFrame.
 
-    >>> import pandas as pd
     Runs whose status is not ``"ok"`` (``"invalid"`` draws, ``"failed"`` runs) are
     counted, not included in the statistics.
+
+    >>> import pandas as pd
 
     >>> import pandas as pd
     >>> df = pd.DataFrame({"status": ["ok", "failed", "invalid"], "apogee_altitude_asl_m": [10.0, None, None],
