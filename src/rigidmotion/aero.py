@@ -72,7 +72,7 @@ from typing import Any
 
 from ._validation import finite_float, non_negative_float, positive_float
 from .errors import InvalidTypeError, InvalidValueError, UnknownNameError
-from .vector import Vector, as_vector
+from .vector import Vector, as_vector, vector_angle
 
 __all__ = [
     "AERO_PARAMETERS",
@@ -81,17 +81,21 @@ __all__ = [
     "BodyAxes",
     "aero_parameter",
     "aero_parameters",
+    "air_speed",
     "air_velocity_body",
     "air_velocity_global",
     "airspeed",
     "altitude",
     "angle_of_attack",
     "dynamic_pressure",
+    "dynamic_pressure_of",
     "mach_number",
+    "plane_angle",
     "prandtl_glauert_factor",
     "reynolds_number",
     "roll_angle",
     "sideslip_angle",
+    "total_angle",
     "total_angle_of_attack",
     "unit_reynolds_number",
 ]
@@ -182,7 +186,7 @@ def air_velocity_body(state: Any, conditions: Any) -> Vector:
 def airspeed(state: Any, conditions: Any) -> float:
     """True airspeed ``|v - wind|``, m/s (any state)."""
     v, w = state.velocity, conditions.wind
-    return math.hypot(v[0] - w[0], v[1] - w[1], v[2] - w[2])
+    return air_speed(v[0], v[1], v[2], w[0], w[1], w[2])
 
 
 def mach_number(state: Any, conditions: Any) -> float:
@@ -197,8 +201,7 @@ def mach_number(state: Any, conditions: Any) -> float:
 
 def dynamic_pressure(state: Any, conditions: Any) -> float:
     """``rho V^2 / 2`` with the airspeed V, Pa."""
-    speed = airspeed(state, conditions)
-    return 0.5 * conditions.density * speed * speed
+    return dynamic_pressure_of(conditions.density, airspeed(state, conditions))
 
 
 def unit_reynolds_number(state: Any, conditions: Any) -> float:
@@ -214,6 +217,34 @@ def reynolds_number(state: Any, conditions: Any, length: float) -> float:
 def altitude(state: Any, conditions: Any) -> float:
     """The conditions' altitude, m (the registry's ``Altitude``)."""
     return conditions.altitude
+
+
+# ---------------------------------------------------------------------- plain-float formulas
+def air_speed(vx: float, vy: float, vz: float, wx: float, wy: float, wz: float) -> float:
+    """``|v - wind|``, m/s (plain floats; the formula of :func:`airspeed`)."""
+    return math.hypot(vx - wx, vy - wy, vz - wz)
+
+
+def dynamic_pressure_of(density: float, speed: float) -> float:
+    """``rho V^2 / 2``, Pa (plain floats; the formula of :func:`dynamic_pressure`)."""
+    return 0.5 * density * speed * speed
+
+
+def plane_angle(u_forward: float, u_axis: float) -> float:
+    """``atan2(u.a, -u.f)`` from the components of ``u`` along ``f`` and ``a`` (0 when both are 0).
+
+    The angle of attack (``a = alpha_axis``) and the sideslip (``a = beta_axis``).
+    """
+    if u_forward == 0.0 and u_axis == 0.0:
+        return 0.0
+    return _atan2(u_axis, -u_forward)
+
+
+def total_angle(ux: float, uy: float, uz: float, fx: float, fy: float, fz: float) -> float:
+    """Angle between the body-axis air velocity ``u`` and ``-f``, in [0, pi] (0 when ``u = 0``)."""
+    if ux * ux + uy * uy + uz * uz == 0.0:
+        return 0.0
+    return vector_angle(ux, uy, uz, -fx, -fy, -fz)
 
 
 # ---------------------------------------------------------------------- angles
@@ -232,26 +263,21 @@ def total_angle_of_attack(state: Any, conditions: Any, axes: BodyAxes = MAPLEAF_
     >>> round(math.degrees(total_angle_of_attack(s, _calm())), 12)
     45.0
     """
-    u = air_velocity_body(state, conditions)
-    if u.norm_squared() == 0.0:
-        return 0.0
-    return u.angle_to(-axes.forward)
+    ux, uy, uz = air_velocity_body(state, conditions)
+    fx, fy, fz = axes.forward
+    return total_angle(ux, uy, uz, fx, fy, fz)
 
 
 def angle_of_attack(state: Any, conditions: Any, axes: BodyAxes = MAPLEAF_AXES) -> float:
     """Pitch-plane angle ``atan2(u.p, -u.f)``, radians (0 at zero airspeed)."""
     uf, up, _ = _components(state, conditions, axes)
-    if uf == 0.0 and up == 0.0:
-        return 0.0
-    return _atan2(up, -uf)
+    return plane_angle(uf, up)
 
 
 def sideslip_angle(state: Any, conditions: Any, axes: BodyAxes = MAPLEAF_AXES) -> float:
     """Yaw-plane angle ``atan2(u.s, -u.f)``, radians (0 at zero airspeed)."""
     uf, _, us = _components(state, conditions, axes)
-    if uf == 0.0 and us == 0.0:
-        return 0.0
-    return _atan2(us, -uf)
+    return plane_angle(uf, us)
 
 
 def roll_angle(state: Any, conditions: Any, axes: BodyAxes = MAPLEAF_AXES) -> float:

@@ -21,10 +21,13 @@ __all__ = [
     "InvalidTypeError",
     "InvalidValueError",
     "MassPropertiesError",
+    "MaxStepsError",
     "NonFiniteError",
+    "NotCompilable",
     "RigidMotionError",
     "ScenarioError",
     "StepSizeError",
+    "StiffnessError",
     "TableError",
     "TableauError",
     "UnknownNameError",
@@ -81,5 +84,20 @@ class StepSizeError(IntegrationError):
     """An adaptive step cannot meet its tolerance at the minimum step size."""
 
 
+class MaxStepsError(IntegrationError):
+    """An integration reached its ``max_steps`` limit, or cannot reach its end within it."""
+
+
+class StiffnessError(MaxStepsError):
+    """The problem appears stiff: the explicit method's step is held at its stability limit."""
+
+
 class EventError(IntegrationError):
     """An event function misbehaves (non-finite value, wrong type)."""
+
+
+class NotCompilable(RigidMotionError, TypeError):  # noqa: N818 - the name the engine reports
+    """A model cannot run on the compiled engine (a user callback, an unknown block).
+
+    The message names the object and why, in one line; the Python path still runs it.
+    """

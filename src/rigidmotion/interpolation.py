@@ -49,15 +49,40 @@ __all__ = [
     "cubic_hermite",
     "interpolate_linear",
     "interpolation_weights",
+    "segment_weights",
 ]
 
 _isfinite = math.isfinite
+_new = tuple.__new__
 _OUTSIDE_1D = ("clamp", "raise")
 _OUTSIDE_ND = ("nearest", "clamp", "raise")
 
 
 class OutsideTableWarning(UserWarning):
     """A look-up fell outside a table and was answered by the table's fallback policy."""
+
+
+def _segment_index(keys: Any, x: float) -> int:
+    """``bisect_right(keys, x) - 1`` (the compiled engine substitutes ``numpy.searchsorted``)."""
+    return bisect_right(keys, x) - 1
+
+
+def segment_weights(keys: Any, x: float) -> tuple[int, float, int, float]:
+    """``(i_lo, w_lo, i_hi, w_hi)`` of a linear interpolation at ``x``, clamped outside the keys.
+
+    Plain floats (``keys`` a list or a 1-D float64 array, strictly increasing): the
+    formula of :meth:`LinearTable.weights`, ``y = y[i_lo] w_lo + y[i_hi] w_hi``.
+    """
+    n = len(keys)
+    if n == 1:
+        return 0, 1.0, 0, 0.0
+    i = _segment_index(keys, x)
+    if i < 0:
+        return 0, 1.0, 1, 0.0
+    if i >= n - 1:
+        return n - 2, 0.0, n - 1, 1.0
+    t = (x - keys[i]) / (keys[i + 1] - keys[i])
+    return i, 1.0 - t, i + 1, t
 
 
 class InterpolationWeights(NamedTuple):
@@ -213,18 +238,9 @@ class LinearTable:
         """
         x = _scalar_query(x)
         keys = self._klist
-        n = self._n
         if (x < keys[0] or x > keys[-1]) and self._outside == "raise":
             raise self._out_of_range(x)
-        if n == 1:
-            return InterpolationWeights(0, 1.0, 0, 0.0)
-        i = bisect_right(keys, x) - 1
-        if i < 0:
-            return InterpolationWeights(0, 1.0, 1, 0.0)
-        if i >= n - 1:
-            return InterpolationWeights(n - 2, 0.0, n - 1, 1.0)
-        t = (x - keys[i]) / (keys[i + 1] - keys[i])
-        return InterpolationWeights(i, 1.0 - t, i + 1, t)
+        return _new(InterpolationWeights, segment_weights(keys, x))
 
     def __call__(self, x: Any) -> Any:
         if type(x) is float or type(x) is int:

@@ -69,6 +69,25 @@ def _sinc_half_and_cos_half(angle: float) -> tuple[float, float]:
     return _sin(half) / angle, _cos(half)
 
 
+
+def quaternion_rotate(
+    w: float, x: float, y: float, z: float, vx: float, vy: float, vz: float
+) -> tuple[float, float, float]:
+    """Rotate ``v`` by the rotation of ``q / |q|`` (plain floats; :meth:`Quaternion.rotate`).
+
+    ``v' = v + k (w (u x v) + u x (u x v))`` with ``u = (x, y, z)`` and ``k = 2 / |q|^2``.
+    """
+    k = 2.0 / (w * w + x * x + y * y + z * z)
+    cx = y * vz - z * vy
+    cy = z * vx - x * vz
+    cz = x * vy - y * vx
+    return (
+        vx + k * (w * cx + y * cz - z * cy),
+        vy + k * (w * cy + z * cx - x * cz),
+        vz + k * (w * cz + x * cy - y * cx),
+    )
+
+
 class Quaternion(tuple):
     """An immutable quaternion ``w + x i + y j + z k`` (Hamilton, scalar first).
 
@@ -370,22 +389,10 @@ class Quaternion(tuple):
         """
         w, x, y, z = self
         vx, vy, vz = vector
-        n2 = w * w + x * x + y * y + z * z
-        if n2 == 0.0:
-            raise InvalidValueError("the zero quaternion does not represent a rotation")
-        k = 2.0 / n2
-        # v' = v + k*(w (u x v) + u x (u x v)), u = (x, y, z)
-        cx = y * vz - z * vy
-        cy = z * vx - x * vz
-        cz = x * vy - y * vx
-        return _new(
-            Vector,
-            (
-                vx + k * (w * cx + y * cz - z * cy),
-                vy + k * (w * cy + z * cx - x * cz),
-                vz + k * (w * cz + x * cy - y * cx),
-            ),
-        )
+        try:
+            return _new(Vector, quaternion_rotate(w, x, y, z, vx, vy, vz))
+        except ZeroDivisionError:
+            raise InvalidValueError("the zero quaternion does not represent a rotation") from None
 
     def rotate_inverse(self, vector: Vector) -> Vector:
         """Rotate ``vector`` by the inverse rotation (global to body for an orientation)."""

@@ -82,6 +82,30 @@ def _rescaled(v: tuple[float, ...], largest: float) -> tuple[float, ...]:
     return (math.ldexp(v[0], shift), math.ldexp(v[1], shift), math.ldexp(v[2], shift))
 
 
+def vector_angle(ax: float, ay: float, az: float, bx: float, by: float, bz: float) -> float:
+    """Angle between two non-zero vectors ``a`` and ``b``, radians in [0, pi] (plain floats).
+
+    ``atan2(|a x b|, a . b)``, with exact products near (anti)parallel; the formula of
+    :meth:`Vector.angle_to` (which checks its arguments, then calls this).
+    """
+    size_a = max(abs(ax), abs(ay), abs(az))
+    size_b = max(abs(bx), abs(by), abs(bz))
+    if not (_SAFE_LOW < size_a < _SAFE_HIGH):
+        ax, ay, az = _rescaled((ax, ay, az), size_a)
+    if not (_SAFE_LOW < size_b < _SAFE_HIGH):
+        bx, by, bz = _rescaled((bx, by, bz), size_b)
+    dot = ax * bx + ay * by + az * bz
+    sine = math.hypot(ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx)
+    if sine < abs(dot):
+        # Near (anti)parallel the plain cross product loses about log10(1/sin) digits.
+        sine = math.hypot(
+            _difference_of_products(ay, bz, az, by),
+            _difference_of_products(az, bx, ax, bz),
+            _difference_of_products(ax, by, ay, bx),
+        )
+    return _atan2(sine, dot)
+
+
 class Vector(tuple):
     """An immutable 3-vector of floats, in SI units.
 
@@ -342,28 +366,11 @@ class Vector(tuple):
             raise InvalidTypeError(f"angle_to needs a Vector, got {other!r}")
         a = tuple(self)
         b = tuple(other)
-        size_a = max(abs(a[0]), abs(a[1]), abs(a[2]))
-        size_b = max(abs(b[0]), abs(b[1]), abs(b[2]))
-        if size_a == 0.0 or size_b == 0.0:
+        if max(abs(a[0]), abs(a[1]), abs(a[2])) == 0.0 or max(abs(b[0]), abs(b[1]), abs(b[2])) == 0.0:
             raise InvalidValueError(
                 f"the angle between {self!r} and {other!r} is undefined: a vector has zero length"
             )
-        if not (_SAFE_LOW < size_a < _SAFE_HIGH):
-            a = _rescaled(a, size_a)
-        if not (_SAFE_LOW < size_b < _SAFE_HIGH):
-            b = _rescaled(b, size_b)
-        ax, ay, az = a
-        bx, by, bz = b
-        dot = ax * bx + ay * by + az * bz
-        sine = math.hypot(ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx)
-        if sine < abs(dot):
-            # Near (anti)parallel the plain cross product loses about log10(1/sin) digits.
-            sine = math.hypot(
-                _difference_of_products(ay, bz, az, by),
-                _difference_of_products(az, bx, ax, bz),
-                _difference_of_products(ax, by, ay, bx),
-            )
-        return _atan2(sine, dot)
+        return vector_angle(a[0], a[1], a[2], b[0], b[1], b[2])
 
 
 class AngularVelocity(Vector):

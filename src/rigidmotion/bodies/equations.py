@@ -32,7 +32,7 @@ from ..vector import Vector, as_vector
 from ._base import callback_name, check_callback_result_finite
 from .kernels import angular_acceleration, inverse_symmetric, rotate
 
-__all__ = ["SixDoFEquations", "ThreeDoFEquations"]
+__all__ = ["SixDoFEquations", "ThreeDoFEquations", "equations_of"]
 
 _ZERO6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 _ZERO3 = (0.0, 0.0, 0.0)
@@ -51,9 +51,10 @@ def _mass_properties(inertia: Inertia, rate: InertiaRate) -> tuple[Any, ...]:
 class _GravityTerm:
     """Resolves the ``gravity`` option: None, a constant Vector, a model or a callable."""
 
-    __slots__ = ("constant", "model")
+    __slots__ = ("constant", "model", "source")
 
     def __init__(self, gravity: Any) -> None:
+        self.source = gravity
         self.model = None
         self.constant = _ZERO3
         if gravity is None:
@@ -89,12 +90,13 @@ class SixDoFEquations:
         Global-frame gravitational acceleration added to ``F/m``.
     """
 
-    __slots__ = ("_constant", "_forces", "_gravity", "_inertia")
+    __slots__ = ("_constant", "_forces", "_gravity", "_inertia", "_source")
 
     def __init__(self, forces: Any, inertia: Any, gravity: Any = None) -> None:
         if not callable(forces):
             raise InvalidTypeError(f"forces must be callable as forces(t, state), got {forces!r}")
         self._forces = forces
+        self._source = inertia
         self._gravity = _GravityTerm(gravity)
         if isinstance(inertia, Inertia):
             self._constant = _mass_properties(inertia, ZERO_RATE)
@@ -106,6 +108,21 @@ class SixDoFEquations:
             raise InvalidTypeError(
                 f"inertia must be an Inertia or a callable inertia(t, state), got {inertia!r}"
             )
+
+    @property
+    def forces(self) -> Any:
+        """The force callback."""
+        return self._forces
+
+    @property
+    def inertia(self) -> Any:
+        """The ``inertia`` argument: an Inertia or a callable."""
+        return self._source
+
+    @property
+    def gravity(self) -> Any:
+        """The ``gravity`` argument (None, a Vector, a model or a callable)."""
+        return self._gravity.source
 
     def mass_properties(self, t: float, state: Any) -> tuple[Any, ...]:
         """``(mass, cg, J, J^-1, J')`` at ``t`` (cg as 3 floats, tensors as 6 unique entries)."""
@@ -190,6 +207,21 @@ class ThreeDoFEquations:
         else:
             self._mass, self._mass_fn = _mass_value(mass, "mass"), None
 
+    @property
+    def forces(self) -> Any:
+        """The force callback."""
+        return self._forces
+
+    @property
+    def mass_source(self) -> Any:
+        """The ``mass`` argument: a number, an Inertia or a callable."""
+        return self._mass_fn if self._mass_fn is not None else self._mass
+
+    @property
+    def gravity(self) -> Any:
+        """The ``gravity`` argument (None, a Vector, a model or a callable)."""
+        return self._gravity.source
+
     def mass(self, t: float, state: Any) -> float:
         """The mass at ``t``, kg."""
         if self._mass_fn is None:
@@ -226,3 +258,14 @@ def _mass_value(value: Any, name: str) -> float:
     if isinstance(value, Inertia):
         return value.mass
     return positive_float(value, name)
+
+
+def equations_of(body: Any) -> SixDoFEquations | ThreeDoFEquations:
+    """The equations of motion of a body of this package (what its callbacks are).
+
+    Raises InvalidTypeError for anything else.
+    """
+    equations = getattr(body, "_equations", None)  # the bodies package's own attribute
+    if not isinstance(equations, SixDoFEquations | ThreeDoFEquations):
+        raise InvalidTypeError(f"expected a RigidBody or RigidBody3DoF, got {body!r}")
+    return equations

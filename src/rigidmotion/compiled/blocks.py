@@ -2,8 +2,8 @@
 
 Every block is a jitted scalar function, callable from other jitted code (your own
 model) and from Python. Aerodynamic formulas are those of
-:mod:`rigidmotion.forcemodels.formulas` (jitted from their source); gravity follows
-:mod:`rigidmotion.environment.gravity` (tests check both to round-off).
+:mod:`rigidmotion.forcemodels.formulas` and gravity those of
+:mod:`rigidmotion.environment.gravity` (jitted from their source).
 
 Tables (``keys``, ``values``) are 1-D float64 arrays with strictly increasing keys,
 interpolated linearly and held at the ends (:func:`rigidmotion.forcemodels.formulas.lookup`).
@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from ..environment.gravity import j2_acceleration, point_mass_acceleration
 from ..forcemodels.formulas import damping_moment, drag_force, impulse_and_thrust, lookup
 from ._jit import njit
 
@@ -37,23 +38,19 @@ __all__ = [
 
 @njit
 def gravity_point_mass(mu: float, x: float, y: float, z: float) -> tuple[float, float, float]:
-    """``g = -mu r / |r|^3`` (global frame, origin at the attracting centre)."""
-    r2 = x * x + y * y + z * z
-    k = -mu / (r2 * math.sqrt(r2))
-    return k * x, k * y, k * z
+    """``g = -mu r / |r|^3`` (global frame, origin at the attracting centre).
+
+    :func:`rigidmotion.environment.gravity.point_mass_acceleration`, jitted.
+    """
+    return point_mass_acceleration(mu, x, y, z)
 
 
 @njit
 def gravity_j2(
     mu: float, radius: float, j2: float, x: float, y: float, z: float
 ) -> tuple[float, float, float]:
-    """Point mass plus the J2 zonal term, as :class:`~rigidmotion.environment.J2Gravity`."""
-    r2 = x * x + y * y + z * z
-    r = math.sqrt(r2)
-    k = -mu / (r2 * r)
-    c = 1.5 * j2 * radius * radius / r2
-    s = 5.0 * z * z / r2
-    return k * x * (1.0 + c * (1.0 - s)), k * y * (1.0 + c * (1.0 - s)), k * z * (1.0 + c * (3.0 - s))
+    """Point mass plus the J2 zonal term: :func:`rigidmotion.environment.gravity.j2_acceleration`."""
+    return j2_acceleration(mu, radius, j2, x, y, z)
 
 
 @njit

@@ -17,7 +17,6 @@ The U.S. Standard Atmosphere 1976 is in :mod:`rigidmotion.environment.ussa76`.
 
 from __future__ import annotations
 
-import csv
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
@@ -26,9 +25,10 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from .._csv import read_numeric_csv
 from .._validation import positive_float
 from ..errors import InvalidTypeError, NonFiniteError, TableError, UnknownNameError
-from ..interpolation import LinearTable, _sorted_keys
+from ..interpolation import LinearTable, _sorted_keys, segment_weights
 
 __all__ = [
     "AIR_GAMMA",
@@ -39,7 +39,9 @@ __all__ = [
     "AtmosphereProperties",
     "ConstantAtmosphere",
     "TableAtmosphere",
+    "sutherland_law",
     "sutherland_viscosity",
+    "table_atmosphere_properties",
 ]
 
 # U.S. Standard Atmosphere 1976 (NOAA-S/T 76-1562), section 1.2 and eq. (51):
@@ -71,6 +73,31 @@ class AtmosphereProperties(NamedTuple):
     """Dynamic viscosity, Pa s."""
 
 
+def sutherland_law(temperature: float, beta: float = SUTHERLAND_BETA, s: float = SUTHERLAND_S) -> float:
+    """Sutherland's law ``beta T^1.5 / (T + S)`` for a float temperature (plain floats), Pa s."""
+    return beta * temperature * _sqrt(temperature) / (temperature + s)
+
+
+def table_atmosphere_properties(
+    keys: Any, temperature: Any, log_pressure: Any, log_density: Any, speed_of_sound: Any,
+    viscosity: Any, gas_constant: float, gamma: float, h: float,
+) -> tuple[float, float, float, float, float]:  # fmt: skip
+    """``(T, p, rho, a, mu)`` of a :class:`TableAtmosphere` at ``h`` (plain floats).
+
+    Columns are lists or 1-D float64 arrays over ``keys``; pressure and density are
+    their logarithms. An empty density, speed-of-sound or viscosity column is derived
+    from T and p (``p / (R T)``, ``sqrt(gamma R T)``, Sutherland's law).
+    """
+    i, wi, j, wj = segment_weights(keys, h)
+    t = temperature[i] * wi + temperature[j] * wj
+    p = _exp(log_pressure[i] * wi + log_pressure[j] * wj)
+    rho = _exp(log_density[i] * wi + log_density[j] * wj) if len(log_density) else p / (gas_constant * t)
+    a = (speed_of_sound[i] * wi + speed_of_sound[j] * wj if len(speed_of_sound)
+         else _sqrt(gamma * gas_constant * t))  # fmt: skip
+    mu = viscosity[i] * wi + viscosity[j] * wj if len(viscosity) else sutherland_law(t)
+    return t, p, rho, a, mu
+
+
 def sutherland_viscosity(temperature: Any, beta: float = SUTHERLAND_BETA, s: float = SUTHERLAND_S) -> Any:
     """Dynamic viscosity by Sutherland's law, ``beta T^1.5 / (T + S)`` (Pa s).
 
@@ -78,7 +105,7 @@ def sutherland_viscosity(temperature: Any, beta: float = SUTHERLAND_BETA, s: flo
     1.78938e-05
     """
     if type(temperature) is float:
-        return beta * temperature * _sqrt(temperature) / (temperature + s)
+        return sutherland_law(temperature, beta, s)
     t = np.asarray(temperature, dtype=np.float64)
     return beta * t * np.sqrt(t) / (t + s)
 
@@ -295,7 +322,7 @@ class TableAtmosphere(Atmosphere):
     284.9
     """
 
-    __slots__ = ("_column_lists", "_columns", "_keys", "_log_columns")
+    __slots__ = ("_column_lists", "_columns", "_keys", "_log_columns", "_plain")
 
     def __init__(
         self,
@@ -331,6 +358,7 @@ class TableAtmosphere(Atmosphere):
         self._log_columns = {n for n in ("pressure", "density") if n in columns}
         self._columns = {n: (np.log(c) if n in self._log_columns else c) for n, c in columns.items()}
         self._column_lists = {n: c.tolist() for n, c in self._columns.items()}
+        self._plain = (keys.keys.tolist(), *(self._column_lists.get(n, []) for n in _COLUMNS[1:]))
 
     @classmethod
     def from_csv(
@@ -347,12 +375,8 @@ class TableAtmosphere(Atmosphere):
         unknown = set(names) - set(_COLUMNS)
         if unknown:
             raise UnknownNameError(f"unknown column(s) {sorted(unknown)}; known: {list(_COLUMNS)}")
-        with open(path, newline="", encoding="utf-8") as handle:
-            lines = [line for line in handle if line.strip() and not line.lstrip().startswith("#")]
-        rows = list(csv.reader(lines))
-        if not rows:
-            raise TableError(f"{path}: no header row found")
-        header = [h.strip() for h in rows[0]]
+        table = read_numeric_csv(path, header=True)  # the rules of rigidmotion._csv
+        header, rows = list(table.header or ()), table.rows
         data: dict[str, list[float]] = {}
         for ours, theirs in names.items():
             if theirs not in header:
@@ -361,18 +385,18 @@ class TableAtmosphere(Atmosphere):
                 continue
             j = header.index(theirs)
             try:
-                data[ours] = [float(row[j]) for row in rows[1:]]
+                data[ours] = [float(row[j]) for row in rows]
             except (ValueError, IndexError) as exc:
                 raise TableError(f"{path}: column {theirs!r} has a missing or non-numeric entry") from exc
         return cls(**data, **options)
 
     def _scalar(self, h: float) -> tuple[float, float, float, float, float]:
-        i, wi, j, wj = self._keys.weights(h)
-        values = {}
-        for name, column in self._column_lists.items():
-            v = column[i] * wi + column[j] * wj
-            values[name] = _exp(v) if name in self._log_columns else v
-        return self._complete(values)
+        return table_atmosphere_properties(*self._plain, self._gas_constant, self._gamma, h)
+
+    @property
+    def columns(self) -> tuple[list[float], ...]:
+        """``(keys, T, log p, log rho, a, mu)`` as lists (empty: derived), for compiled twins."""
+        return tuple(list(c) for c in self._plain)
 
     def _array(self, h: np.ndarray) -> tuple[np.ndarray, ...]:
         keys = self._keys.keys

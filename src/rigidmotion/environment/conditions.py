@@ -27,7 +27,14 @@ from .gravity import GravityModel, UniformGravity
 from .ussa76 import StandardAtmosphere1976
 from .wind import WindModel, as_wind_model
 
-__all__ = ["Environment", "FlatEarthAltitude", "LocalConditions", "SphericalEarthAltitude"]
+__all__ = [
+    "Environment",
+    "FlatEarthAltitude",
+    "LocalConditions",
+    "SphericalEarthAltitude",
+    "flat_earth_altitude",
+    "spherical_earth_altitude",
+]
 
 _isfinite = math.isfinite
 
@@ -62,6 +69,16 @@ class LocalConditions(NamedTuple):
         return self.dynamic_viscosity / self.density
 
 
+def flat_earth_altitude(z: float, elevation: float) -> float:
+    """``z + elevation`` (plain floats; :class:`FlatEarthAltitude`)."""
+    return z + elevation
+
+
+def spherical_earth_altitude(x: float, y: float, z: float, radius: float) -> float:
+    """``|r| - radius`` (plain floats; :class:`SphericalEarthAltitude`)."""
+    return math.hypot(x, y, z) - radius
+
+
 class FlatEarthAltitude:
     """Altitude of a flat-Earth global frame with z up: ``position.z + elevation``.
 
@@ -85,7 +102,7 @@ class FlatEarthAltitude:
         return self._elevation
 
     def __call__(self, position: Vector) -> float:
-        return position[2] + self._elevation
+        return flat_earth_altitude(position[2], self._elevation)
 
     def __repr__(self) -> str:
         return f"FlatEarthAltitude({self._elevation!r})"
@@ -111,7 +128,7 @@ class SphericalEarthAltitude:
         return self._radius
 
     def __call__(self, position: Vector) -> float:
-        return math.hypot(position[0], position[1], position[2]) - self._radius
+        return spherical_earth_altitude(position[0], position[1], position[2], self._radius)
 
     def __repr__(self) -> str:
         return f"SphericalEarthAltitude({self._radius!r})"

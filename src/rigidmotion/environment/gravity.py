@@ -48,6 +48,8 @@ __all__ = [
     "J2Gravity",
     "PointMassGravity",
     "UniformGravity",
+    "j2_acceleration",
+    "point_mass_acceleration",
 ]
 
 STANDARD_GRAVITY = 9.80665
@@ -64,6 +66,25 @@ def _mass_and_cg(mass: Any) -> tuple[float, Vector]:
     if hasattr(mass, "mass") and hasattr(mass, "cg"):
         return positive_float(mass.mass, "mass"), as_vector(mass.cg, "cg")
     return positive_float(mass, "mass"), Vector.zero()
+
+
+def point_mass_acceleration(mu: float, x: float, y: float, z: float) -> tuple[float, float, float]:
+    """``g = -mu r / |r|^3`` (plain floats; the formula of :class:`PointMassGravity`)."""
+    r2 = x * x + y * y + z * z
+    k = -mu / (r2 * _sqrt(r2))
+    return k * x, k * y, k * z
+
+
+def j2_acceleration(
+    mu: float, radius: float, j2: float, x: float, y: float, z: float
+) -> tuple[float, float, float]:
+    """Point mass plus the J2 zonal term (plain floats; the formula of :class:`J2Gravity`)."""
+    r2 = x * x + y * y + z * z
+    k = -mu / (r2 * _sqrt(r2))
+    c = 1.5 * j2 * radius * radius / r2
+    s = 5.0 * z * z / r2
+    equatorial = k * (1.0 + c * (1.0 - s))
+    return equatorial * x, equatorial * y, k * (1.0 + c * (3.0 - s)) * z
 
 
 class GravityModel(ABC):
@@ -182,8 +203,7 @@ class PointMassGravity(GravityModel):
         r2 = x * x + y * y + z * z
         if r2 == 0.0:
             raise InvalidValueError("gravity of a point mass is undefined at its centre (position 0, 0, 0)")
-        k = -self._mu / (r2 * _sqrt(r2))
-        return _new(Vector, (k * x, k * y, k * z))
+        return _new(Vector, point_mass_acceleration(self._mu, x, y, z))
 
     __call__ = acceleration
 
@@ -244,11 +264,7 @@ class J2Gravity(GravityModel):
         r2 = x * x + y * y + z * z
         if r2 == 0.0:
             raise InvalidValueError("J2 gravity is undefined at the planet's centre (position 0, 0, 0)")
-        k = -self._mu / (r2 * _sqrt(r2))
-        c = 1.5 * self._j2 * self._radius * self._radius / r2
-        s = 5.0 * z * z / r2
-        equatorial = k * (1.0 + c * (1.0 - s))
-        return _new(Vector, (equatorial * x, equatorial * y, k * (1.0 + c * (3.0 - s)) * z))
+        return _new(Vector, j2_acceleration(self._mu, self._radius, self._j2, x, y, z))
 
     __call__ = acceleration
 

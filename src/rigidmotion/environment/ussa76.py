@@ -35,9 +35,10 @@ from .atmosphere import (
     SUTHERLAND_BETA,
     SUTHERLAND_S,
     Atmosphere,
+    sutherland_law,
 )
 
-__all__ = ["StandardAtmosphere1976", "geometric_altitude", "geopotential_altitude"]
+__all__ = ["StandardAtmosphere1976", "geometric_altitude", "geopotential_altitude", "ussa76_properties"]
 
 R_STAR = 8314.32  # J/(kmol K), USSA76 1.2
 M0 = 28.9644  # kg/kmol, sea-level mean molecular weight
@@ -104,6 +105,34 @@ def geometric_altitude(h: Any) -> Any:
     return R0 * h / (R0 - h)
 
 
+def _layer(h: float) -> int:
+    """Index of the layer whose base is at or below ``h`` (``bisect_right - 1``; compiled: a loop)."""
+    return bisect_right(_H_BASE, h) - 1
+
+
+def ussa76_properties(z: float) -> tuple[float, float, float, float, float]:
+    """``(T, p, rho, a, mu)`` at geometric altitude ``z`` (m) in [-5000, 86000] (plain floats).
+
+    The formula of :class:`StandardAtmosphere1976` (see the module docstring).
+    """
+    h = R0 * z / (R0 + z)
+    b = _layer(h)
+    if b < 0:
+        b = 0
+    lapse, tb, pb = _LAPSE[b], _T_BASE[b], _P_BASE[b]
+    dh = h - _H_BASE[b]
+    if lapse == 0.0:
+        tm = tb
+        p = pb * _exp(-_GMR * dh / tb)
+    else:
+        tm = tb + lapse * dh
+        p = pb * (tb / tm) ** (_GMR / lapse)
+    rho = p / (_R_AIR * tm)
+    a = _sqrt(AIR_GAMMA * _R_AIR * tm)
+    t = tm if z <= _RATIO_Z0 else tm * _molecular_weight_ratio(z)
+    return t, p, rho, a, sutherland_law(t)
+
+
 class StandardAtmosphere1976(Atmosphere):
     """U.S. Standard Atmosphere 1976, -5 km to 86 km geometric altitude.
 
@@ -134,23 +163,7 @@ class StandardAtmosphere1976(Atmosphere):
         return f"StandardAtmosphere1976(outside={self._outside!r})"
 
     def _scalar(self, z: float) -> tuple[float, float, float, float, float]:
-        h = R0 * z / (R0 + z)
-        b = bisect_right(_H_BASE, h) - 1
-        if b < 0:
-            b = 0
-        lapse, tb, pb = _LAPSE[b], _T_BASE[b], _P_BASE[b]
-        dh = h - _H_BASE[b]
-        if lapse == 0.0:
-            tm = tb
-            p = pb * _exp(-_GMR * dh / tb)
-        else:
-            tm = tb + lapse * dh
-            p = pb * (tb / tm) ** (_GMR / lapse)
-        rho = p / (_R_AIR * tm)
-        a = _sqrt(AIR_GAMMA * _R_AIR * tm)
-        t = tm if z <= _RATIO_Z0 else tm * _molecular_weight_ratio(z)
-        mu = SUTHERLAND_BETA * t * _sqrt(t) / (t + SUTHERLAND_S)
-        return t, p, rho, a, mu
+        return ussa76_properties(z)
 
     def _array(self, z: np.ndarray) -> tuple[np.ndarray, ...]:
         h = R0 * z / (R0 + z)

@@ -25,12 +25,20 @@ from typing import Any
 import numpy as np
 
 from ..errors import CallbackError, InvalidTypeError, TableError
-from ..interpolation import LinearTable
+from ..interpolation import LinearTable, segment_weights
 from ..vector import Vector, as_vector
 
-__all__ = ["CallableWind", "ConstantWind", "ProfileWind", "WindModel", "as_wind_model"]
+__all__ = ["CallableWind", "ConstantWind", "ProfileWind", "WindModel", "as_wind_model", "profile_wind"]
 
 _new = tuple.__new__
+
+
+def profile_wind(
+    altitudes: Any, east: Any, north: Any, up: Any, altitude: float
+) -> tuple[float, float, float]:
+    """Wind of a :class:`ProfileWind` at ``altitude``, clamped outside the levels (plain floats)."""
+    i, wi, j, wj = segment_weights(altitudes, altitude)
+    return east[i] * wi + east[j] * wj, north[i] * wi + north[j] * wj, up[i] * wi + up[j] * wj
 
 
 class WindModel(ABC):
@@ -54,6 +62,11 @@ class ConstantWind(WindModel):
 
     def __init__(self, velocity: Vector = Vector(0.0, 0.0, 0.0)) -> None:
         self._wind = as_vector(velocity, "velocity")
+
+    @property
+    def vector(self) -> Vector:
+        """The wind, global frame, m/s."""
+        return self._wind
 
     def velocity(self, t: float, position: Vector, altitude: float) -> Vector:
         return self._wind
@@ -82,24 +95,35 @@ class ProfileWind(WindModel):
     Vector(2.5, -1.0, 0.0)
     """
 
-    __slots__ = ("_table", "_winds")
+    __slots__ = ("_columns", "_table")
 
     def __init__(self, altitudes: Any, velocities: Any, outside: str = "clamp") -> None:
         self._table = LinearTable(altitudes, velocities, outside)
         values = self._table.values
         if values.ndim != 2 or values.shape[1] != 3:
             raise TableError(f"velocities must have shape (n, 3), got shape {values.shape}")
-        self._winds = [_new(Vector, tuple(row)) for row in values.tolist()]
+        self._columns = (self._table.keys.tolist(), *(values[:, k].tolist() for k in range(3)))
 
     @property
     def altitudes(self) -> np.ndarray:
         """Levels, m (read-only array)."""
         return self._table.keys
 
+    @property
+    def outside(self) -> str:
+        """Out-of-range policy, "clamp" or "raise"."""
+        return self._table.outside
+
+    @property
+    def columns(self) -> tuple[list[float], list[float], list[float], list[float]]:
+        """``(altitudes, east, north, up)`` as lists, for compiled twins."""
+        return tuple(list(c) for c in self._columns)  # type: ignore[return-value]
+
     def velocity(self, t: float, position: Vector, altitude: float) -> Vector:
-        i, wi, j, wj = self._table.weights(altitude)
-        a, b = self._winds[i], self._winds[j]
-        return _new(Vector, (a[0] * wi + b[0] * wj, a[1] * wi + b[1] * wj, a[2] * wi + b[2] * wj))
+        lo, hi = self._table.bounds
+        if not lo <= altitude <= hi:
+            self._table.weights(altitude)  # raises for NaN, or outside under outside="raise"
+        return _new(Vector, profile_wind(*self._columns, altitude))
 
     def __repr__(self) -> str:
         lo, hi = self._table.bounds

@@ -30,7 +30,7 @@ from ..errors import InvalidTypeError, TableError
 from ..interpolation import LinearTable
 from ..vector import Vector
 from .base import AirData, BodyTerms, ForceModel, optional_location
-from .formulas import damping_moment, drag_force, lookup, normal_force
+from .formulas import axis_damping, drag_force, lookup, normal_force
 
 __all__ = ["DampingMoments", "Drag", "MachCoefficient", "NormalForce"]
 
@@ -277,16 +277,21 @@ class DampingMoments(ForceModel):
             f"axes={self.axes!r})"
         )
 
+    @property
+    def damping_axes(self) -> tuple[tuple[tuple[float, float, float], float, float], ...]:
+        """``((axis, length, coefficient), ...)`` for roll, pitch and yaw (unit body axes)."""
+        return self._axes3
+
     def body_terms(self, t: float, s: tuple[float, ...], c: Any, air: AirData | None) -> BodyTerms:
         speed, rho = air[3], air[4]  # type: ignore[index]
         area = self.reference_area
         wx, wy, wz = s[10], s[11], s[12]
         mx = my = mz = 0.0
         for (ax, ay, az), length, coefficient in self._axes3:
-            m = damping_moment(rho, speed, area, length, coefficient, wx * ax + wy * ay + wz * az)
-            mx += m * ax
-            my += m * ay
-            mz += m * az
+            dx, dy, dz = axis_damping(rho, speed, area, length, coefficient, ax, ay, az, wx, wy, wz)
+            mx += dx
+            my += dy
+            mz += dz
         return 0.0, 0.0, 0.0, None, mx, my, mz
 
 

@@ -26,6 +26,7 @@ from ..errors import InvalidTypeError, UnknownNameError
 from ..forces import ForceMomentSystem
 from ..states import RigidBodyState, RigidBodyState3DoF, StateList
 from ..vector import ZERO, Vector, as_vector
+from .formulas import air_data
 
 __all__ = [
     "ConstantForce",
@@ -57,8 +58,7 @@ def air_data_body(s: tuple[float, ...], c: Any) -> AirData | None:
         return None
     w = c.wind
     ux, uy, uz = rotate_inverse(s[6], s[7], s[8], s[9], w[0] - s[3], w[1] - s[4], w[2] - s[5])
-    speed = _sqrt(ux * ux + uy * uy + uz * uz)
-    return ux, uy, uz, speed, c.density, speed / c.speed_of_sound
+    return air_data(ux, uy, uz, c.density, c.speed_of_sound)
 
 
 def air_data_global(s: tuple[float, ...], c: Any) -> AirData | None:
@@ -66,9 +66,7 @@ def air_data_global(s: tuple[float, ...], c: Any) -> AirData | None:
     if c is None:
         return None
     w = c.wind
-    ux, uy, uz = w[0] - s[3], w[1] - s[4], w[2] - s[5]
-    speed = _sqrt(ux * ux + uy * uy + uz * uz)
-    return ux, uy, uz, speed, c.density, speed / c.speed_of_sound
+    return air_data(w[0] - s[3], w[1] - s[4], w[2] - s[5], c.density, c.speed_of_sound)
 
 
 def rigid_values(state: Any) -> tuple[float, ...]:

@@ -20,7 +20,9 @@ import math
 from bisect import bisect_right
 
 __all__ = [
+    "air_data",
     "arm_moment",
+    "axis_damping",
     "damping_moment",
     "drag_force",
     "impulse_and_thrust",
@@ -28,6 +30,7 @@ __all__ = [
     "normal_force",
     "parallel_axis",
     "parallel_axis_rate",
+    "thrust_along_velocity",
 ]
 
 _sqrt = math.sqrt
@@ -147,3 +150,30 @@ def parallel_axis_rate(
         -mass_rate * dy * dz - mass * (vy * dz + dy * vz),
         mass_rate * (dx * dx + dy * dy) + mass * (dot2 - 2.0 * dz * vz),
     )
+
+
+def air_data(ux: float, uy: float, uz: float, rho: float, sound: float) -> tuple[float, ...]:
+    """``(ux, uy, uz, V, rho, M)``: the air velocity ``u`` relative to the body, its speed
+    ``V = |u|``, the density and the Mach number ``V / sound`` (the force models' air data)."""
+    speed = _sqrt(ux * ux + uy * uy + uz * uz)
+    return ux, uy, uz, speed, rho, speed / sound
+
+
+def axis_damping(
+    rho: float, speed: float, area: float, length: float, coefficient: float,
+    ax: float, ay: float, az: float, wx: float, wy: float, wz: float,
+) -> tuple[float, float, float]:  # fmt: skip
+    """The damping moment about the unit body axis ``a``: :func:`damping_moment` of ``w.a``, times ``a``."""
+    m = damping_moment(rho, speed, area, length, coefficient, wx * ax + wy * ay + wz * az)
+    return m * ax, m * ay, m * az
+
+
+def thrust_along_velocity(
+    thrust: float, vx: float, vy: float, vz: float, dx: float, dy: float, dz: float
+) -> tuple[float, float, float]:
+    """Thrust on a point mass: along the velocity ``v``, or along ``d`` while ``v = 0``."""
+    speed = _sqrt(vx * vx + vy * vy + vz * vz)
+    if speed == 0.0:
+        return thrust * dx, thrust * dy, thrust * dz
+    k = thrust / speed
+    return k * vx, k * vy, k * vz

@@ -40,7 +40,16 @@ from ..vector import Vector
 from .formulas import impulse_and_thrust, parallel_axis, parallel_axis_rate
 from .thrust import ThrustCurve
 
-__all__ = ["BurningMassModel", "InterpolatedMassModel", "MassModel", "Propellant"]
+__all__ = [
+    "BurningMassModel",
+    "InterpolatedMassModel",
+    "MassModel",
+    "Propellant",
+    "about_cg",
+    "add_grain",
+    "interpolated_properties",
+    "remaining_fraction",
+]
 
 _new = tuple.__new__
 _ZERO6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
@@ -115,14 +124,56 @@ class Propellant:
         return _remaining(curve._times, curve._thrusts, curve._cumulative, t - self.ignition_time)
 
 
-def _remaining(
-    times: list[float], thrusts: list[float], cumulative: list[float], tau: float
-) -> tuple[float, float]:
-    """``(1 - I/I_total, -T/I_total)`` at ``tau`` after ignition."""
+def remaining_fraction(times: Any, thrusts: Any, cumulative: Any, tau: float) -> tuple[float, float]:
+    """``(f, f')``: ``(1 - I/I_total, -T/I_total)`` at ``tau`` after ignition (plain floats)."""
     impulse, thrust = impulse_and_thrust(times, thrusts, cumulative, tau)
     total = cumulative[-1]
     f = 1.0 - impulse / total
     return (f if f > 0.0 else 0.0), -thrust / total
+
+
+_remaining = remaining_fraction
+
+
+def add_grain(acc: tuple[float, ...], f: float, g: float, grain: tuple[float, ...]) -> tuple[float, ...]:
+    """Add a grain with remaining fraction ``f`` (rate ``g``) to the sums ``acc`` (plain floats).
+
+    ``acc`` holds ``(m, m c (3), J_O (6), m', (m c)' (3), J_O' (6))`` (tensors about the
+    body origin, 6 unique entries) and ``grain`` ``(m_i, m_i c_i (3), J_i + m_i S(c_i) (6))``.
+    """
+    m, sx, sy, sz, j0, j1, j2, j3, j4, j5, dm, dsx, dsy, dsz, d0, d1, d2, d3, d4, d5 = acc
+    mass, mx, my, mz, o0, o1, o2, o3, o4, o5 = grain
+    return (m + f * mass, sx + f * mx, sy + f * my, sz + f * mz,
+            j0 + f * o0, j1 + f * o1, j2 + f * o2, j3 + f * o3, j4 + f * o4, j5 + f * o5,
+            dm + g * mass, dsx + g * mx, dsy + g * my, dsz + g * mz,
+            d0 + g * o0, d1 + g * o1, d2 + g * o2, d3 + g * o3, d4 + g * o4, d5 + g * o5)  # fmt: skip
+
+
+def about_cg(acc: tuple[float, ...]) -> Properties:
+    """The :data:`Properties` about the CG from the sums of :func:`add_grain` (module docs)."""
+    m, sx, sy, sz, j0, j1, j2, j3, j4, j5, dm, dsx, dsy, dsz, d0, d1, d2, d3, d4, d5 = acc
+    cx, cy, cz = sx / m, sy / m, sz / m
+    vx, vy, vz = (dsx - dm * cx) / m, (dsy - dm * cy) / m, (dsz - dm * cz) / m
+    p0, p1, p2, p3, p4, p5 = parallel_axis(m, cx, cy, cz)
+    q0, q1, q2, q3, q4, q5 = parallel_axis_rate(m, dm, cx, cy, cz, vx, vy, vz)
+    return (m, (cx, cy, cz), (j0 - p0, j1 - p1, j2 - p2, j3 - p3, j4 - p4, j5 - p5),
+            dm, (vx, vy, vz), (d0 - q0, d1 - q1, d2 - q2, d3 - q3, d4 - q4, d5 - q5))  # fmt: skip
+
+
+def interpolated_properties(
+    start: tuple[float, ...], change: tuple[float, ...], burnt: float, rate: float
+) -> Properties:
+    """The :data:`Properties` linear in the burnt fraction (plain floats; :class:`InterpolatedMassModel`).
+
+    ``start`` and ``change`` are ``(m, c (3), J (6))`` at ignition and its change to burnout.
+    """
+    a0, a1, a2, a3, a4, a5, a6, a7, a8, a9 = start
+    c0, c1, c2, c3, c4, c5, c6, c7, c8, c9 = change
+    return (a0 + burnt * c0, (a1 + burnt * c1, a2 + burnt * c2, a3 + burnt * c3),
+            (a4 + burnt * c4, a5 + burnt * c5, a6 + burnt * c6, a7 + burnt * c7, a8 + burnt * c8,
+             a9 + burnt * c9),
+            rate * c0, (rate * c1, rate * c2, rate * c3),
+            (rate * c4, rate * c5, rate * c6, rate * c7, rate * c8, rate * c9))  # fmt: skip
 
 
 class MassModel(ABC):
@@ -187,7 +238,8 @@ class BurningMassModel(MassModel):
     (11.0, -1.0, 0.9454545454545454)
     """
 
-    __slots__ = ("_dry", "_dry_terms", "_empty", "_full", "_grains", "propellants")
+    __slots__ = ("_dry", "_dry_acc", "_dry_terms", "_empty", "_full", "_grains", "_plain_grains",
+                 "propellants")  # fmt: skip
 
     def __init__(self, dry: Inertia, propellants: Sequence[Propellant] = ()) -> None:
         if not isinstance(dry, Inertia):
@@ -207,6 +259,8 @@ class BurningMassModel(MassModel):
             terms.append((curve._times, curve._thrusts, curve._cumulative, g.ignition_time,
                           mass, mass * gx, mass * gy, mass * gz, _about_origin(g.inertia)))  # fmt: skip
         set_(self, "_grains", tuple(terms))
+        set_(self, "_dry_acc", (*self._dry_terms, *_ZERO6[:4], *_ZERO6))
+        set_(self, "_plain_grains", tuple((g[0], g[1], g[2], g[3], (*g[4:8], *g[8])) for g in terms))
         set_(self, "_full", (Inertia.combine([dry, *(g.inertia for g in grains)]), InertiaRate()))
         set_(self, "_empty", (dry, InertiaRate()))
 
@@ -247,22 +301,19 @@ class BurningMassModel(MassModel):
         return sx / m, sy / m, sz / m
 
     def properties(self, t: float) -> Properties:
-        m, sx, sy, sz, j0, j1, j2, j3, j4, j5 = self._dry_terms
-        dm = dsx = dsy = dsz = d0 = d1 = d2 = d3 = d4 = d5 = 0.0
-        for times, thrusts, cumulative, ignition, mass, mx, my, mz, o in self._grains:
+        acc = self._dry_acc
+        for times, thrusts, cumulative, ignition, grain in self._plain_grains:
             f, g = _remaining(times, thrusts, cumulative, t - ignition)
-            m, sx, sy, sz = m + f * mass, sx + f * mx, sy + f * my, sz + f * mz
-            dm, dsx, dsy, dsz = dm + g * mass, dsx + g * mx, dsy + g * my, dsz + g * mz
-            j0, j1, j2, j3, j4, j5 = j0 + f * o[0], j1 + f * o[1], j2 + f * o[2], j3 + f * o[3], \
-                j4 + f * o[4], j5 + f * o[5]  # fmt: skip
-            d0, d1, d2, d3, d4, d5 = d0 + g * o[0], d1 + g * o[1], d2 + g * o[2], d3 + g * o[3], \
-                d4 + g * o[4], d5 + g * o[5]  # fmt: skip
-        cx, cy, cz = sx / m, sy / m, sz / m
-        vx, vy, vz = (dsx - dm * cx) / m, (dsy - dm * cy) / m, (dsz - dm * cz) / m
-        p0, p1, p2, p3, p4, p5 = parallel_axis(m, cx, cy, cz)
-        q0, q1, q2, q3, q4, q5 = parallel_axis_rate(m, dm, cx, cy, cz, vx, vy, vz)
-        return (m, (cx, cy, cz), (j0 - p0, j1 - p1, j2 - p2, j3 - p3, j4 - p4, j5 - p5),
-                dm, (vx, vy, vz), (d0 - q0, d1 - q1, d2 - q2, d3 - q3, d4 - q4, d5 - q5))  # fmt: skip
+            acc = add_grain(acc, f, g, grain)
+        return about_cg(acc)
+
+    def compiled_parameters(self) -> tuple[Any, ...]:
+        """``(dry sums, ((times, thrusts, cumulative, ignition, grain), ...), full, dry)``.
+
+        The plain floats :meth:`properties` works on (see :func:`add_grain`), and the
+        Inertia used before ignition and after burnout, for compiled twins.
+        """
+        return self._dry_acc, self._plain_grains, self._full[0], self._dry
 
 
 def _about_origin(inertia: Inertia) -> tuple[float, ...]:
@@ -334,6 +385,9 @@ class InterpolatedMassModel(MassModel):
     def properties(self, t: float) -> Properties:
         burnt, rate = self.curve.burnt_fraction_and_rate(t - self.ignition_time)
         start, change = self._ends
-        v = [a + burnt * d for a, d in zip(start, change, strict=True)]
-        r = [rate * d for d in change]
-        return v[0], (v[1], v[2], v[3]), tuple(v[4:10]), r[0], (r[1], r[2], r[3]), tuple(r[4:10])
+        return interpolated_properties(start, change, burnt, rate)
+
+    def compiled_parameters(self) -> tuple[Any, ...]:
+        """``(start, change, full, empty)``: the plain floats of :func:`interpolated_properties`
+        and the Inertia used before ignition and after burnout, for compiled twins."""
+        return self._ends[0], self._ends[1], self._full[0], self._empty[0]

@@ -10,22 +10,29 @@ proportional to it: ``m_prop(tau) = m_prop0 (1 - I(tau) / I_total)`` (see
 
 from __future__ import annotations
 
-import csv
 import math
 import os
 from pathlib import Path
 from typing import Any
 
+from .._csv import read_numeric_csv
 from .._validation import finite_float
 from ..errors import InvalidValueError, TableError
 from ..interpolation import LinearTable
 from ..vector import Vector, as_vector
 from .base import AirData, BodyTerms, ForceModel, optional_location
-from .formulas import impulse_and_thrust
+from .formulas import impulse_and_thrust, thrust_along_velocity
 
-__all__ = ["Thrust", "ThrustCurve"]
+__all__ = ["Thrust", "ThrustCurve", "burnt_fraction"]
 
 _sqrt = math.sqrt
+
+
+def burnt_fraction(times: Any, thrusts: Any, cumulative: Any, tau: float) -> tuple[float, float]:
+    """``(I(tau) / I_total, T(tau) / I_total)`` of a thrust curve's samples (plain floats)."""
+    impulse, thrust = impulse_and_thrust(times, thrusts, cumulative, tau)
+    total = cumulative[-1]
+    return impulse / total, thrust / total
 
 
 class ThrustCurve:
@@ -78,23 +85,13 @@ class ThrustCurve:
         """Read a curve from a CSV file: two columns, time (s) and thrust (N).
 
         Blank lines and lines starting with ``#`` are skipped; a first row that is
-        not numeric is taken as a header. Errors name the file and the line.
+        not numeric is taken as a header; a UTF-8 byte-order mark is allowed; any other
+        row must hold finite numbers (:mod:`rigidmotion._csv`). Errors name the file
+        and the line.
         """
         path = Path(path)
-        times: list[float] = []
-        thrusts: list[float] = []
-        with open(path, newline="", encoding="utf-8") as handle:
-            for number, row in enumerate(csv.reader(handle), start=1):
-                cells = [cell.strip() for cell in row]
-                if not any(cells) or cells[0].startswith("#"):
-                    continue
-                values = _numbers(cells)
-                if values is None and not times:
-                    continue  # a header row
-                if values is None or len(values) < 2:
-                    raise TableError(f"{path}:{number}: expected two numbers (time s, thrust N), got {row!r}")
-                times.append(values[0])
-                thrusts.append(values[1])
+        table = read_numeric_csv(path, min_columns=2, expect="expected two numbers (time s, thrust N)")
+        times, thrusts = table.column(0), table.column(1)
         try:
             return cls(times, thrusts)
         except TableError as exc:
@@ -128,11 +125,14 @@ class ThrustCurve:
         """Impulse delivered up to ``tau`` seconds after ignition, N s."""
         return impulse_and_thrust(self._times, self._thrusts, self._cumulative, finite_float(tau, "tau"))[0]
 
+    @property
+    def cumulative(self) -> tuple[float, ...]:
+        """Impulse delivered up to each sample time, N s."""
+        return tuple(self._cumulative)
+
     def burnt_fraction_and_rate(self, tau: float) -> tuple[float, float]:
         """``(I(tau) / I_total, T(tau) / I_total)``: the fraction of propellant burnt and its rate (1/s)."""
-        impulse, thrust = impulse_and_thrust(self._times, self._thrusts, self._cumulative, tau)
-        total = self._cumulative[-1]
-        return impulse / total, thrust / total
+        return burnt_fraction(self._times, self._thrusts, self._cumulative, tau)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, ThrustCurve):
@@ -144,14 +144,6 @@ class ThrustCurve:
 
     def __repr__(self) -> str:
         return f"ThrustCurve({self._times!r}, {self._thrusts!r})"
-
-
-def _numbers(cells: list[str]) -> list[float] | None:
-    try:
-        values = [float(cell) for cell in cells if cell]
-    except ValueError:
-        return None
-    return values if all(math.isfinite(v) for v in values) else None
 
 
 class Thrust(ForceModel):
@@ -223,10 +215,5 @@ class Thrust(ForceModel):
         if self.location is not None:
             return super().global_terms(t, s, c, air)
         thrust = impulse_and_thrust(self._times, self._thrusts, self._cumulative, t - self.ignition_time)[1]
-        vx, vy, vz = s[3], s[4], s[5]
-        speed = _sqrt(vx * vx + vy * vy + vz * vz)
-        if speed == 0.0:
-            dx, dy, dz = self.direction
-            return thrust * dx, thrust * dy, thrust * dz
-        k = thrust / speed
-        return k * vx, k * vy, k * vz
+        dx, dy, dz = self.direction
+        return thrust_along_velocity(thrust, s[3], s[4], s[5], dx, dy, dz)

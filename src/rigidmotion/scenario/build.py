@@ -34,7 +34,6 @@ from ..forcemodels import (
     ConstantMoment,
     DampingMoments,
     Drag,
-    MassModel,
     NormalForce,
     Propellant,
     Thrust,
@@ -42,6 +41,7 @@ from ..forcemodels import (
 from ..inertia import Inertia
 from ..quaternion import Quaternion
 from ..simulation.events import Apogee, Event, GroundImpact
+from ..simulation.probes import StandardProbe
 from ..simulation.runner import Simulation
 from ..states import RigidBodyState, RigidBodyState3DoF
 from ..vector import AngularVelocity, Vector
@@ -170,16 +170,9 @@ def _events(data: dict, environment: Environment) -> list[Event]:
     terminal = end["apogee"] == "stop"
     events: list[Event] = []
     if end["ground_impact"]:
-        altitude = None if flat else (lambda state: environment.altitude(state.position))
-        events.append(GroundImpact(end["ground_altitude"], altitude=altitude))
-    if flat:
-        events.append(Apogee(terminal=terminal))
-    else:
-
-        def radial_velocity(t: float, state: Any) -> float:
-            return state.position.dot(state.velocity)
-
-        events.append(Event(radial_velocity, terminal=terminal, direction=-1, name="apogee"))
+        altitude = None if flat else environment.altitude_function
+        events.append(GroundImpact(end["ground_altitude"], altitude_model=altitude))
+    events.append(Apogee(terminal=terminal, radial=not flat))
     return events
 
 
@@ -194,31 +187,7 @@ def default_probes(data: dict) -> list[str]:
 
 
 def _probes(names: list[str], env: Environment, mass: Any, thrusts: list[Thrust], axes: Any) -> dict:
-    def air(function: Any) -> Any:
-        def probe(t: float, state: Any) -> float:
-            return function(state, env.conditions(t, state))
-
-        return probe
-
-    def angle(function: Any) -> Any:
-        return air(lambda state, c: function(state, c, axes))
-
-    def mass_probe(t: float, state: Any) -> float:
-        return mass.point_mass(t) if isinstance(mass, MassModel) else mass.mass
-
-    table = {
-        "altitude": lambda t, state: env.altitude(state.position),
-        "airspeed": air(aero.airspeed),
-        "mach": air(aero.mach_number),
-        "dynamic_pressure": air(aero.dynamic_pressure),
-        "density": air(lambda state, c: c.density),
-        "total_angle_of_attack": angle(aero.total_angle_of_attack),
-        "angle_of_attack": angle(aero.angle_of_attack),
-        "sideslip": angle(aero.sideslip_angle),
-        "mass": mass_probe,
-        "thrust": lambda t, state: math.fsum(thrust.magnitude(t) for thrust in thrusts),
-    }
-    return {name: table[name] for name in names}
+    return {name: StandardProbe(name, env, mass, thrusts, axes) for name in names}
 
 
 def build_run(data: dict, resources: dict, metadata: dict[str, Any]) -> ScenarioRun:

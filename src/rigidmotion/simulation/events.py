@@ -6,7 +6,9 @@ locates the crossings on each step's dense output. Built-in events:
 
 - :class:`GroundImpact`: the altitude falls through a given value (terminal);
 - :class:`Apogee`: the vertical velocity changes from up to down;
-- :class:`Condition`: a user predicate becomes true.
+- :class:`Threshold`: a named quantity (time, a state component, a probe) crosses a value;
+- :class:`Condition`: a user predicate becomes true (a Python callback: the compiled
+  engine cannot run it; express it as a :class:`Threshold` where possible).
 
 Examples
 --------
@@ -25,7 +27,7 @@ from .._validation import finite_float
 from ..errors import InvalidTypeError, InvalidValueError
 from ..vector import Vector, as_vector
 
-__all__ = ["Apogee", "Condition", "Event", "GroundImpact"]
+__all__ = ["STATE_COMPONENTS", "Apogee", "Condition", "Event", "GroundImpact", "Threshold"]
 
 
 class Event:
@@ -72,7 +74,7 @@ class Event:
 
 
 def _height(up: Vector) -> Callable[[Any], float]:
-    ux, uy, uz = up.normalized()
+    ux, uy, uz = up
 
     def height(state: Any) -> float:
         p = state.position
@@ -92,12 +94,36 @@ class GroundImpact(Event):
         ``altitude(state) -> float`` (m); default: the position along ``up``.
     up : Vector
         The global "up" direction for the default altitude (flat Earth, z up).
+    altitude_model : callable, optional
+        ``altitude_model(position) -> float`` (m), e.g. the environment's
+        :class:`~rigidmotion.environment.SphericalEarthAltitude`; used instead of
+        ``altitude`` and ``up`` (and recognised by the compiled engine).
+
+    Attributes
+    ----------
+    ground_altitude, up, altitude, altitude_model
+        The parameters (``up`` normalized; ``altitude`` the user callable or None).
     """
 
     def __init__(self, altitude_m: float = 0.0, altitude: Callable[[Any], float] | None = None,
-                 up: Vector = Vector(0.0, 0.0, 1.0), terminal: bool | int = True) -> None:  # fmt: skip
+                 up: Vector = Vector(0.0, 0.0, 1.0), terminal: bool | int = True,
+                 altitude_model: Callable[[Vector], float] | None = None) -> None:  # fmt: skip
         ground = finite_float(altitude_m, "altitude_m")
-        height = altitude if altitude is not None else _height(as_vector(up, "up"))
+        if altitude is not None and altitude_model is not None:
+            raise InvalidValueError("GroundImpact takes altitude= or altitude_model=, not both")
+        if altitude_model is not None and not callable(altitude_model):
+            raise InvalidTypeError(f"altitude_model must be callable as f(position), got {altitude_model!r}")
+        self.ground_altitude = ground
+        self.up = as_vector(up, "up").normalized()
+        self.altitude = altitude
+        self.altitude_model = altitude_model
+        if altitude_model is not None:
+
+            def height(state: Any) -> float:
+                return altitude_model(state.position)
+
+        else:
+            height = altitude if altitude is not None else _height(self.up)
 
         def ground_impact(t: float, state: Any) -> float:
             return height(state) - ground
@@ -106,16 +132,105 @@ class GroundImpact(Event):
 
 
 class Apogee(Event):
-    """The vertical velocity changes sign from up to down (not terminal by default)."""
+    """The vertical velocity changes sign from up to down (not terminal by default).
 
-    def __init__(self, up: Vector = Vector(0.0, 0.0, 1.0), terminal: bool | int = False) -> None:
-        ux, uy, uz = as_vector(up, "up").normalized()
+    ``radial=True`` (round Earth, a frame centred on the planet): the radial velocity
+    ``r . v`` changes sign from positive to negative instead, whatever ``up`` is.
+    """
+
+    def __init__(self, up: Vector = Vector(0.0, 0.0, 1.0), terminal: bool | int = False,
+                 radial: bool = False) -> None:  # fmt: skip
+        self.up = as_vector(up, "up").normalized()
+        self.radial = bool(radial)
+        ux, uy, uz = self.up
 
         def apogee(t: float, state: Any) -> float:
             v = state.velocity
             return v[0] * ux + v[1] * uy + v[2] * uz
 
-        super().__init__(apogee, terminal=terminal, direction=-1, name="apogee")
+        def radial_apogee(t: float, state: Any) -> float:
+            return state.position.dot(state.velocity)
+
+        super().__init__(radial_apogee if self.radial else apogee, terminal=terminal, direction=-1,
+                         name="apogee")  # fmt: skip
+
+
+#: Flat-state components a :class:`Threshold` can name, and their indices.
+STATE_COMPONENTS = {name: i for i, name in enumerate(
+    ("x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "wx", "wy", "wz"))}  # fmt: skip
+
+
+class Threshold(Event):
+    """A quantity crosses a value: ``g = quantity - value``.
+
+    Parameters
+    ----------
+    quantity : str or StandardProbe
+        ``"time"``; a component of the flat state (``"x"``, ``"y"``, ``"z"``, ``"vx"``,
+        ``"vy"``, ``"vz"``; 6-DoF also ``"qw"`` ... ``"qz"`` and ``"wx"``, ``"wy"``,
+        ``"wz"``); or a :class:`~rigidmotion.simulation.probes.StandardProbe`
+        (``"altitude"``, ``"mach"``, ...).
+    value : float
+        The threshold, in the quantity's units.
+    direction : int
+        ``+1`` only when the quantity rises through ``value``, ``-1`` only falling,
+        ``0`` both (default ``+1``).
+    terminal : bool or int
+        As for :class:`Event` (default True: stop there).
+    name : str, optional
+        Default ``"<quantity>_threshold"``.
+
+    Examples
+    --------
+    >>> from rigidmotion import RigidBodyState3DoF, Vector
+    >>> Threshold("vz", 5.0)(0.0, RigidBodyState3DoF(velocity=Vector(0, 0, 7.5)))
+    2.5
+    """
+
+    def __init__(self, quantity: Any, value: float, direction: int = 1, terminal: bool | int = True,
+                 name: str | None = None) -> None:  # fmt: skip
+        threshold = finite_float(value, "value")
+        if isinstance(quantity, str):
+            if quantity == "time":
+                function = _time_minus(threshold)
+            elif quantity in STATE_COMPONENTS:
+                function = _component_minus(STATE_COMPONENTS[quantity], threshold)
+            else:
+                raise InvalidValueError(
+                    f"Threshold quantity must be 'time', a state component {list(STATE_COMPONENTS)} "
+                    f"or a StandardProbe, got {quantity!r}"
+                )
+            label = quantity
+        elif callable(quantity) and isinstance(getattr(quantity, "name", None), str):
+            function = _probe_minus(quantity, threshold)
+            label = quantity.name
+        else:
+            raise InvalidTypeError(f"Threshold quantity must be a name or a StandardProbe, got {quantity!r}")
+        self.quantity = quantity
+        self.value = threshold
+        super().__init__(function, terminal=terminal, direction=direction, name=name or f"{label}_threshold")
+
+
+def _time_minus(value: float) -> Callable[[float, Any], float]:
+    def time_threshold(t: float, state: Any) -> float:
+        return t - value
+
+    return time_threshold
+
+
+def _component_minus(index: int, value: float) -> Callable[[float, Any], float]:
+    def component_threshold(t: float, state: Any) -> float:
+        rigid = state.rigid_body if hasattr(state, "rigid_body") else state
+        return rigid[index] - value
+
+    return component_threshold
+
+
+def _probe_minus(probe: Any, value: float) -> Callable[[float, Any], float]:
+    def probe_threshold(t: float, state: Any) -> float:
+        return probe(t, state) - value
+
+    return probe_threshold
 
 
 class Condition(Event):
