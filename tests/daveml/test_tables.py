@@ -117,6 +117,8 @@ def test_scalar_and_batch_kernels_are_bit_identical() -> None:
     batch = grid_lookup_many(*arrays, points)
     single = np.array([grid_lookup(*arrays, points[:, k].copy()) for k in range(points.shape[1])])
     assert np.array_equal(batch, single)
+    through_lists = np.array([table(*points[:, k].tolist()) for k in range(points.shape[1])])
+    assert np.array_equal(batch, through_lists)
 
 
 @pytest.mark.parametrize(

@@ -90,7 +90,7 @@ def grid_lookup(
     >>> float(grid_lookup(bp, off, np.array([1.0, 3.0]), flags, flags, np.array([0.5])))
     1.5
     """
-    ndim = offsets.shape[0] - 1
+    ndim = len(offsets) - 1
     lower = np.empty(ndim, np.int64)
     step = np.empty(ndim, np.int64)
     frac = np.empty(ndim, np.float64)
@@ -256,7 +256,15 @@ class GriddedTable:
         Non-finite or non-increasing breakpoints, a size mismatch, an unknown rule.
     """
 
-    __slots__ = ("_breakpoints", "_extrapolation", "_interpolation", "_offsets", "_shape", "_values")
+    __slots__ = (
+        "_breakpoints",
+        "_extrapolation",
+        "_interpolation",
+        "_lists",
+        "_offsets",
+        "_shape",
+        "_values",
+    )
 
     def __init__(
         self,
@@ -291,6 +299,9 @@ class GriddedTable:
             self._interpolation,
         ):
             array.flags.writeable = False
+        # The same arrays as Python lists: the scalar kernel runs on them ~10x faster in
+        # Python (plain-float arithmetic, identical IEEE results); numba gets the arrays.
+        self._lists = tuple(a.tolist() for a in self.kernel_arrays())
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -316,10 +327,11 @@ class GriddedTable:
             raise TableError(
                 f"table of {self.ndim} dimensions needs {self.ndim} coordinates, got {len(coordinates)}"
             )
+        if all(isinstance(c, float | int) for c in coordinates):
+            return float(grid_lookup(*self._lists, [float(c) for c in coordinates]))
         arrays = np.broadcast_arrays(*[np.asarray(c, dtype=np.float64) for c in coordinates])
         if arrays[0].ndim == 0:
-            point = np.array([float(a) for a in arrays])
-            return float(grid_lookup(*self.kernel_arrays(), point))
+            return float(grid_lookup(*self._lists, [float(a) for a in arrays]))
         shape = arrays[0].shape
         points = np.stack([a.ravel() for a in arrays])
         return grid_lookup_many(*self.kernel_arrays(), points).reshape(shape)
