@@ -82,7 +82,7 @@ def _refuse(path: Path, line: int, text: str, problem: str) -> TableError:
 
 
 def read_numeric_csv(
-    path: str | os.PathLike[str], *, header: bool | None = None, min_columns: int = 1
+    path: str | os.PathLike[str], *, header: bool | None = None, min_columns: int = 1, expect: str = ""
 ) -> NumericTable:
     """Read a numeric CSV file by the rules of this module.
 
@@ -95,6 +95,9 @@ def read_numeric_csv(
         row is refused); None (default): a header when the first row is not numeric.
     min_columns : int, optional
         Fewest columns a row must have.
+    expect : str, optional
+        What a row should hold, for messages (e.g. ``"expected two numbers (time s,
+        thrust N)"``).
 
     Returns
     -------
@@ -126,16 +129,18 @@ def read_numeric_csv(
         line, cells = raw[0]
         raise _refuse(path, line, ",".join(cells), f"expected at least {min_columns} columns, got {width}")
     rows, lines = [], []
+    lead = f"{expect}: " if expect else ""
     for line, cells in raw:
         text = ",".join(cells)
         if len(cells) != width:
-            raise _refuse(path, line, text, f"expected {width} values, got {len(cells)}")
+            raise _refuse(path, line, text, f"{lead}expected {width} values, got {len(cells)}")
         values = [_number(cell) for cell in cells]
         if None in values:
-            bad = cells[values.index(None)]
-            raise _refuse(path, line, text, f"value {excerpt(bad, 20)} is not a number")
+            j = values.index(None)
+            where = f"column {names[j]!r} has a missing or non-numeric entry: " if names else ""
+            raise _refuse(path, line, text, f"{lead}{where}value {excerpt(cells[j], 20)} is not a number")
         if not all(math.isfinite(v) for v in values):  # type: ignore[arg-type]
-            raise _refuse(path, line, text, "values must be finite (no inf or nan)")
+            raise _refuse(path, line, text, f"{lead}values must be finite (no inf or nan)")
         rows.append(values)
         lines.append(line)
     return NumericTable(path, names, rows, lines)  # type: ignore[arg-type]
