@@ -274,7 +274,12 @@ class Inertia:
 
         Inputs are not modified, and equal operands all count.
         """
-        parts = list(inertias)
+        try:
+            parts = list(inertias)
+        except TypeError:
+            raise InvalidTypeError(
+                f"Inertia.combine needs an iterable of Inertia objects, got {inertias!r}"
+            ) from None
         if not parts:
             raise InvalidValueError("Inertia.combine needs at least one Inertia")
         for part in parts:

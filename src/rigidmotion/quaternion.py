@@ -357,7 +357,13 @@ class Quaternion(tuple):
 
     def dot(self, other: Quaternion) -> float:
         """Four-dimensional dot product."""
-        return self[0] * other[0] + self[1] * other[1] + self[2] * other[2] + self[3] * other[3]
+        try:
+            return self[0] * other[0] + self[1] * other[1] + self[2] * other[2] + self[3] * other[3]
+        except (TypeError, IndexError, KeyError):
+            shown = repr(other) if len(repr(other)) <= 60 else repr(other)[:57] + "..."
+            raise InvalidTypeError(
+                f"dot needs a Quaternion (4 numbers), got {shown} ({type(other).__name__})"
+            ) from None
 
     def inverse(self) -> Quaternion:
         """Multiplicative inverse ``conjugate / norm^2``; raises for zero."""
@@ -388,11 +394,16 @@ class Quaternion(tuple):
         The rotation is that of ``self / |self|``; ``self`` is not changed.
         """
         w, x, y, z = self
-        vx, vy, vz = vector
         try:
+            vx, vy, vz = vector
             return _new(Vector, quaternion_rotate(w, x, y, z, vx, vy, vz))
         except ZeroDivisionError:
             raise InvalidValueError("the zero quaternion does not represent a rotation") from None
+        except (TypeError, ValueError):
+            shown = repr(vector) if len(repr(vector)) <= 60 else repr(vector)[:57] + "..."
+            raise InvalidTypeError(
+                f"rotate needs a Vector (3 numbers), got {shown} ({type(vector).__name__})"
+            ) from None
 
     def rotate_inverse(self, vector: Vector) -> Vector:
         """Rotate ``vector`` by the inverse rotation (global to body for an orientation)."""

@@ -106,6 +106,12 @@ def vector_angle(ax: float, ay: float, az: float, bx: float, by: float, bz: floa
     return _atan2(sine, dot)
 
 
+def _bad_operand(operation: str, value: Any) -> InvalidTypeError:
+    shown = repr(value)
+    shown = shown if len(shown) <= 60 else shown[:57] + "..."
+    return InvalidTypeError(f"{operation} needs a Vector (3 numbers), got {shown} ({type(value).__name__})")
+
+
 class Vector(tuple):
     """An immutable 3-vector of floats, in SI units.
 
@@ -119,6 +125,13 @@ class Vector(tuple):
     ``+`` and ``-`` take another vector; ``*`` and ``/`` take a scalar (on either
     side for ``*``). The dot and cross products are the methods :meth:`dot` and
     :meth:`cross`. ``numpy.asarray(v)`` gives a float64 array of shape ``(3,)``.
+
+    Arithmetic follows IEEE 754 and is not checked, to keep it cheap (a check costs
+    about as much as the addition): a result beyond the largest float is ``inf``
+    (``Vector(1e308, 0, 0) + Vector(1e308, 0, 0)``), although the constructor refuses
+    ``inf``. Bodies check every state they integrate and raise
+    :class:`~rigidmotion.errors.NonFiniteError` there; check
+    ``all(map(math.isfinite, v))`` where a value of your own may overflow.
 
     Examples
     --------
@@ -313,7 +326,10 @@ class Vector(tuple):
         >>> Vector(1, 2, 3).dot(Vector(4, 5, 6))
         32.0
         """
-        return self[0] * other[0] + self[1] * other[1] + self[2] * other[2]
+        try:  # no check on the fast path: a bad operand fails inside and is reported here
+            return self[0] * other[0] + self[1] * other[1] + self[2] * other[2]
+        except (TypeError, IndexError, KeyError):
+            raise _bad_operand("dot", other) from None
 
     def cross(self, other: Vector) -> Vector:
         """Right-handed cross product ``self x other`` (always a plain :class:`Vector`).
@@ -322,8 +338,11 @@ class Vector(tuple):
         Vector(1.0, 0.0, 0.0)
         """
         ax, ay, az = self
-        bx, by, bz = other
-        return _new(Vector, (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx))
+        try:
+            bx, by, bz = other
+            return _new(Vector, (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx))
+        except (TypeError, ValueError):
+            raise _bad_operand("cross", other) from None
 
     def norm(self) -> float:
         """Euclidean length (not squared).
