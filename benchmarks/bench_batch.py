@@ -6,7 +6,8 @@
 2. The general batch engine (``simulate_batch``: one adaptive-capable compiled loop
    per body, any model, events) with the standard model, fixed-step RK4, same bodies.
 
-Target (issue 8): at least 50 million body-steps per second on 2 cores.
+Targets (issue 12): blocked kernel >= 150 million body-steps per second on 2 cores; the
+general engine >= 2x a NumPy-vectorized RK4 of the same problem (measured here).
 
 Run: ``python benchmarks/bench_batch.py [--bodies N] [--steps S]``.
 """
@@ -32,6 +33,25 @@ def _bodies(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     states[:, 2] = 1000.0
     states[:, 3:] = rng.normal([50.0, 0.0, 150.0], 10.0, (n, 3))
     return states, rng.uniform(1.0, 3.0, n), rng.uniform(0.002, 0.01, n)
+
+
+def numpy_rk4(states: np.ndarray, mass: np.ndarray, cd_area: np.ndarray, dt: float, steps: int) -> np.ndarray:
+    """A NumPy-vectorized RK4 of the same problem (all bodies per array operation): the reference."""
+    y = states.T.copy()
+    k_drag = (0.5 * RHO * cd_area / mass)[None, :]
+    g = np.array(G)[:, None]
+
+    def f(y: np.ndarray) -> np.ndarray:
+        v = y[3:6]
+        return np.concatenate((v, -k_drag * np.sqrt((v * v).sum(axis=0)) * v + g))
+
+    for _ in range(steps):
+        k1 = f(y)
+        k2 = f(y + 0.5 * dt * k1)
+        k3 = f(y + 0.5 * dt * k2)
+        k4 = f(y + dt * k3)
+        y += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    return y.T
 
 
 def _rate(function, body_steps: int, repeats: int = 3) -> float:
@@ -69,12 +89,15 @@ def main() -> None:
     params = pad_parameters([StandardModel(mass=m, gravity_values=G, density=RHO, cd=c, area=1.0).vector()
                              for m, c in zip(mass, cd_area, strict=True)])  # fmt: skip
     general = lambda: simulate_batch(standard_model, states, params, steps * dt, six_dof=False,  # noqa: E731
-                                     method="RK4", dt=dt, max_output=2)  # fmt: skip
+                                     method="RK4", dt=dt, record_steps=False)  # fmt: skip
     res = general()
     rate = _rate(general, n * steps)
     diff = np.max(np.abs(res.final_states - blocked()) / np.maximum(np.abs(res.final_states), 1.0))
     print(f"  general engine (simulate_batch, standard model): {rate / 1e6:6.1f} M body-steps/s "
           f"(blocked is x{all_cores / rate:.1f}; final states agree to {diff:.1e})")  # fmt: skip
+    reference = _rate(lambda: numpy_rk4(states, mass, cd_area, dt, steps), n * steps, repeats=1)
+    print(f"  NumPy-vectorized RK4 (reference):               {reference / 1e6:6.1f} M body-steps/s "
+          f"(general engine / NumPy = {rate / reference:.2f}, target >= 2)")  # fmt: skip
 
 
 if __name__ == "__main__":

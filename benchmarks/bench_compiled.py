@@ -124,7 +124,7 @@ def single_body(steps: int, repeats: int) -> None:
     dt = 1e-4
     p, s0 = _params(), np.array(list(STATE))
     run = lambda: simulate_compiled(standard_model, s0, p, steps * dt, method="RK4", dt=dt,  # noqa: E731
-                                    max_output=2, max_steps=steps + 1)  # fmt: skip
+                                    record_steps=False, max_steps=steps + 1)  # fmt: skip
     res = run()  # compile or load from the cache
     minimal = minimal_rk4(s0, dt, steps)
     diff = float(np.max(np.abs(res.states[-1] - minimal) / np.maximum(np.abs(minimal), 1.0)))
@@ -169,6 +169,19 @@ def start_times() -> None:
     print(f"  warm (cached):       {times[1]:6.2f} s   (cold / warm = {times[0] / times[1]:.0f})")
 
 
+def fixed_cost(repeats: int) -> None:
+    """Median wall time of a 1-step warm run through ``simulate_compiled``."""
+    p, s0 = _params(), np.array(list(STATE))
+    simulate_compiled(standard_model, s0, p, 1e-4, method="RK4", dt=1e-4)
+    times = []
+    for _ in range(max(repeats, 1) * 200):
+        start = time.perf_counter()
+        simulate_compiled(standard_model, s0, p, 1e-4, method="RK4", dt=1e-4)
+        times.append(time.perf_counter() - start)
+    print(f"fixed cost of a warm 1-step simulate_compiled run: {np.median(times) * 1e6:8.1f} us (median; "
+          "target <= 50 us)")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--steps", type=int, default=200_000)
@@ -176,6 +189,7 @@ def main() -> None:
     parser.add_argument("--no-start", action="store_true", help="skip the cold/warm start measurement")
     args = parser.parse_args()
     single_body(args.steps, args.repeats)
+    fixed_cost(args.repeats)
     if not args.no_start:
         start_times()
 

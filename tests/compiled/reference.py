@@ -27,7 +27,7 @@ def cumulative(times: list[float], thrusts: list[float]) -> list[float]:
 
 
 class SixDoFReference:
-    """Constant air, constant Cd, constant wind, damping, thrust along +x with mass depletion."""
+    """Constant air, constant Cd, constant wind, damping, thrust along body +z with mass depletion."""
 
     def __init__(self, mass: float, propellant: float, cd: float, area: float, length: float,
                  damping: tuple[float, float, float], wind: tuple[float, float, float],
@@ -55,7 +55,7 @@ class SixDoFReference:
             damping_moment(rho, speed, self.area, self.length, cmq, s[11]),
             damping_moment(rho, speed, self.area, self.length, cnr, s[12]),
         )
-        return ForceMomentSystem(Vector(fx + self.thrust_mass(t)[0], fy, fz), moment=moment)
+        return ForceMomentSystem(Vector(fx, fy, fz + self.thrust_mass(t)[0]), moment=moment)
 
     def inertia(self, t: float, s: tuple) -> Inertia:
         xx, xy, xz, yy, yz, zz = J6

@@ -12,22 +12,14 @@ from rigidmotion.compiled import StandardModel, simulate_compiled, standard_mode
 
 from .reference import J6, THRUST, G, SixDoFReference, ThreeDoFReference
 
-# Both paths evaluate the same float expressions; they differ only in the summation
-# order of the stage sums (NumPy dot versus a scalar loop), one rounding (~1e-16
-# relative) per stage and step. Over <= 1000 steps of a well-conditioned flight that
-# accumulates to well below 1e-11 of the state scale; a formula or coefficient
-# mistake shows up at 1e-6 or larger.
-RTOL = 1e-11
-# Adaptive runs: the controller turns the error estimate into the next step, and the
-# estimate is a difference of stage sums (sum(b_error) = 0), so summation-order
-# round-off enters it amplified by |h k| / |error| (about 1e-16 * 1 / 1e-8 = 1e-8 of the
-# estimate with atol = 1e-6, rtol = 1e-6), and the step by a fifth of that (I
-# controller, exponent -1/5). The steps, and so the states, then agree to ~1e-9.
-# A first step is given so that no step has an error estimate at round-off level
-# (the automatic first step of this problem is tiny and its estimate is pure noise).
-# The 6-DoF adaptive case flies without the thrust curve: at its kinks the steps are
-# rejected and re-sized, and the controller amplifies these differences further.
-RTOL_ADAPTIVE = 1e-9
+_EPS = float(np.finfo(np.float64).eps)
+# Fixed steps: both paths take the same steps and evaluate the same float expressions;
+# they differ only in the summation order of the stage sums (NumPy dot versus a
+# scalar loop): at most one rounding per term, s = 4 terms per stage sum and 4 stage
+# sums per step, so <= 16 eps of the state scale per step, accumulated linearly over
+# the steps of a well-conditioned flight (the flow's growth factor over these few
+# seconds is O(1)): the bound is n_steps * 16 * eps of the per-component scale.
+ROUNDING_PER_STEP = 16.0 * _EPS
 TOLERANCES = {"rtol": 1e-6, "atol": 1e-6}
 
 SIX = {"mass": 1.6, "propellant": 0.3, "cd": 0.45, "area": 0.0081, "length": 0.1,
@@ -59,20 +51,38 @@ def _python_six(method: str, t_end: float, dt: float, thrust: bool) -> tuple[np.
     return np.array(ts), np.array(states)
 
 
-def _compare(res: object, t_ref: np.ndarray, s_ref: np.ndarray, tol: float) -> None:
+def _compare_fixed(res: object, t_ref: np.ndarray, s_ref: np.ndarray) -> None:
     assert res.t.shape == t_ref.shape  # the same accepted steps ...
+    tol = ROUNDING_PER_STEP * len(t_ref)
     np.testing.assert_allclose(res.t, t_ref, rtol=tol, atol=0.0)
     scale = np.maximum(np.abs(s_ref).max(axis=0), 1.0)  # ... and the same states, per component scale
     np.testing.assert_allclose(res.states / scale, s_ref / scale, rtol=0.0, atol=tol)
 
 
-@pytest.mark.parametrize(("method", "tol", "thrust"), [("RK4", RTOL, True), ("RK45", RTOL_ADAPTIVE, False)])
-def test_six_dof_matches_python_path(method: str, tol: float, thrust: bool) -> None:
+def _compare_adaptive(res: object, t_ref: np.ndarray, s_ref: np.ndarray, n: int) -> None:
+    """Adaptive runs choose their steps from error estimates that summation-order round-off
+    perturbs, so the two paths are two solutions at the same tolerance, not the same steps.
+    Each accepted step has a weighted RMS error <= 1, so every component's local error is
+    <= sqrt(n) (atol + rtol |y|); summed over the steps (growth factor O(1)), each global
+    error is <= n_steps sqrt(n) (atol + rtol |y|), and the two paths agree to twice that."""
+    assert res.t[-1] == t_ref[-1]
+    steps = max(len(res.t), len(t_ref))
+    scale = TOLERANCES["atol"] + TOLERANCES["rtol"] * np.abs(s_ref).max(axis=0)
+    bound = 2.0 * steps * np.sqrt(n) * scale
+    assert np.all(np.abs(res.states[-1] - s_ref[-1]) <= bound)
+    assert abs(len(res.t) - len(t_ref)) <= 0.1 * len(t_ref)  # the same step-size control
+
+
+@pytest.mark.parametrize(("method", "thrust"), [("RK4", True), ("RK45", True), ("RK23", False)])
+def test_six_dof_matches_python_path(method: str, thrust: bool) -> None:
     t_ref, s_ref = _python_six(method, 3.0, 0.01, thrust)
     res = simulate_compiled(standard_model, list(STATE6), _six_params(thrust), 3.0, method=method, dt=0.01,
                             **TOLERANCES)  # fmt: skip
     assert res.reason == "t_end"
-    _compare(res, t_ref, s_ref, tol)
+    if method == "RK4":
+        _compare_fixed(res, t_ref, s_ref)
+    else:
+        _compare_adaptive(res, t_ref, s_ref, 12)
 
 
 THREE = {"mass": 0.5, "area": 0.002, "mach": [0.0, 0.8, 1.2, 3.0], "cd": [0.3, 0.35, 0.6, 0.4],
@@ -80,8 +90,8 @@ THREE = {"mass": 0.5, "area": 0.002, "mach": [0.0, 0.8, 1.2, 3.0], "cd": [0.3, 0
 STATE3 = RigidBodyState3DoF(Vector(0.0, 0.0, 100.0), Vector(200.0, 50.0, 400.0))
 
 
-@pytest.mark.parametrize(("method", "tol"), [("RK4", RTOL), ("RK45", RTOL_ADAPTIVE)])
-def test_three_dof_matches_python_path(method: str, tol: float) -> None:
+@pytest.mark.parametrize("method", ["RK4", "RK3", "RK45", "RK23", "DOP853"])
+def test_three_dof_matches_python_path(method: str) -> None:
     ref = ThreeDoFReference(**THREE)
     body = RigidBody3DoF(STATE3, ref.forces, THREE["mass"], method=method, gravity=Vector(*G),
                          first_step=0.05,
@@ -96,7 +106,10 @@ def test_three_dof_matches_python_path(method: str, tol: float) -> None:
                       area=THREE["area"], wind=THREE["wind"]).vector()  # fmt: skip
     res = simulate_compiled(standard_model, list(STATE3), p, 20.0, six_dof=False, method=method, dt=0.05,
                             **TOLERANCES)  # fmt: skip
-    _compare(res, np.array(ts), np.array(states), tol)
+    if method in ("RK4", "RK3"):
+        _compare_fixed(res, np.array(ts), np.array(states))
+    else:
+        _compare_adaptive(res, np.array(ts), np.array(states), 6)
 
 
 @pytest.mark.parametrize("kind", ["point_mass", "j2"])

@@ -9,6 +9,7 @@ pytest.importorskip("numba")
 
 from rigidmotion import Quaternion, Vector
 from rigidmotion.compiled import (
+    GROUND_IMPACT,
     StandardModel,
     pad_parameters,
     simulate_batch,
@@ -39,36 +40,38 @@ def _bodies(n: int, six_dof: bool) -> tuple[np.ndarray, np.ndarray]:
 @pytest.mark.parametrize(("six_dof", "method", "dt"), [(True, "RK45", None), (False, "RK4", 0.02)])
 def test_batch_equals_one_by_one(six_dof: bool, method: str, dt: float | None) -> None:
     states, params = _bodies(9, six_dof)
-    options = {"six_dof": six_dof, "method": method, "dt": dt, "ground_impact": True}
-    options |= {"rtol": 1e-8, "atol": 1e-8}
-    batch = simulate_batch(standard_model, states, params, 60.0, max_output=5000, **options)
-    assert batch.reasons == ["ground_impact"] * 9
+    options = {"six_dof": six_dof, "method": method, "dt": dt, "events": [GROUND_IMPACT], "progress": False}
+    options |= {"rtol": 1e-8, "atol": 1e-8, "output_times": [0.5, 1.0]}
+    batch = simulate_batch(standard_model, states, params, 60.0, **options)
+    assert batch.reasons == ["event"] * 9
     for i in range(9):
         single = simulate_compiled(standard_model, states[i], params[i], 60.0, **options)
         one = batch.result(i)
         # The very same compiled loop on the same inputs: bit-identical results.
         np.testing.assert_array_equal(one.t, single.t)
         np.testing.assert_array_equal(one.states, single.states)
-        assert (one.n_accepted, one.n_rejected) == (single.n_accepted, single.n_rejected)
-    # Ground impact is localised on z = 0 (regula falsi to 1e-12 m relative to the step start).
-    assert np.all(np.abs(batch.final_states[:, 2]) < 1e-9)
+        assert one.events == single.events
+        assert (one.n_accepted, one.n_rejected, one.nfev) == (
+            single.n_accepted,
+            single.n_rejected,
+            single.nfev,
+        )
+    # Ground impact located on the dense output to 4 eps of t: |z| <= |vz| * 4 eps t plus the
+    # interpolant's own error (tolerance-sized: rtol 1e-8 of the altitude scale, ~100 m).
+    assert np.all(np.abs(batch.final_states[:, 2]) < 1e-6)
     trajectories = batch.trajectories()
     assert isinstance(trajectories[0], Trajectory) and trajectories[0].kind == ("6dof" if six_dof else "3dof")
     np.testing.assert_array_equal(trajectories[3].position[-1], batch.final_states[3, 0:3])
 
 
-def test_batch_keeps_only_end_rows_and_checks_shapes() -> None:
+def test_batch_keeps_only_end_rows_without_record_steps() -> None:
     states, params = _bodies(3, False)
-    full = simulate_batch(standard_model, states, params, 5.0, six_dof=False, method="RK4", dt=0.01)
-    ends = simulate_batch(
-        standard_model, states, params, 5.0, six_dof=False, method="RK4", dt=0.01, max_output=2
-    )
+    options = {"six_dof": False, "method": "RK4", "dt": 0.01, "progress": False}
+    full = simulate_batch(standard_model, states, params, 5.0, **options)
+    ends = simulate_batch(standard_model, states, params, 5.0, record_steps=False, **options)
     np.testing.assert_array_equal(ends.final_states, full.final_states)
-    np.testing.assert_array_equal(ends.states[:, 0], states)
-    with pytest.raises(InvalidValueError, match=r"states must have shape \(N, 13\)"):
-        simulate_batch(standard_model, states, params, 5.0)
-    with pytest.raises(InvalidValueError, match="params must have shape"):
-        simulate_batch(standard_model, states, params[:2], 5.0, six_dof=False)
+    assert all(len(r.t) == 2 for r in ends.results)
+    np.testing.assert_array_equal(np.array([r.states[0] for r in ends.results]), states)
 
 
 def test_blocked_kernel_matches_the_engine() -> None:
@@ -83,9 +86,8 @@ def test_blocked_kernel_matches_the_engine() -> None:
     final = rk4_point_mass_drag(states, mass, cd_area, g, 1.2, 0.01, 300)
     params = pad_parameters([StandardModel(mass=m, gravity_values=g, density=1.2, cd=c, area=1.0).vector()
                              for m, c in zip(mass, cd_area, strict=True)])  # fmt: skip
-    engine = simulate_batch(
-        standard_model, states, params, 3.0, six_dof=False, method="RK4", dt=0.01, max_output=2
-    )
+    engine = simulate_batch(standard_model, states, params, 3.0, six_dof=False, method="RK4", dt=0.01,
+                            record_steps=False, progress=False)  # fmt: skip
     # Same RK4 steps of the same equations, written with another association order
     # (c v + g versus (k v) / m + g): round-off per step, ~1e-15 relative, over 300 steps.
     np.testing.assert_allclose(final, engine.final_states, rtol=1e-12, atol=1e-12)

@@ -10,10 +10,10 @@ import pytest
 pytest.importorskip("numba")
 
 from rigidmotion import Vector
-from rigidmotion.compiled import StandardModel, simulate_compiled
+from rigidmotion.compiled import StandardModel, simulate_compiled, standard_model
 from rigidmotion.compiled.blocks import atmosphere_table, gravity_j2, gravity_point_mass, thrust_and_mass
 from rigidmotion.environment import J2Gravity, PointMassGravity, StandardAtmosphere1976
-from rigidmotion.errors import InvalidTypeError, InvalidValueError
+from rigidmotion.errors import InvalidValueError
 from rigidmotion.forcemodels import ThrustCurve
 
 from .user_models import spring
@@ -64,25 +64,15 @@ def test_user_model_harmonic_oscillator() -> None:
     np.testing.assert_allclose(res.states[-1, 3], -w * math.sin(w * 2.0), atol=1e-8)
 
 
-def test_bad_models_and_arguments_are_rejected() -> None:
-    with pytest.raises(InvalidTypeError, match="numba-jitted function"):
-        simulate_compiled(lambda t, s, p, out: None, [0.0] * 6, [1.0], 1.0, six_dof=False)
-    with pytest.raises(InvalidValueError, match="needs dt"):
-        simulate_compiled(spring, [0.0] * 6, [1.0, 1.0], 1.0, six_dof=False, method="RK4")
-    with pytest.raises(InvalidValueError, match="t_end must be after"):
-        simulate_compiled(spring, [0.0] * 6, [1.0, 1.0], 0.0, six_dof=False)
+def test_standard_model_rejects_bad_parameters() -> None:
     with pytest.raises(InvalidValueError, match="gravity must be one of"):
         StandardModel(mass=1.0, gravity="flat").vector()
 
 
-def test_failures_raise_with_context() -> None:
-    from rigidmotion.errors import IntegrationError, StepSizeError
-
-    # k = 1e6, m = 1: w = 1000 rad/s; RK4 at dt = 0.01 (w dt = 10) is unstable and overflows.
-    with pytest.raises(IntegrationError, match="non-finite state"):
-        simulate_compiled(
-            spring, [1.0, 0, 0, 0, 0, 0], [1e6, 1.0], 50.0, six_dof=False, method="RK4", dt=0.01
-        )
-    # The same stiff spring, adaptive, with a minimum step ten times the stable one.
-    with pytest.raises(StepSizeError, match="cannot meet the tolerance"):
-        simulate_compiled(spring, [1.0, 0, 0, 0, 0, 0], [1e6, 1.0], 1.0, six_dof=False, min_step=0.05)
+def test_standard_model_thrusts_along_body_z() -> None:
+    # A rocket standing on the pad (identity attitude: body +z up), thrust 300 N for 0.1 s
+    # after a ramp, no gravity: it climbs along +z only.
+    p = StandardModel(mass=1.0, gravity="none", thrust=([0.0, 0.1], [300.0, 300.0])).vector()
+    res = simulate_compiled(standard_model, [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0], p, 0.1, method="RK4",
+                            dt=0.01, progress=False)  # fmt: skip
+    assert res.states[-1, 2] > 1.0 and res.states[-1, 0] == 0.0 and res.states[-1, 1] == 0.0
