@@ -1,0 +1,246 @@
+"""On-demand check: MAPLEAF 0.8.16's own simulator on its Motion and on ``rigidmotion.mapleaf``.
+
+Builds MAPLEAF 0.8.16 from its PyPI sdist in a throw-away virtual environment (reused
+when present), then runs MAPLEAF's example simulations both on MAPLEAF's own
+``MAPLEAF.Motion`` and on the layer, switched on with ``rigidmotion.mapleaf.install()``,
+in interleaved repeats, and prints apogee, landing point, flight time and the median
+wall-time ratio side by side. Nothing of MAPLEAF is copied into this repository.
+
+Not part of CI: it takes minutes. Usage::
+
+    python scripts/check_mapleaf_client.py                 # build if needed, run all examples
+    python scripts/check_mapleaf_client.py --repeats 3 --examples Jake1 Canards
+    python scripts/check_mapleaf_client.py --setup-only
+    python scripts/check_mapleaf_client.py --profile Jake1 # cProfile one run on the layer
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tarfile
+import tempfile
+from pathlib import Path
+
+MAPLEAF_VERSION = "0.8.16"
+REPO = Path(__file__).resolve().parents[1]
+DEFAULT_VENV = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / (
+    f"rigidmotion-check/mapleaf-{MAPLEAF_VERSION}-py{sys.version_info[0]}{sys.version_info[1]}"
+)
+BUILD_REQUIREMENTS = [
+    "setuptools<70",
+    "wheel",
+    "Cython<3",
+    "numpy==1.26.4",
+    "scipy<1.16",
+    "pandas<3",
+    "matplotlib>=3.7",
+    # MAPLEAF's other run-time requirements (its requirements.txt; pyswarms only for optimisation)
+    "pyserial>=3.4",
+    "tqdm>=4.0",
+]
+EXAMPLES = {
+    "Jake1": "Jake1.mapleaf",
+    "Recovery": "Recovery.mapleaf",
+    "Staging": "Staging.mapleaf",
+    "Canards": "Canards.mapleaf",
+}
+
+# Runs inside the venv, in a fresh interpreter per simulation; prints one JSON line.
+RUNNER = r"""
+import json, os, sys, time
+mode, sim_path, profile_path = sys.argv[1], sys.argv[2], sys.argv[3]
+if mode == "layer":
+    import rigidmotion.mapleaf
+    rigidmotion.mapleaf.install()
+import MAPLEAF.Motion
+from MAPLEAF.IO import SimDefinition
+from MAPLEAF.SimulationRunners import Simulation
+sim_def = SimDefinition(sim_path, silent=True)
+sim_def.setValue("SimControl.plot", "None")
+sim_def.setValue("SimControl.loggingLevel", "0")
+sim = Simulation(simDefinition=sim_def, silent=True)
+start = time.perf_counter()
+if profile_path:
+    import cProfile
+    profiler = cProfile.Profile()
+    profiler.enable()
+paths, _ = sim.run()
+if profile_path:
+    profiler.disable()
+    profiler.dump_stats(profile_path)
+wall = time.perf_counter() - start
+stage0 = paths[0]
+positions = [s.position for s in stage0.rigidBodyStates]
+end = positions[-1]
+sys.__stdout__.write("RESULT " + json.dumps({
+    "motion": getattr(MAPLEAF.Motion, "__file__", None) or MAPLEAF.Motion.__name__,
+    "apogee": max(p.Z for p in positions),
+    "end": [end.X, end.Y, end.Z],
+    "flight_time": stage0.times[-1],
+    "steps": len(stage0.times),
+    "wall": wall,
+}) + "\n")
+"""
+
+
+def _run(cmd: list[str], cwd: Path | None = None) -> None:
+    print("+", " ".join(str(c) for c in cmd), flush=True)
+    subprocess.run(cmd, check=True, cwd=cwd)
+
+
+def venv_python(venv: Path) -> Path:
+    """The interpreter of the check venv."""
+    return venv / "bin" / "python"
+
+
+def setup_venv(venv: Path) -> Path:
+    """Create the venv with MAPLEAF built from its sdist and rigidmotion installed editable.
+
+    Returns the folder of MAPLEAF's example simulations.
+    """
+    marker = venv / "mapleaf-check-ready"
+    python = venv_python(venv)
+    if not marker.exists():
+        pip = [str(python), "-m", "pip", "install", "-q"]
+        if not (venv / "build-requirements-ready").exists():
+            if venv.exists():
+                shutil.rmtree(venv)
+            _run([sys.executable, "-m", "venv", str(venv)])
+            _run([*pip, "--upgrade", "pip"])
+            _run([*pip, *BUILD_REQUIREMENTS])
+            (venv / "build-requirements-ready").write_text("\n".join(BUILD_REQUIREMENTS))
+        downloads = venv / "sdist"
+        if not list(downloads.glob("*.tar.gz")):
+            # --no-build-isolation: the metadata step uses the build requirements above
+            # (an isolated build would compile numpy from source under --no-binary).
+            _run(
+                [
+                    str(python),
+                    "-m",
+                    "pip",
+                    "download",
+                    "-q",
+                    "--no-deps",
+                    "--no-binary",
+                    ":all:",
+                    "--no-build-isolation",
+                    f"MAPLEAF=={MAPLEAF_VERSION}",
+                    "-d",
+                    str(downloads),
+                ]
+            )
+        with tempfile.TemporaryDirectory() as tmp:
+            sdist = next(downloads.glob("*.tar.gz"))
+            with tarfile.open(sdist) as archive:
+                archive.extractall(tmp, filter="data")
+            source = next(p for p in Path(tmp).iterdir() if p.is_dir())
+            for generated in source.rglob("*.c"):
+                generated.unlink()  # regenerate with this Cython for this Python
+            _run([*pip, "--no-deps", "--no-build-isolation", str(source)])
+        _run([*pip, "--no-deps", "-e", str(REPO)])
+        marker.write_text(MAPLEAF_VERSION)
+    found = subprocess.run(
+        [str(python), "-c", "import MAPLEAF, os; print(os.path.dirname(MAPLEAF.__file__))"],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    return Path(found.stdout.strip()) / "Examples" / "Simulations"
+
+
+def run_one(python: Path, mode: str, simulation: Path, profile: str = "") -> dict:
+    """Run one simulation in a fresh interpreter of the venv; return its RESULT record."""
+    with tempfile.TemporaryDirectory() as work:  # MAPLEAF writes its result folders here
+        done = subprocess.run(
+            [str(python), "-c", RUNNER, mode, str(simulation), profile],
+            cwd=work,
+            capture_output=True,
+            text=True,
+        )
+    for line in done.stdout.splitlines():
+        if line.startswith("RESULT "):
+            return json.loads(line[len("RESULT ") :])
+    tail = "\n".join((done.stdout + done.stderr).splitlines()[-25:])
+    return {"error": f"{mode} run of {simulation.name} failed (rc={done.returncode}):\n{tail}"}
+
+
+def _cell(record: dict, key: str) -> str:
+    if "error" in record:
+        return "failed"
+    value = record[key]
+    if key == "end":
+        return "({:.1f}, {:.1f}, {:.1f})".format(*value)
+    return f"{value:.2f}"
+
+
+def compare(python: Path, examples_dir: Path, names: list[str], repeats: int) -> list[str]:
+    """Interleaved repeats (MAPLEAF, layer, MAPLEAF, ...) of each example; the table rows."""
+    rows = [
+        "| example | apogee m (MAPLEAF / layer) | end point m (MAPLEAF / layer) | flight time s "
+        "(MAPLEAF / layer) | steps | wall s (MAPLEAF / layer, median) | ratio |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name in names:
+        simulation = examples_dir / EXAMPLES[name]
+        runs: dict[str, list[dict]] = {"mapleaf": [], "layer": []}
+        for _ in range(repeats):
+            for mode in ("mapleaf", "layer"):
+                record = run_one(python, mode, simulation)
+                runs[mode].append(record)
+                if "error" in record:
+                    print(record["error"], file=sys.stderr)
+        first = {mode: records[0] for mode, records in runs.items()}
+        walls = {
+            mode: statistics.median(r["wall"] for r in records) if all("wall" in r for r in records) else None
+            for mode, records in runs.items()
+        }
+        ratio = f"{walls['layer'] / walls['mapleaf']:.2f}x" if None not in walls.values() else "n/a"
+        wall_cell = " / ".join("failed" if w is None else f"{w:.2f}" for w in walls.values())
+        steps = " / ".join("-" if "error" in r else str(r["steps"]) for r in first.values())
+        cells = [
+            " / ".join(_cell(first[m], key) for m in ("mapleaf", "layer"))
+            for key in ("apogee", "end", "flight_time")
+        ]
+        rows.append(f"| {name} | {' | '.join(cells)} | {steps} | {wall_cell} | {ratio} |")
+        print(rows[-1], flush=True)
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--venv", type=Path, default=DEFAULT_VENV, help="the check venv (reused)")
+    parser.add_argument("--examples", nargs="+", choices=sorted(EXAMPLES), default=list(EXAMPLES))
+    parser.add_argument("--repeats", type=int, default=3, help="interleaved runs per mode (median wall)")
+    parser.add_argument("--setup-only", action="store_true", help="build the venv and stop")
+    parser.add_argument("--profile", choices=sorted(EXAMPLES), help="cProfile one layer run, print the top")
+    args = parser.parse_args()
+    examples_dir = setup_venv(args.venv)
+    python = venv_python(args.venv)
+    if args.setup_only:
+        print(f"venv ready: {args.venv}; examples in {examples_dir}")
+        return
+    if args.profile:
+        stats_path = Path(tempfile.gettempdir()) / f"mapleaf-layer-{args.profile}.prof"
+        record = run_one(python, "layer", examples_dir / EXAMPLES[args.profile], str(stats_path))
+        print(record)
+        import pstats
+
+        pstats.Stats(str(stats_path)).sort_stats("tottime").print_stats(30)
+        return
+    rows = compare(python, examples_dir, args.examples, args.repeats)
+    print()
+    print(
+        f"MAPLEAF {MAPLEAF_VERSION} on its own Motion vs on rigidmotion.mapleaf "
+        f"({args.repeats} interleaved repeats, median wall time; ratio = layer / MAPLEAF)"
+    )
+    print("\n".join(rows))
+
+
+if __name__ == "__main__":
+    main()
