@@ -163,7 +163,7 @@ def test_stateful_derivative_of_the_wrong_type_is_named():
 
 def test_tolerances_by_state_group():
     body = RigidBody(tumbling(), no_forces, INERTIA, rtol=0.0, atol={"default": 1e-6, "attitude": 1e-12})
-    atol = body.integrator._atol  # per-component array in the chart layout
+    atol = body.integrator.config.atol  # per-component array in the chart layout
     assert list(atol[6:9]) == [1e-12] * 3 and list(atol[0:6]) == [1e-6] * 6
     with pytest.raises(InvalidValueError, match=r"unknown state group\(s\) \['atitude'\]"):
         RigidBody(tumbling(), no_forces, INERTIA, atol={"atitude": 1e-9, "default": 1e-9})

@@ -22,7 +22,10 @@ What lives here, and nowhere else:
 - :func:`first_step_trial`, :func:`first_step`: Hairer, Norsett & Wanner's automatic
   initial step, split around its one derivative evaluation;
 - :func:`dense_coefficients`, :func:`dense_value`: the dense-output polynomial of a
-  step from its stages.
+  step from its stages;
+- :func:`brent_start`, :func:`brent_next`, :func:`brent_update`: Brent's root finder
+  (SciPy's ``brentq`` iterates) in reverse communication, for locating events on the
+  dense output without a callback.
 
 :class:`Status` numbers the ways a step or a run ends; the compiled engine returns
 them and the NumPy path turns them into exceptions with their messages.
@@ -53,6 +56,9 @@ __all__ = [
     "Status",
     "StepConfig",
     "accept_factor",
+    "brent_next",
+    "brent_start",
+    "brent_update",
     "clip_step",
     "dense_coefficients",
     "dense_value",
@@ -64,6 +70,9 @@ __all__ = [
     "next_step",
     "reject_factor",
     "retry_step",
+    "retry_step_by",
+    "stability_boundary",
+    "stiffness_estimate",
     "weighted_norm",
 ]
 
@@ -88,6 +97,7 @@ class Status(IntEnum):
     NON_FINITE = 5  #: a stage or the new state is not finite (fixed step)
     STALLED = 6  #: ``t + h == t``: the step would not advance time
     MODEL_FAULT = 7  #: the compiled model reported a fault (e.g. outside a table's range)
+    STIFF = 8  #: the step is held at the stability limit far below the span (:func:`stiffness_estimate`)
 
 
 class StepConfig(NamedTuple):
@@ -245,9 +255,14 @@ def retry_step(t: float, h_try: float, err: float, config: StepConfig) -> tuple[
     ``min_step``) or :attr:`Status.UNDERFLOW` (the smaller step cannot be resolved
     at ``t``: below ``4 eps |t|``, or ``t + h_new == t``).
     """
+    return retry_step_by(t, h_try, reject_factor(err, config), config)
+
+
+def retry_step_by(t: float, h_try: float, factor: float, config: StepConfig) -> tuple[float, int]:
+    """:func:`retry_step` with the step factor given (a user controller's ``reject()``)."""
     if abs(h_try) <= config.min_step:
         return h_try, Status.MIN_STEP
-    h_new = h_try * reject_factor(err, config)
+    h_new = h_try * factor
     if abs(h_new) < config.min_step:
         h_new = math.copysign(config.min_step, h_try)
     if abs(h_new) <= 4.0 * _EPS * abs(t) or t + h_new == t:
@@ -319,3 +334,126 @@ def dense_value(y_old: np.ndarray, coefficients: np.ndarray, theta: float) -> np
     for j in range(degree - 2, -1, -1):
         acc = (acc + coefficients[j]) * theta
     return acc + y_old
+
+
+# -- stiffness ------------------------------------------------------------------------------
+
+
+def stiffness_estimate(h: float, f_new: np.ndarray, f_low: np.ndarray, y_new: np.ndarray,
+                       y_low: np.ndarray) -> float:  # fmt: skip
+    """``|h| ||f(y_new) - f(y_low)|| / ||y_new - y_low||``: the step times the dominant eigenvalue.
+
+    ``y_low = y_new - error`` is the embedded solution of the step, and ``f_new``,
+    ``f_low`` the derivatives at both (at the same time). Along the error vector,
+    which the step control keeps at the tolerance, the ratio estimates the
+    Jacobian's dominant eigenvalue (Shampine 1977, "Stiffness and nonstiff
+    differential equation solvers II: detecting stiffness with Runge-Kutta
+    methods", ACM TOMS 3(1); Hairer & Wanner, *Solving ODEs II*, Sect. IV.2, whose
+    DOPRI5 test uses two stages at the same node instead). A step limited by
+    stability rather than accuracy has this product near the method's
+    :func:`stability_boundary`; an accuracy-limited step has it well below 1.
+    Returns 0 when the two solutions coincide.
+    """
+    dy = 0.0
+    df = 0.0
+    for i in range(y_new.shape[0]):
+        a = y_new[i] - y_low[i]
+        b = f_new[i] - f_low[i]
+        dy += a * a
+        df += b * b
+    if dy <= 0.0:
+        return 0.0
+    return abs(h) * math.sqrt(df / dy)
+
+
+def stability_boundary(a: np.ndarray, b: np.ndarray) -> float:
+    """Where the explicit method's stability interval ends on the negative real axis.
+
+    The largest ``x`` with ``|R(-s)| <= 1`` for every ``s`` in ``(0, x]``, where
+    ``R(z) = 1 + sum_k z^k b^T A^(k-1) 1`` is the stability polynomial (Hairer &
+    Wanner, *Solving ODEs II*, Sect. IV.2): 2 for Euler, 2.785 for RK4, 3.307 for
+    Dormand-Prince 5(4). Called once per method, not per step.
+
+    >>> round(stability_boundary(np.array([[0.0]]), np.array([1.0])), 6)
+    2.0
+    """
+    stages = b.shape[0]
+    coefficients = np.empty(stages + 1)
+    coefficients[0] = 1.0
+    v = np.ones(stages)
+    for k in range(1, stages + 1):
+        coefficients[k] = np.dot(b, v)
+        v = np.dot(a, v)
+    x = np.linspace(0.0, 4.0 * stages + 4.0, 20001)[1:]
+    values = np.abs(np.polynomial.polynomial.polyval(-x, coefficients))
+    bad = np.flatnonzero(values > 1.0 + 1e-12)
+    if bad.size == 0:
+        return float(x[-1])
+    lo, hi = (float(x[bad[0] - 1]) if bad[0] else 0.0), float(x[bad[0]])
+    for _ in range(60):  # bisection on the first crossing of |R| = 1
+        mid = 0.5 * (lo + hi)
+        if abs(np.polynomial.polynomial.polyval(-mid, coefficients)) > 1.0 + 1e-12:
+            hi = mid
+        else:
+            lo = mid
+    return lo
+
+
+# -- root bracketing for events (Brent's method, reverse communication) -----------------------
+
+
+def brent_start(lo: float, g_lo: float, hi: float, g_hi: float) -> tuple[float, ...]:
+    """State of Brent's method on ``[lo, hi]`` with ``g_lo``, ``g_hi`` nonzero and of opposite signs.
+
+    The caller loops: ``state, done = brent_next(state, xtol, rtol)``; if not done,
+    evaluates ``g`` at ``state[2]`` and passes it to :func:`brent_update`. The iterates
+    are those of SciPy's ``brentq`` (Brent 1973, as in ``scipy/optimize/Zeros/brentq.c``),
+    so the located time does not depend on which engine runs.
+
+    >>> state, g = brent_start(1.0, -1.0, 2.0, 2.0), lambda t: t * t - 2.0
+    >>> for _ in range(100):
+    ...     state, done = brent_next(state, 4.0 * _EPS * 2.0, 4.0 * _EPS)
+    ...     if done:
+    ...         break
+    ...     state = brent_update(state, g(state[2]))
+    >>> state[2]
+    1.414213562373095
+    """
+    return (lo, g_lo, hi, g_hi, 0.0, 0.0, 0.0, 0.0)
+
+
+def brent_next(state: tuple[float, ...], xtol: float, rtol: float) -> tuple[tuple[float, ...], bool]:
+    """One iteration: ``(state, True)`` when ``state[2]`` is the root to ``xtol + rtol |x|``, else the
+    state whose ``state[2]`` is the next point to evaluate (see :func:`brent_start`)."""
+    xpre, fpre, xcur, fcur, xblk, fblk, spre, scur = state
+    if fpre != 0.0 and fcur != 0.0 and (fpre < 0.0) != (fcur < 0.0):
+        xblk, fblk = xpre, fpre
+        spre = scur = xcur - xpre
+    if abs(fblk) < abs(fcur):
+        xpre, xcur, xblk = xcur, xblk, xcur
+        fpre, fcur, fblk = fcur, fblk, fcur
+    delta = 0.5 * (xtol + rtol * abs(xcur))
+    sbis = 0.5 * (xblk - xcur)
+    if fcur == 0.0 or abs(sbis) < delta:
+        return (xpre, fpre, xcur, fcur, xblk, fblk, spre, scur), True
+    if abs(spre) > delta and abs(fcur) < abs(fpre):
+        if xpre == xblk:
+            stry = -fcur * (xcur - xpre) / (fcur - fpre)  # secant
+        else:
+            dpre = (fpre - fcur) / (xpre - xcur)
+            dblk = (fblk - fcur) / (xblk - xcur)
+            stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))  # inverse quadratic
+        if 2.0 * abs(stry) < min(abs(spre), 3.0 * abs(sbis) - delta):
+            spre, scur = scur, stry
+        else:
+            spre = scur = sbis
+    else:
+        spre = scur = sbis
+    xpre, fpre = xcur, fcur
+    xcur += scur if abs(scur) > delta else (delta if sbis > 0.0 else -delta)
+    return (xpre, fpre, xcur, fcur, xblk, fblk, spre, scur), False
+
+
+def brent_update(state: tuple[float, ...], g: float) -> tuple[float, ...]:
+    """The state with ``g(state[2])`` filled in."""
+    return (state[0], state[1], state[2], g, state[4], state[5], state[6], state[7])

@@ -17,30 +17,45 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._validation import finite_float
-from ..errors import (
-    CallbackError,
-    IntegrationError,
-    InvalidTypeError,
-    InvalidValueError,
-    NonFiniteError,
-    StepSizeError,
+from ..errors import CallbackError, IntegrationError, InvalidTypeError, InvalidValueError, NonFiniteError
+from . import _limits, _options
+from .control import (
+    Status,
+    accept_factor,
+    clip_step,
+    error_norm,
+    make_config,
+    next_step,
+    retry_step,
+    retry_step_by,
 )
-from . import _options
-from .controllers import ConstantController, IController, check_controller
+from .controllers import (
+    ConstantController,
+    Controller,
+    IController,
+    PIController,
+    PIDController,
+    check_controller,
+)
 from .dense import StepInterpolant
-from .norms import get_norm, weighted_errors
+from .norms import get_norm
 from .registry import get_tableau
-from .stepper import RKStepper, select_initial_step
+from .stepper import RKStepper, initial_step
 from .tableau import ButcherTableau
 
-__all__ = ["Integrator", "StepResult"]
+#: Validates a ``max_steps`` value (a positive int), with the Integrator's message.
+check_max_steps = _limits.check_max_steps
+
+__all__ = ["DEFAULT_MAX_STEPS", "Integrator", "StepResult", "check_max_steps"]
 
 _isfinite = math.isfinite
 _copysign = math.copysign
-_dot = np.dot
-_maximum = np.maximum
-_abs = np.abs
-_EPS = float(np.finfo(np.float64).eps)
+_INF = math.inf
+# Controllers whose rules are the step-control core's (through StepConfig); any other
+# controller object is used through its accept()/reject() methods.
+_BUILTIN_CONTROLLERS = (Controller, IController, PIController, PIDController, ConstantController)
+#: Default step limit of an Integrator (steps accepted over its life; see ``max_steps``).
+DEFAULT_MAX_STEPS = 10_000_000
 
 
 class StepResult(NamedTuple):
@@ -61,7 +76,8 @@ class Integrator:
     Contract (what the bodies and the simulation runner rely on):
 
     ``Integrator(fun, t0, y0, method="RK4", *, adaptive=None, rtol=1e-6, atol=1e-9, first_step=None,
-    min_step=0.0, max_step=inf, controller=None, norm="rms", on_reject=None)``
+    min_step=0.0, max_step=inf, controller=None, norm="rms", on_reject=None, max_steps=10_000_000,
+    begin_step=None)``
         ``fun(t, y)`` receives a fresh float64 array ``y`` of shape ``(n,)`` (it must not
         modify it) and returns ``n`` derivative values (an array or a sequence).
         ``adaptive`` defaults to ``True`` iff the method has an error estimate.
@@ -70,6 +86,14 @@ class Integrator:
         (adaptive) or a :class:`~rigidmotion.integrate.controllers.ConstantController`.
         ``norm`` is ``"rms"`` or ``"max"`` (see :mod:`rigidmotion.integrate.norms`).
         ``on_reject(t, h, error_norm)`` is called for every discarded attempt.
+        ``max_steps`` bounds the accepted steps over the integrator's life (settable
+        as ``integ.max_steps``; a runner sets it per run); see :mod:`._limits`.
+        ``begin_step(y, f, f_valid) -> bool`` is called at the start of every step
+        with the current state and derivative rows (writable, in place): a change of
+        coordinates that keeps the solution, such as re-centring an attitude chart.
+        It returns whether it changed anything (then the last step's dense output is
+        dropped, as by :meth:`reset`). FSAL reuse, ``h_next`` and the controller
+        history are kept.
     ``res = integ.step(h=None, t_bound=None)``
         Fixed mode: takes exactly ``h`` (or the last ``h``, or ``first_step``).
         Adaptive mode: takes one accepted step, trying ``h`` first (default: the
@@ -81,10 +105,14 @@ class Integrator:
         Returns a :class:`StepResult` ``(t_old, t, h, y, error_norm, h_next, n_rejected)``.
         Raises :class:`~rigidmotion.errors.StepSizeError` when the tolerance cannot be
         met at ``min_step`` (or the step underflows), naming ``t``, ``h`` and the worst
-        components, and :class:`~rigidmotion.errors.IntegrationError` when a derivative
-        is non-finite, naming ``t``, ``h``, the stage and the components. Nothing is
-        ever accepted silently.
-    ``integ.t, integ.y`` (a copy), ``integ.h_next``, ``integ.nfev``, ``integ.n_accepted``,
+        components, or when a step would not advance time (``t + h == t``);
+        :class:`~rigidmotion.errors.MaxStepsError` at ``max_steps`` (or when ``t_bound``
+        cannot be reached within it), :class:`~rigidmotion.errors.StiffnessError` when
+        the step is held at the method's stability limit far below the span; and
+        :class:`~rigidmotion.errors.IntegrationError` when a derivative is non-finite,
+        naming ``t``, ``h``, the stage and the components. Nothing is ever accepted
+        silently.
+    ``integ.t, integ.y`` (a copy), ``integ.y_list()``, ``integ.h_next``, ``integ.nfev``, ``integ.n_accepted``,
     ``integ.n_rejected``
         Current time and state, suggested next step, and counters (``nfev`` counts
         every call of ``fun``, including the initial-step trial and dense stages).
@@ -107,9 +135,11 @@ class Integrator:
 
     __slots__ = (
         "_adaptive",
-        "_atol",
+        "_begin",
         "_bufs",
+        "_builtin",
         "_checked",
+        "_config",
         "_controller",
         "_estimates",
         "_f_valid",
@@ -120,20 +150,18 @@ class Integrator:
         "_last",
         "_last_extra",
         "_low",
-        "_max_step",
-        "_min_step",
+        "_max_steps",
         "_n",
         "_n_accepted",
         "_n_rejected",
         "_nfev",
-        "_norm",
         "_on_reject",
         "_q",
-        "_rtol",
         "_shape",
         "_stepper",
         "_t",
         "_tableau",
+        "_watch",
         "_which",
     )
 
@@ -153,6 +181,8 @@ class Integrator:
         controller: Any = None,
         norm: str = "rms",
         on_reject: Callable[[float, float, float], Any] | None = None,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        begin_step: Callable[[np.ndarray, np.ndarray, bool], bool] | None = None,
     ) -> None:
         if not callable(fun):
             raise InvalidTypeError(f"fun must be callable as fun(t, y), got {fun!r}")
@@ -163,24 +193,36 @@ class Integrator:
         self._shape = (n,)
         self._t = finite_float(t0, "t0")
         self._adaptive = adaptive = _options.mode(adaptive, tableau)
-        self._rtol = _options.tolerance(rtol, "rtol", n, positive=False)
-        self._atol = _options.tolerance(atol, "atol", n, positive=True)
-        self._min_step, self._max_step = _options.step_limits(min_step, max_step)
+        rtol = _options.tolerance(rtol, "rtol", n, positive=False)
+        atol = _options.tolerance(atol, "atol", n, positive=True)
+        min_step, max_step = _options.step_limits(min_step, max_step)
         self._first_step = None if first_step is None else self._check_h(first_step, "first_step")
         if controller is None:
             controller = IController() if adaptive else ConstantController()
         self._controller = check_controller(controller)
+        self._builtin = type(controller) in _BUILTIN_CONTROLLERS
         self._history = controller.initial_history()
-        self._norm = get_norm(norm)
+        get_norm(norm)  # validated with its own message
+        self._q = q = tableau.error_order if tableau.adaptive else tableau.order
+        self._config = make_config(
+            n, rtol, atol, norm=norm, error_order=q, min_step=min_step, max_step=max_step,
+            controller=controller if self._builtin else None, adaptive=adaptive,
+        )  # fmt: skip
         if on_reject is not None and not callable(on_reject):
             raise InvalidTypeError(
                 f"on_reject must be callable as on_reject(t, h, error_norm), got {on_reject!r}"
             )
+        if begin_step is not None and not callable(begin_step):
+            raise InvalidTypeError(
+                f"begin_step must be callable as begin_step(y, f, f_valid), got {begin_step!r}"
+            )
         self._on_reject = on_reject
-        self._q = tableau.error_order if tableau.adaptive else tableau.order
+        self._begin = begin_step
+        self._max_steps = _limits.check_max_steps(max_steps)
+        self._watch = _limits.LimitWatch(tableau) if adaptive else None
         self._low = tableau.b_error_low is not None
         self._stepper = RKStepper(tableau, n)
-        self._bufs = self._stepper._bufs
+        self._bufs = self._stepper.buffers
         self._estimates = tableau.adaptive
         self._which = 0
         self._bufs[0][0] = y
@@ -207,6 +249,31 @@ class Integrator:
     def f(self) -> np.ndarray | None:
         """Derivative at ``(t, y)`` if known, else ``None`` (a copy)."""
         return self._bufs[self._which][1].copy() if self._f_valid else None
+
+    def y_list(self) -> list[float]:
+        """Current state as a list of floats (cheaper than ``integ.y`` when floats are wanted)."""
+        return self._bufs[self._which][0].tolist()
+
+    @property
+    def max_steps(self) -> int:
+        """Limit on :attr:`n_accepted`: :meth:`step` raises MaxStepsError there (settable)."""
+        return self._max_steps
+
+    @max_steps.setter
+    def max_steps(self, value: int) -> None:
+        self._max_steps = _limits.check_max_steps(value)
+        if self._watch is not None:
+            self._watch.clear()
+
+    @property
+    def config(self) -> Any:
+        """The step-control settings (:class:`~rigidmotion.integrate.control.StepConfig`)."""
+        return self._config
+
+    @property
+    def controller(self) -> Any:
+        """The step-size controller."""
+        return self._controller
 
     @property
     def h_next(self) -> float | None:
@@ -282,6 +349,8 @@ class Integrator:
             self._h_next = self._check_h(h)
         self._t = t
         self._last = None
+        if self._watch is not None:
+            self._watch.clear()
 
     def _first_stage(self) -> None:
         """Evaluate ``fun(t, y)`` into the current buffer's first stage, with full checks."""
@@ -336,122 +405,98 @@ class Integrator:
         return h, t_bound, direction
 
     def _initial_step(self, direction: float, t_bound: float | None) -> float:
-        span = math.inf if t_bound is None else abs(t_bound - self._t)
+        span = _INF if t_bound is None else abs(t_bound - self._t)
         buf = self._bufs[self._which]
-        h_abs, nfev = select_initial_step(
-            self._fun, self._t, buf[0].copy(), buf[1].copy(), direction, self._q, self._rtol, self._atol,
-            self._norm, min(self._max_step, span),
-        )  # fmt: skip
+        config = self._config
+        h_abs, nfev = initial_step(self._fun, self._t, buf[0].copy(), buf[1].copy(), direction, config,
+                                   min(config.max_step, span))  # fmt: skip
         self._nfev += nfev
-        return _copysign(max(h_abs, self._min_step, 1e-300), direction)
+        return _copysign(h_abs, direction)
 
     def step(self, h: float | None = None, t_bound: float | None = None) -> StepResult:
         """Take one (accepted) step; see the class docstring for the contract."""
         h, t_bound, direction = self._direction_and_h(h, t_bound)
+        if self._begin is not None:
+            buf = self._bufs[self._which]
+            if self._begin(buf[0], buf[1], self._f_valid):
+                self._last = None
+        if self._n_accepted >= self._max_steps:
+            raise _limits.max_steps_error(self, h)
         if not self._f_valid:
             self._first_stage()
         if h is None:
             h = self._initial_step(direction or 1.0, t_bound)
+        bound = _copysign(_INF, h) if t_bound is None else t_bound
         if self._adaptive:
-            return self._step_adaptive(h, t_bound)
-        return self._step_fixed(h, t_bound)
+            return self._step_adaptive(h, bound)
+        return self._step_fixed(h, bound)
 
-    def _step_fixed(self, h: float, t_bound: float | None) -> StepResult:
-        t = self._t
-        self._h_next = h
-        t_new = t + h
-        if t_bound is not None and (t_new - t_bound) * h >= 0.0:
-            h, t_new = t_bound - t, t_bound
-        stepper = self._stepper
-        which = self._which
+    def _attempt(self, t: float, h: float, which: int) -> np.ndarray:
         try:
-            y_new = stepper.attempt(self._fun, t, h, which)
+            y_new = self._stepper.attempt(self._fun, t, h, which)
         except (TypeError, ValueError) as exc:
             self._check_return(t, h, exc)
             raise
-        self._nfev += stepper.stages - 1
-        if not _isfinite(stepper.stages_sum(which)):
+        self._nfev += self._stepper.stages - 1
+        return y_new
+
+    def _step_fixed(self, h: float, bound: float) -> StepResult:
+        t = self._t
+        self._h_next = h
+        h, t_new = clip_step(t, h, bound)
+        if t_new == t:
+            raise _limits.step_failure(self, Status.STALLED, t, h, h, math.nan, self._which, None)
+        which = self._which
+        y_new = self._attempt(t, h, which)
+        if not _isfinite(self._stepper.stages_sum(which)):
             self._check_finite(t, h, which, y_new)
-        err = self._error_norm(which, y_new)[0] if self._estimates else math.nan
+        err = self._error_norm(which, y_new) if self._estimates else math.nan
         self._accept(t, t_new, h, y_new, which)
         return StepResult(t, t_new, h, y_new.copy(), err, self._h_next, 0)
 
-    def _step_adaptive(self, h: float, t_bound: float | None) -> StepResult:
+    def _step_adaptive(self, h: float, bound: float) -> StepResult:
         t = self._t
-        stepper = self._stepper
         which = self._which
-        fun = self._fun
-        min_step = self._min_step
-        h = _copysign(min(max(abs(h), min_step), self._max_step), h)
+        config = self._config
+        h = _copysign(min(max(abs(h), config.min_step), config.max_step), h)
         rejected = 0
         while True:
-            h_try, t_new = h, t + h
-            if t_bound is not None and (t_new - t_bound) * h >= 0.0:
-                h_try, t_new = t_bound - t, t_bound
-            try:
-                y_new = stepper.attempt(fun, t, h_try, which)
-            except (TypeError, ValueError) as exc:
-                self._check_return(t, h_try, exc)
-                raise
-            self._nfev += stepper.stages - 1
-            err, scale = self._error_norm(which, y_new)
-            if not (_isfinite(err) and _isfinite(stepper.stages_sum(which))):
-                self._check_finite(t, h_try, which, y_new)
-                if not _isfinite(err):
-                    err = math.inf  # finite values whose norm overflows: reject and shrink
+            h_try, t_new = clip_step(t, h, bound)
+            if t_new == t:
+                raise _limits.step_failure(self, Status.STALLED, t, h_try, h_try, math.nan, which, None)
+            y_new = self._attempt(t, h_try, which)
+            err = self._error_norm(which, y_new)
+            if not (_isfinite(err) and _isfinite(self._stepper.stages_sum(which))):
+                self._check_finite(t, h_try, which, y_new)  # else finite values whose norm overflows
             if err <= 1.0:
                 break
             rejected += 1
             self._n_rejected += 1
             if self._on_reject is not None:
                 self._on_reject(t, h_try, err)
-            h = self._shrink(t, h_try, err, which, scale)
-        factor, self._history = self._controller.accept(err, self._history, self._q)
-        if rejected:
-            factor = min(factor, 1.0)
-        h_abs = abs(h_try) * factor
-        if h_try != h and not rejected:  # clipped at t_bound: keep the unclipped proposal
-            h_abs = max(h_abs, abs(h))
-        h_next = _copysign(min(max(h_abs, min_step), self._max_step), h)
+            if self._builtin:
+                h, status = retry_step(t, h_try, err, config)
+            else:
+                h, status = retry_step_by(t, h_try, self._controller.reject(err, self._q), config)
+            if status != Status.OK:
+                raise _limits.step_failure(self, status, t, h_try, h, err, which, y_new)
+        if self._builtin:
+            history = self._history
+            factor = accept_factor(err, history[0], history[1], config)
+            self._history = (err, history[0])
+        else:
+            factor, self._history = self._controller.accept(err, self._history, self._q)
+        h_next = next_step(h, h_try, factor, rejected, config)
         self._accept(t, t_new, h_try, y_new, which)
         self._h_next = h_next
+        if bound != _INF and bound != -_INF:
+            self._watch.after_step(self, which, h_try, y_new, bound)
         return StepResult(t, t_new, h_try, y_new.copy(), err, h_next, rejected)
 
-    def _shrink(self, t: float, h: float, err: float, which: int, scale: np.ndarray) -> float:
-        """Smaller step after a rejection at ``h``, or a StepSizeError."""
-        if abs(h) <= self._min_step:
-            raise StepSizeError(
-                f"cannot meet the tolerance at t={t!r}: the step h={h!r} is at min_step="
-                f"{self._min_step!r} and its normalized error is {err:.3g} > 1; {self._worst(which, scale)}. "
-                "Loosen rtol/atol for those components, lower min_step, or look for a discontinuity"
-            )
-        h_new = h * self._controller.reject(err, self._q)
-        if abs(h_new) < self._min_step:
-            h_new = _copysign(self._min_step, h)
-        if abs(h_new) <= 4.0 * _EPS * abs(t) or t + h_new == t:
-            raise StepSizeError(
-                f"step size underflow at t={t!r}: the tolerance needs a step below {abs(h_new):.3g}, which t "
-                f"cannot resolve (last try h={h!r}, normalized error {err:.3g}); {self._worst(which, scale)}"
-            )
-        return h_new
-
-    def _worst(self, which: int, scale: np.ndarray) -> str:
-        weighted = weighted_errors(self._stepper.error_vector(which), scale)
-        order = np.argsort(weighted)[::-1][: min(3, weighted.size)]
-        pairs = ", ".join(f"[{int(i)}] {weighted[i]:.3g}" for i in order)
-        return f"worst components (index, weighted error): {pairs}"
-
-    def _error_norm(self, which: int, y_new: np.ndarray) -> tuple[float, np.ndarray]:
+    def _error_norm(self, which: int, y_new: np.ndarray) -> float:
         stepper = self._stepper
-        y = self._bufs[which][0]
-        scale = self._rtol * _maximum(abs(y), abs(y_new))
-        scale += self._atol
-        err = self._norm(stepper.error_vector(which), scale)
-        if self._low:
-            err_low = self._norm(stepper.error_vector_low(which), scale)
-            denominator = err * err + 0.01 * err_low * err_low
-            err = err * err / math.sqrt(denominator) if denominator > 0.0 else 0.0
-        return err, scale
+        low = stepper.error_vector_low(which) if self._low else None
+        return error_norm(stepper.error_vector(which), self._bufs[which][0], y_new, self._config, low)
 
     def _accept(self, t: float, t_new: float, h: float, y_new: np.ndarray, which: int) -> None:
         stepper = self._stepper

@@ -5,7 +5,10 @@ component by component against the tolerance scale
 
     ``sc_i = atol_i + rtol_i * max(|y_n,i|, |y_{n+1},i|)``
 
-and the step is accepted when the norm of ``e / sc`` is at most 1.
+and the step is accepted when the norm of ``e / sc`` is at most 1. The functions
+here are the public face of the step-control core's
+:func:`~rigidmotion.integrate.control.error_scale` and
+:func:`~rigidmotion.integrate.control.weighted_norm` (the one definition).
 
 Why this choice: it is the norm of Hairer, Norsett & Wanner (*Solving ODEs I*,
 Sect. II.4), used by DOPRI5/DOP853 and SciPy, so tolerances mean the same
@@ -25,16 +28,13 @@ every component separately and is the stricter choice.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from ..errors import InvalidTypeError, UnknownNameError
+from .control import NORM_MAX, NORM_RMS, make_config, weighted_norm
+from .control import error_scale as _core_error_scale
 
 __all__ = ["NORMS", "error_scale", "get_norm", "max_norm", "rms_norm", "weighted_errors"]
-
-_dot = np.dot
-_sqrt = math.sqrt
 
 
 def error_scale(
@@ -45,18 +45,18 @@ def error_scale(
     >>> error_scale(np.array([1.0, -2.0]), np.array([3.0, 0.0]), 0.1, 1e-3).round(12).tolist()
     [0.301, 0.201]
     """
-    return atol + rtol * np.maximum(np.abs(y_old), np.abs(y_new))
+    y_old = np.asarray(y_old, dtype=np.float64)
+    return _core_error_scale(y_old, np.asarray(y_new, dtype=np.float64), make_config(y_old.size, rtol, atol))
 
 
 def rms_norm(error: np.ndarray, scale: np.ndarray) -> float:
     """Weighted root-mean-square norm ``sqrt(mean((error / scale)**2))``."""
-    w = error / scale
-    return _sqrt(float(_dot(w, w)) / w.size)
+    return weighted_norm(error, scale, NORM_RMS)
 
 
 def max_norm(error: np.ndarray, scale: np.ndarray) -> float:
     """Weighted maximum norm ``max(|error / scale|)``."""
-    return float(np.max(np.abs(error / scale)))
+    return weighted_norm(error, scale, NORM_MAX)
 
 
 def weighted_errors(error: np.ndarray, scale: np.ndarray) -> np.ndarray:

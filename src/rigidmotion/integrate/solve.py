@@ -17,12 +17,17 @@ import numpy as np
 
 from .._validation import finite_float
 from ..errors import IntegrationError, InvalidTypeError, InvalidValueError
+from .control import Status
 from .dense import DenseSolution, StepInterpolant
-from .events import EventDetector, as_event_specs
+from .driver import DriveOptions, LazyDense, Stepping, drive
+from .events import EventDetector, EventOccurrence, as_event_specs
 from .integrator import Integrator
 from .tableau import ButcherTableau
 
-__all__ = ["Solution", "solve"]
+__all__ = ["SOLVE_MAX_STEPS", "Solution", "solve"]
+
+#: Default ``max_steps`` of :func:`solve` (the scenarios' default too).
+SOLVE_MAX_STEPS = 1_000_000
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -89,7 +94,7 @@ def _check_t_eval(t_eval: Any, t0: float, t_end: float) -> np.ndarray | None:
 
 
 class _Recorder:
-    """Collects output points, dense pieces and events during :func:`solve`."""
+    """Collects output points, dense pieces and events during :func:`solve` (a driver sink)."""
 
     def __init__(
         self, t0: float, y0: np.ndarray, t_eval: np.ndarray | None, n_events: int, dense: bool
@@ -110,22 +115,27 @@ class _Recorder:
         self.t_events: list[list[float]] = [[] for _ in range(n_events)]
         self.y_events: list[list[np.ndarray]] = [[] for _ in range(n_events)]
 
-    def record(self, t_stop: float, y_stop: np.ndarray, direction: float, interpolant: Callable) -> None:
-        """Output up to ``t_stop`` (inclusive) from the current step."""
+    def pending(self) -> np.ndarray | None:
+        """The output times still to come (after those at ``t0``)."""
+        return None if self.t_eval is None else self.t_eval[self.index :]
+
+    def outputs(self, times: np.ndarray, dense: LazyDense, t_stop: float, y_stop: np.ndarray) -> None:
+        values = dense.get()(times)
+        for k, t in enumerate(times):
+            self.ts.append(float(t))
+            self.ys.append(y_stop.copy() if t == t_stop else values[:, k])
+
+    def event(self, occurrence: EventOccurrence) -> None:
+        self.t_events[occurrence.index].append(occurrence.t)
+        self.y_events[occurrence.index].append(occurrence.y)
+
+    def step_end(self, t: float, y: np.ndarray, dense: LazyDense, final: bool) -> None:
+        if self.pieces is not None:
+            piece = dense.get()
+            self.pieces.append(piece if t == piece.t else piece.restricted(t))
         if self.t_eval is None:
-            self.ts.append(t_stop)
-            self.ys.append(y_stop)
-            return
-        times = self.t_eval
-        start = self.index
-        while self.index < times.size and (times[self.index] - t_stop) * direction <= 0.0:
-            self.index += 1
-        if self.index > start:
-            chunk = times[start : self.index]
-            values = interpolant()(chunk)
-            for k, t in enumerate(chunk):
-                self.ts.append(float(t))
-                self.ys.append(y_stop.copy() if t == t_stop else values[:, k])
+            self.ts.append(t)
+            self.ys.append(y)
 
 
 def solve(
@@ -147,6 +157,7 @@ def solve(
     controller: Any = None,
     norm: str = "rms",
     on_reject: Callable[[float, float, float], Any] | None = None,
+    max_steps: int = SOLVE_MAX_STEPS,
     args: tuple | None = None,
     raise_on_failure: bool = True,
 ) -> Solution:
@@ -182,6 +193,12 @@ def solve(
         Default: adaptive iff the method has an error estimate and no ``step`` is given.
     controller, norm, on_reject
         Passed to :class:`Integrator`.
+    max_steps : int
+        Limit on the accepted steps (default 1,000,000). At the limit, or when the
+        remaining span would need more steps than it leaves and the problem is found
+        stiff (or the step has collapsed), :class:`~rigidmotion.errors.MaxStepsError`
+        (:class:`~rigidmotion.errors.StiffnessError`) is raised, naming ``t``, the step
+        and what to change (see :mod:`rigidmotion.integrate._limits`).
     args : tuple, optional
         Extra arguments for ``fun`` (and not for events).
     raise_on_failure : bool
@@ -223,7 +240,7 @@ def solve(
     integ = Integrator(
         fun, t0, np.atleast_1d(np.asarray(y0, dtype=np.float64)), method, adaptive=adaptive, rtol=rtol,
         atol=atol, first_step=first_step, min_step=min_step, max_step=max_step, controller=controller,
-        norm=norm, on_reject=on_reject,
+        norm=norm, on_reject=on_reject, max_steps=max_steps,
     )  # fmt: skip
     if not integ.adaptive and first_step is None:
         raise InvalidValueError("fixed-step integration needs step= (or adaptive=False with first_step=)")
@@ -231,7 +248,7 @@ def solve(
     specs = as_event_specs(events)
     detector = EventDetector(specs, t0, y_start) if specs else None
     recorder = _Recorder(t0, y_start, _check_t_eval(t_eval, t0, t_end), len(specs), bool(dense_output))
-    status, message = _run(integ, t0, t_end, direction, first_step, detector, recorder, raise_on_failure)
+    status, message = _run(integ, t0, t_end, first_step, detector, recorder, raise_on_failure)
     return Solution(
         t=np.array(recorder.ts, dtype=np.float64),
         y=np.array(recorder.ys, dtype=np.float64).reshape(-1, integ.n).T.copy(),
@@ -243,53 +260,28 @@ def solve(
     )  # fmt: skip
 
 
-def _run(
-    integ: Integrator,
-    t0: float,
-    t_end: float,
-    direction: float,
-    h_fixed: float | None,
-    detector: EventDetector | None,
-    recorder: _Recorder,
-    raise_on_failure: bool,
-) -> tuple[int, str]:
+def _run(integ: Integrator, t0: float, t_end: float, h_fixed: float | None, detector: EventDetector | None,
+         recorder: _Recorder, raise_on_failure: bool) -> tuple[int, str]:  # fmt: skip
     if t_end == t0:
         return 0, "t_span is empty: nothing to integrate"
-    n_steps = 0
+    step_size = None
     if not integ.adaptive:
         n_steps = max(1, math.ceil(abs(t_end - t0) / abs(h_fixed) * (1.0 - 1e-12)))
-    k = 0
-    while True:
-        k += 1
-        try:
-            if integ.adaptive:
-                res = integ.step(t_bound=t_end)
-            else:
-                target = t_end if k >= n_steps else t0 + k * h_fixed
-                res = integ.step(target - integ.t, t_bound=t_end)
-        except IntegrationError as exc:
-            if raise_on_failure:
-                raise
-            return -1, str(exc)
-        cache: list[StepInterpolant] = []
 
-        def interpolant(cache: list = cache) -> StepInterpolant:
-            if not cache:
-                cache.append(integ.dense_output())
-            return cache[0]
+        def step_size(k: int) -> float:  # on the grid t0 + k h, the last step exactly on t_end
+            return (t_end if k >= n_steps else t0 + k * h_fixed) - integ.t
 
-        t_stop, y_stop, status = res.t, res.y, None
-        if detector is not None:
-            for occurrence in detector.check(res.t, res.y, interpolant):
-                recorder.t_events[occurrence.index].append(occurrence.t)
-                recorder.y_events[occurrence.index].append(occurrence.y)
-                if occurrence.terminal:
-                    t_stop, y_stop, status = occurrence.t, occurrence.y, 1
-        if recorder.pieces is not None:
-            piece = interpolant()
-            recorder.pieces.append(piece if t_stop == res.t else piece.restricted(t_stop))
-        recorder.record(t_stop, y_stop, direction, interpolant)
-        if status == 1:
-            return 1, f"a terminal event stopped the integration at t={t_stop!r}"
-        if res.t == t_end:
-            return 0, f"reached the end of t_span at t={t_end!r}"
+    def advance(h: float | None, t_bound: float) -> tuple[float, np.ndarray]:
+        res = integ.step(h, t_bound=t_bound)
+        return res.t, res.y
+
+    options = DriveOptions(t0, t_end, step_size, detector, recorder.pending())
+    try:
+        outcome = drive(Stepping(advance, integ.dense_output), options, recorder)
+    except IntegrationError as exc:
+        if raise_on_failure:
+            raise
+        return -1, str(exc)
+    if outcome.status == Status.EVENT:
+        return 1, f"a terminal event stopped the integration at t={outcome.t!r}"
+    return 0, f"reached the end of t_span at t={t_end!r}"

@@ -28,9 +28,12 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ..errors import InvalidTypeError
+from .control import StepConfig, dense_coefficients, first_step, first_step_trial, make_config
+from .norms import NORMS
 from .tableau import ButcherTableau
 
-__all__ = ["RKStepper", "select_initial_step"]
+__all__ = ["RKStepper", "initial_step", "select_initial_step"]
 
 _dot = np.dot
 _multiply = np.multiply
@@ -56,6 +59,7 @@ class RKStepper:
         "_heads",
         "_hvec",
         "_ones",
+        "_p_t",
         "_rows",
         "_weights_row",
         "dense_stages",
@@ -102,6 +106,12 @@ class RKStepper:
         dense[:, 0] = 1.0
         dense[:, 1:] = tableau.dense_a
         self._dense_coef = dense
+        self._p_t = tableau.dense_p.T
+
+    @property
+    def buffers(self) -> tuple[np.ndarray, np.ndarray]:
+        """The two stage buffers (see :meth:`buffer`)."""
+        return self._bufs
 
     def buffer(self, which: int) -> np.ndarray:
         """Stage buffer ``which`` (0 or 1): row 0 the state, rows 1.. the stages."""
@@ -153,8 +163,7 @@ class RKStepper:
 
     def dense_coefficients(self, h: float, which: int) -> np.ndarray:
         """``h * P^T K``: the monomial coefficients (theta**1 .. theta**d) of the step's interpolant."""
-        buf = self._bufs[which]
-        return h * _dot(self.tableau.dense_p.T, buf[1:])
+        return dense_coefficients(self._p_t, self._bufs[which][1:], h)
 
 
 def select_initial_step(
@@ -172,7 +181,10 @@ def select_initial_step(
     """Starting step size of Hairer, Norsett & Wanner (*Solving ODEs I*, Sect. II.4).
 
     Returns ``(h_abs, nfev)``: one derivative evaluation at a trial Euler step is
-    used to estimate the second derivative.
+    used to estimate the second derivative. ``norm`` is
+    :func:`~rigidmotion.integrate.norms.rms_norm` or ``max_norm``. A thin wrapper
+    of :func:`initial_step` (the rules are :func:`~rigidmotion.integrate.control.first_step_trial`
+    and :func:`~rigidmotion.integrate.control.first_step`).
 
     >>> import numpy as np
     >>> from rigidmotion.integrate.norms import rms_norm
@@ -181,16 +193,16 @@ def select_initial_step(
     >>> nfev, round(h, 6)
     (1, 0.025124)
     """
-    scale = atol + np.abs(y0) * rtol
-    d0 = norm(y0, scale)
-    d1 = norm(f0, scale)
-    h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
-    h0 = min(h0, max_step)
-    y1 = y0 + (h0 * direction) * f0
-    f1 = np.asarray(fun(t0 + h0 * direction, y1), dtype=np.float64)
-    d2 = norm(f1 - f0, scale) / h0
-    if not math.isfinite(d2):
-        d2 = 0.0  # the caller's first step reports the non-finite derivative with context
-    d12 = max(d1, d2)
-    h1 = max(1e-6, h0 * 1e-3) if d12 <= 1e-15 else (0.01 / d12) ** (1.0 / (error_order + 1))
-    return min(100.0 * h0, h1, max_step), 1
+    names = [name for name, function in NORMS.items() if function is norm]
+    if not names:
+        raise InvalidTypeError(f"norm must be one of rms_norm, max_norm, got {norm!r}")
+    config = make_config(y0.size, rtol, atol, norm=names[0], error_order=float(error_order))
+    return initial_step(fun, t0, y0, f0, direction, config, max_step)
+
+
+def initial_step(fun: Callable, t0: float, y0: np.ndarray, f0: np.ndarray, direction: float,
+                 config: StepConfig, max_step: float) -> tuple[float, int]:  # fmt: skip
+    """``(h_abs, 1)``: the core's initial step around its one evaluation ``fun(t0 + h0, y0 + h0 f0)``."""
+    h0 = first_step_trial(y0, f0, config, max_step)
+    f1 = np.asarray(fun(t0 + h0 * direction, y0 + (h0 * direction) * f0), dtype=np.float64)
+    return first_step(y0, f0, f1, h0, config, max_step), 1

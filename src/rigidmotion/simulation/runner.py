@@ -4,41 +4,61 @@
 every accepted step and/or at requested output times (from each step's dense
 output), evaluates user probes at each recorded sample only (never on discarded
 attempts), locates events on the dense output, and returns a
-:class:`~rigidmotion.simulation.Trajectory`.
+:class:`~rigidmotion.simulation.Trajectory`. The stepping loop is the library's one
+driver loop (:func:`rigidmotion.integrate.driver.drive`, shared with
+:func:`~rigidmotion.integrate.solve`); this module only turns its samples into
+state objects, probe values and a trajectory.
 """
 
 from __future__ import annotations
 
 import sys
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from .._validation import finite_float
-from ..errors import InvalidTypeError, InvalidValueError, RigidMotionError
-from ..integrate.events import EventDetector, EventSpec
+from ..errors import InvalidTypeError, InvalidValueError
+from ..integrate.driver import DriveOptions, LazyDense, Stepping, drive
+from ..integrate.events import EventDetector, EventOccurrence, EventSpec
+from ..integrate.integrator import check_max_steps
 from .events import Event
 from .trajectory import Trajectory
 
 __all__ = ["Simulation", "SimulationResult"]
 
 
-@dataclass
 class _Recorder:
-    """Samples of one run: times, states and probe values (private)."""
+    """Samples of one run: times, states and probe values (a sink of the driver loop; private)."""
 
-    probes: Mapping[str, Callable[[float, Any], Any]]
-    times: list[float] = field(default_factory=list)
-    states: list[Any] = field(default_factory=list)
-    values: dict[str, list[Any]] = field(default_factory=dict)
+    def __init__(self, probes: Mapping[str, Callable[[float, Any], Any]], names: list[str],
+                 keep_steps: bool) -> None:  # fmt: skip
+        self.probes = probes
+        self.names = names
+        self.keep_steps = keep_steps
+        self.times: list[float] = []
+        self.states: list[Any] = []
+        self.values: dict[str, list[Any]] = {}
+        self.found: list[dict[str, Any]] = []
 
     def add(self, t: float, state: Any) -> None:
         self.times.append(t)
         self.states.append(state)
         for name, probe in self.probes.items():
             self.values.setdefault(name, []).append(_probe_value(name, probe, t, state))
+
+    def outputs(self, times: np.ndarray, dense: LazyDense, t_stop: float, y_stop: Any) -> None:
+        for t in times.tolist():
+            self.add(t, dense(t))
+
+    def event(self, occurrence: EventOccurrence) -> None:
+        self.found.append({"name": self.names[occurrence.index], "time": occurrence.t})
+
+    def step_end(self, t: float, state: Any, dense: LazyDense, final: bool) -> None:
+        if (self.keep_steps or final) and self.times[-1] != t:
+            self.add(t, state)
 
 
 def _probe_value(name: str, probe: Callable[[float, Any], Any], t: float, state: Any) -> Any:
@@ -84,7 +104,11 @@ class Simulation:
         Step size: the fixed step for fixed-step methods, the first trial step for
         adaptive ones.
     max_steps : int
-        Safety limit on the number of steps.
+        Limit on the steps of this run (default 1,000,000, as scenarios use): the run
+        stops with :class:`~rigidmotion.errors.MaxStepsError` naming ``t`` and the
+        step, or earlier with :class:`~rigidmotion.errors.StiffnessError` when the
+        problem appears stiff and cannot finish within it (see
+        :class:`~rigidmotion.integrate.Integrator`).
     progress : bool, optional
         Show a progress bar (tqdm). Default: only when standard error is a terminal;
         the bar appears only for runs longer than a second.
@@ -112,7 +136,7 @@ class Simulation:
         output_times: Any = None,
         record_steps: bool = True,
         dt: float | None = None,
-        max_steps: int = 10_000_000,
+        max_steps: int = 1_000_000,
         progress: bool | None = None,
         metadata: Mapping[str, Any] | None = None,
     ) -> None:
@@ -131,7 +155,7 @@ class Simulation:
         self.output_times = self._check_output_times(output_times)
         self.record_steps = bool(record_steps)
         self.dt = None if dt is None else finite_float(dt, "dt")
-        self.max_steps = int(max_steps)
+        self.max_steps = check_max_steps(max_steps)
         self.progress = progress
         self.metadata = dict(metadata or {})
 
@@ -157,82 +181,38 @@ class Simulation:
         """Run and return the trajectory with the reason the run stopped and its counters."""
         body = self.body
         t0 = body.time
-        recorder = _Recorder(self.probes)
+        recorder = _Recorder(self.probes, [e.name for e in self.events], self.record_steps)
         recorder.add(t0, body.state)
         detector = EventDetector([_spec(e) for e in self.events], t0, body.state) if self.events else None
-        pending = list(self.output_times[self.output_times != t0])
-        found: list[dict[str, Any]] = []
-        reason, steps, nfev0 = "end_time", 0, body.nfev
+        integrator = body.integrator
+        steps0, nfev0 = integrator.n_accepted, body.nfev
+        integrator.max_steps = steps0 + self.max_steps  # this run's budget
+        dt, adaptive = self.dt, integrator.adaptive
+
+        def step_size(k: int) -> float | None:  # fixed methods take dt; adaptive ones only try it first
+            return dt if k == 1 or not adaptive else None
+
+        def advance(h: float | None, t_bound: float) -> tuple[float, Any]:
+            body.step(h, t_bound=t_bound)
+            return body.time, body.state
+
         bar = _progress_bar(self.progress, t0, self.t_end)
+        progress = None if bar is None else (lambda t_old, t_new: bar.update(abs(t_new - t_old)))
+        pending = self.output_times[self.output_times != t0]
+        options = DriveOptions(t0, self.t_end, step_size, detector, pending, progress)
         try:
-            while body.time != self.t_end:
-                if steps >= self.max_steps:
-                    raise RigidMotionError(f"the run reached max_steps={self.max_steps} at t={body.time!r}")
-                t_old = body.time
-                # Fixed-step methods take dt every step; adaptive ones only try it first.
-                trial = self.dt if steps == 0 or not body.integrator.adaptive else None
-                body.step(trial, t_bound=self.t_end)
-                steps += 1
-                t_new, state = body.time, body.state
-                dense = _LazyDense(body)
-                stop = None
-                if detector is not None:
-                    for occurrence in detector.check(t_new, state, dense.get):
-                        found.append({"name": self.events[occurrence.index].name, "time": occurrence.t})
-                        if occurrence.terminal:
-                            stop = occurrence
-                t_stop = stop.t if stop is not None else t_new
-                pending = _record_outputs(pending, t_old, t_stop, dense, recorder)
-                if stop is not None:
-                    body.reset(stop.y, stop.t)
-                    recorder.add(stop.t, stop.y)
-                    reason = self.events[stop.index].name
-                    break
-                if (self.record_steps or t_new == self.t_end) and recorder.times[-1] != t_new:
-                    recorder.add(t_new, state)
-                if bar is not None:
-                    bar.update(abs(t_new - t_old))
+            outcome = drive(Stepping(advance, body.dense_output), options, recorder)
         finally:
             if bar is not None:
                 bar.close()
-        metadata = {**self.metadata, **_run_metadata(body, reason, steps, found)}
+        reason = "end_time"
+        if outcome.stop is not None:
+            body.reset(outcome.y, outcome.t)
+            reason = self.events[outcome.stop.index].name
+        steps = integrator.n_accepted - steps0
+        metadata = {**self.metadata, **_run_metadata(body, reason, steps, recorder.found)}
         trajectory = _trajectory(recorder, metadata, t0 > self.t_end)
-        return SimulationResult(trajectory, reason, steps, body.nfev - nfev0, found)
-
-
-class _LazyDense:
-    """The last step's dense output, built on first use (it may cost evaluations)."""
-
-    __slots__ = ("_body", "_interpolant")
-
-    def __init__(self, body: Any) -> None:
-        self._body = body
-        self._interpolant = None
-
-    def get(self) -> Any:
-        if self._interpolant is None:
-            self._interpolant = self._body.dense_output()
-        return self._interpolant
-
-    def __call__(self, t: float) -> Any:
-        return self.get()(t)
-
-
-def _record_outputs(
-    pending: list[float], t_old: float, t_stop: float, dense: Any, recorder: _Recorder
-) -> list[float]:
-    """Record the requested times inside (t_old, t_stop] and return those still pending.
-
-    ``pending`` is in the direction of integration, so only its head is examined.
-    """
-    forward = t_stop > t_old
-    taken = 0
-    for t in pending:
-        if not ((t_old < t <= t_stop) if forward else (t_stop <= t < t_old)):
-            break
-        recorder.add(t, dense(t))
-        taken += 1
-    return pending[taken:] if taken else pending
+        return SimulationResult(trajectory, reason, steps, body.nfev - nfev0, recorder.found)
 
 
 def _as_event(event: Any) -> Event:
