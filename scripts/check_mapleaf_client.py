@@ -154,11 +154,21 @@ def setup_venv(venv: Path) -> Path:
     return Path(found.stdout.strip()) / "Examples" / "Simulations"
 
 
-def run_one(python: Path, mode: str, simulation: Path, profile: str = "") -> dict:
-    """Run one simulation in a fresh interpreter of the venv; return its RESULT record."""
+def run_one(
+    python: Path, mode: str, simulation: Path, profile: str = "", layer_src: Path | None = None
+) -> dict:
+    """Run one simulation in a fresh interpreter of the venv; return its RESULT record.
+
+    ``layer_src`` (a ``src`` folder) takes rigidmotion from there instead of the
+    editable install of this checkout (to measure a patched tree).
+    """
+    env = dict(os.environ)
+    if layer_src is not None:
+        env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(layer_src), env.get("PYTHONPATH")]))
     with tempfile.TemporaryDirectory() as work:  # MAPLEAF writes its result folders here
         done = subprocess.run(
             [str(python), "-c", RUNNER, mode, str(simulation), profile],
+            env=env,
             cwd=work,
             capture_output=True,
             text=True,
@@ -179,7 +189,9 @@ def _cell(record: dict, key: str) -> str:
     return f"{value:.2f}"
 
 
-def compare(python: Path, examples_dir: Path, names: list[str], repeats: int) -> list[str]:
+def compare(
+    python: Path, examples_dir: Path, names: list[str], repeats: int, layer_src: Path | None = None
+) -> list[str]:
     """Interleaved repeats (MAPLEAF, layer, MAPLEAF, ...) of each example; the table rows."""
     rows = [
         "| example | apogee m (MAPLEAF / layer) | end point m (MAPLEAF / layer) | flight time s "
@@ -191,7 +203,7 @@ def compare(python: Path, examples_dir: Path, names: list[str], repeats: int) ->
         runs: dict[str, list[dict]] = {"mapleaf": [], "layer": []}
         for _ in range(repeats):
             for mode in ("mapleaf", "layer"):
-                record = run_one(python, mode, simulation)
+                record = run_one(python, mode, simulation, layer_src=layer_src)
                 runs[mode].append(record)
                 if "error" in record:
                     print(record["error"], file=sys.stderr)
@@ -218,6 +230,7 @@ def main() -> None:
     parser.add_argument("--examples", nargs="+", choices=sorted(EXAMPLES), default=list(EXAMPLES))
     parser.add_argument("--repeats", type=int, default=3, help="interleaved runs per mode (median wall)")
     parser.add_argument("--setup-only", action="store_true", help="build the venv and stop")
+    parser.add_argument("--layer-src", type=Path, help="take rigidmotion from this src folder")
     parser.add_argument("--profile", choices=sorted(EXAMPLES), help="cProfile one layer run, print the top")
     args = parser.parse_args()
     examples_dir = setup_venv(args.venv)
@@ -227,13 +240,14 @@ def main() -> None:
         return
     if args.profile:
         stats_path = Path(tempfile.gettempdir()) / f"mapleaf-layer-{args.profile}.prof"
-        record = run_one(python, "layer", examples_dir / EXAMPLES[args.profile], str(stats_path))
+        simulation = examples_dir / EXAMPLES[args.profile]
+        record = run_one(python, "layer", simulation, str(stats_path), args.layer_src)
         print(record)
         import pstats
 
         pstats.Stats(str(stats_path)).sort_stats("tottime").print_stats(30)
         return
-    rows = compare(python, examples_dir, args.examples, args.repeats)
+    rows = compare(python, examples_dir, args.examples, args.repeats, args.layer_src)
     print()
     print(
         f"MAPLEAF {MAPLEAF_VERSION} on its own Motion vs on rigidmotion.mapleaf "

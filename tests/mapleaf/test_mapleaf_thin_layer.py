@@ -5,6 +5,10 @@ inputs) are in the other test files of this folder; this file inspects the layer
 source: no transcendental function, no power, no arithmetic on single components
 (``v.X * w.Y``, ``q.Q0 ...``, ``a[0] * b[1]``), and no numeric constant beyond MAPLEAF's
 documented defaults and the layer's documented mapping (reference, sections 9 and 12).
+
+The value types (:data:`FLOAT_MODULES`) are the exception, for speed (issue 15): they
+do their frequent operations on plain floats, with the core's formulas in the core's
+order; ``test_mapleaf_float_values.py`` checks them bit for bit against the core.
 """
 
 from __future__ import annotations
@@ -20,7 +24,8 @@ import pytest
 import rigidmotion.mapleaf
 
 LAYER = pathlib.Path(rigidmotion.mapleaf.__file__).parent
-SOURCES = sorted(LAYER.glob("*.py"))
+FLOAT_MODULES = {"vectors.py", "quaternion.py", "forceMomentSystem.py", "AeroParameters.py"}
+SOURCES = sorted(path for path in LAYER.glob("*.py") if path.name not in FLOAT_MODULES)
 
 COMPONENT_NAMES = {"X", "Y", "Z", "Q0", "Q1", "Q2", "Q3", "x", "y", "z", "w"}
 TRANSCENDENTAL = {
@@ -129,6 +134,10 @@ def test_layer_imports_only_the_main_api_numpy_and_the_standard_library():
         "collections",
         "dataclasses",
         "numpy",
+        "importlib",  # install.py: the MAPLEAF.Motion switch
+        "sys",
+        "types",
+        "pathlib",
     }
     found = []
     for name, tree in _trees():

@@ -2,10 +2,14 @@
 
 Every function takes ``(state, environment[, extra])``: a MAPLEAF-style state (or
 StateList) and an :class:`~rigidmotion.mapleaf.environment.EnvironmentalConditions`
-record (a core :class:`~rigidmotion.environment.LocalConditions` also works). They
-are pure: nothing is cached and no result is shared, so changing a state in place
-never returns a stale value. Angles are radians, except :func:`getRollAngle`, which
-keeps MAPLEAF's degrees (gain and force tables keyed on ``RollAngle`` are in degrees).
+record (a core :class:`~rigidmotion.environment.LocalConditions` also works), or
+MAPLEAF's own record of the same fields. Results are cached for the last inputs, as
+in MAPLEAF, but the cache is keyed on the **values** the functions read (velocity,
+orientation, wind, altitude, temperature, density, viscosity), not on the objects:
+changing a state or the wind in place invalidates it, and every Vector returned is a
+new object (MAPLEAF's shared results could be corrupted by ``getAOA``). Angles are
+radians, except :func:`getRollAngle`, which keeps MAPLEAF's degrees (gain and force
+tables keyed on ``RollAngle`` are in degrees).
 The axes are MAPLEAF's rocket axes, :data:`rigidmotion.aero.MAPLEAF_AXES` (nose +z).
 
 >>> from rigidmotion.mapleaf import RigidBodyState, Vector
@@ -48,6 +52,66 @@ __all__ = [
 _X_AXIS = _CoreVector(1.0, 0.0, 0.0)
 
 
+class _LastInputs:
+    """The single-entry cache: the inputs' values, their core conversions and the results."""
+
+    __slots__ = ("conditions", "key", "results", "state")
+
+    def __init__(self) -> None:
+        self.key: Any = None
+        self.state: Any = None
+        self.conditions: Any = None
+        self.results: dict[Any, Any] = {}
+
+
+_LAST = _LastInputs()
+
+
+def _key(state: Any, environment: Any) -> tuple[Any, ...]:
+    """Every value of ``state`` and ``environment`` that a function of this module reads."""
+    v = state.velocity
+    try:
+        q = state.orientation
+    except AttributeError:
+        q = None
+    if isinstance(environment, LocalConditions):
+        return (v.X, v.Y, v.Z, None if q is None else tuple(q), environment)
+    wind = environment[5]
+    extra = environment[8] if len(environment) > 8 else None
+    return (
+        v.X, v.Y, v.Z, None if q is None else (q.Q0, q.Q1, q.Q2, q.Q3),
+        environment[0], environment[1], environment[2], environment[3], environment[4],
+        wind.X, wind.Y, wind.Z, extra,
+    )  # fmt: skip
+
+
+def _inputs(state: Any, environment: Any) -> _LastInputs:
+    """The cache entry for these inputs (rebuilt when any value they hold has changed)."""
+    try:
+        key = _key(state, environment)
+    except (AttributeError, TypeError, IndexError):
+        key = None  # an unusual input: not cached, converted (and checked) below
+    last = _LAST
+    if key is None or key != last.key:
+        core, conditions = core_state(state), _conditions(environment)
+        if key is None:
+            fresh = _LastInputs()
+            fresh.state, fresh.conditions = core, conditions
+            return fresh
+        last.key, last.state, last.conditions, last.results = key, core, conditions, {}
+    return last
+
+
+def _cached(name: Any, compute: Any, state: Any, environment: Any) -> Any:
+    entry = _inputs(state, environment)
+    results = entry.results
+    try:
+        return results[name]
+    except KeyError:
+        value = results[name] = compute(entry.state, entry.conditions)
+        return value
+
+
 def _conditions(environment: Any) -> LocalConditions:
     if isinstance(environment, LocalConditions):
         return environment
@@ -56,23 +120,27 @@ def _conditions(environment: Any) -> LocalConditions:
     return EnvironmentalConditions(*environment).toLocalConditions()
 
 
+def _normal_direction(state: Any, conditions: LocalConditions) -> _CoreVector:
+    u = aero.air_velocity_body(state, conditions)
+    cross_flow = _CoreVector(u[0], u[1], 0.0)
+    if cross_flow == _CoreVector.zero():
+        return _X_AXIS
+    return cross_flow.normalized()
+
+
 def getLocalFrameAirVel(state: Any, environment: Any) -> Vector:
     """Velocity of the free-stream air relative to the vehicle, body frame: ``q^-1 (wind - v)``."""
-    return Vector._fromCore(aero.air_velocity_body(core_state(state), _conditions(environment)))
+    return Vector._fromCore(_cached("air_body", aero.air_velocity_body, state, environment))
 
 
 def getAirVelRelativeToVehicle(state: Any, environment: Any) -> Vector:
     """Velocity of the air relative to the vehicle, global frame: ``wind - v`` (any state)."""
-    return Vector._fromCore(aero.air_velocity_global(core_state(state), _conditions(environment)))
+    return Vector._fromCore(_cached("air_global", aero.air_velocity_global, state, environment))
 
 
 def getNormalAeroForceDirection(state: Any, environment: Any) -> Vector:
     """Unit body-frame direction of the cross-flow ``(u.x, u.y, 0)``; ``(1, 0, 0)`` without cross-flow."""
-    u = aero.air_velocity_body(core_state(state), _conditions(environment))
-    cross_flow = _CoreVector(u[0], u[1], 0.0)
-    if cross_flow == _CoreVector.zero():
-        return Vector._fromCore(_X_AXIS)
-    return Vector._fromCore(cross_flow.normalized())
+    return Vector._fromCore(_cached("normal", _normal_direction, state, environment))
 
 
 def getAltitude(state: Any, environment: Any, _: Any = None) -> float:
@@ -82,32 +150,32 @@ def getAltitude(state: Any, environment: Any, _: Any = None) -> float:
 
 def getMachNumber(state: Any, environment: Any, _: Any = None) -> float:
     """Airspeed over the environment's speed of sound (any state)."""
-    return aero.mach_number(core_state(state), _conditions(environment))
+    return _cached("mach", aero.mach_number, state, environment)
 
 
 def getReynoldsNumber(state: Any, environment: Any, length: float) -> float:
     """``rho V length / mu`` with the airspeed ``V`` (``length`` 1 m: the unit Reynolds number)."""
-    return aero.reynolds_number(core_state(state), _conditions(environment), length)
+    return _cached(("reynolds", length), lambda s, c: aero.reynolds_number(s, c, length), state, environment)
 
 
 def getTotalAOA(state: Any, environment: Any, _: Any = None) -> float:
     """Angle between the air velocity and the body's -z axis, radians in [0, pi] (0 at zero airspeed)."""
-    return aero.total_angle_of_attack(core_state(state), _conditions(environment))
+    return _cached("total_aoa", aero.total_angle_of_attack, state, environment)
 
 
 def getAOA(state: Any, environment: Any, _: Any = None) -> float:
     """Pitch-plane angle of attack, radians, positive when the air has a body +x component."""
-    return aero.angle_of_attack(core_state(state), _conditions(environment))
+    return _cached("aoa", aero.angle_of_attack, state, environment)
 
 
 def getAOSS(state: Any, environment: Any, _: Any = None) -> float:
     """Sideslip angle, radians, positive when the air has a body -y component."""
-    return aero.sideslip_angle(core_state(state), _conditions(environment))
+    return _cached("aoss", aero.sideslip_angle, state, environment)
 
 
 def getRollAngle(state: Any, environment: Any, _: Any = None) -> float:
     """Aerodynamic roll angle (direction of the cross-flow), **degrees** in [0, 360); 0 without cross-flow."""
-    return math.degrees(aero.roll_angle(core_state(state), _conditions(environment)))
+    return math.degrees(_cached("roll", aero.roll_angle, state, environment))
 
 
 def getAeroPropertiesList(fnList: Any, state: Any, environment: Any) -> list[float]:
@@ -117,7 +185,7 @@ def getAeroPropertiesList(fnList: Any, state: Any, environment: Any) -> list[flo
 
 def getDynamicPressure(state: Any, environment: Any) -> float:
     """``rho V^2 / 2`` with the airspeed V, Pa (any state)."""
-    return aero.dynamic_pressure(core_state(state), _conditions(environment))
+    return _cached("q", aero.dynamic_pressure, state, environment)
 
 
 def getBeta(Mach: float) -> float:

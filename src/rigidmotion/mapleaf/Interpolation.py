@@ -78,6 +78,24 @@ def cubicInterp(
     return float(cubic_hermite(X, X1, X2, Y1, Y2, (Y1_plusDx - Y1) / dx, (Y2_plusDx - Y2) / dx))
 
 
+def _distinct_points(keys: Any, values: Any) -> tuple[np.ndarray, np.ndarray]:
+    """The table without repeated points: the first occurrence of each point is kept.
+
+    MAPLEAF's own data files repeat points (the Canards example's deflection table)
+    and SciPy's Delaunay triangulation keeps the first of coincident points; the core
+    table refuses them, so they are dropped here.
+    """
+    points = np.asarray(keys, dtype=np.float64)
+    rows = np.asarray(values, dtype=np.float64)
+    if points.ndim != 2 or points.shape[0] != rows.shape[0]:
+        return points, rows  # the core table reports the bad shape
+    _, first = np.unique(points, axis=0, return_index=True)
+    if first.size == points.shape[0]:
+        return points, rows
+    keep = np.sort(first)
+    return points[keep], rows[keep]
+
+
 class NoNaNLinearNDInterpolator:
     """Linear interpolation on scattered points, the nearest point's value outside the hull.
 
@@ -93,7 +111,8 @@ class NoNaNLinearNDInterpolator:
     def __init__(self, keys: Any, values: Any, tablePath: Any = None) -> None:
         self.tablePath = tablePath
         name = None if tablePath is None else f"table {tablePath}"
-        self._table = LinearNDTable(keys, values, outside="nearest", name=name)
+        points, rows = _distinct_points(keys, values)
+        self._table = LinearNDTable(points, rows, outside="nearest", name=name)
 
     def __call__(self, *keyVector: Any) -> np.ndarray:
         if len(keyVector) == 1:

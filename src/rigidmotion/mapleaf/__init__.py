@@ -10,6 +10,9 @@ deliberate API choice (mutable ``X/Y/Z``, in-place ``Quaternion.normalize``,
 arithmetic ``state + derivative * dt``, roll angle in degrees) this layer keeps it.
 ``docs/migrating-from-mapleaf.md`` lists every difference.
 
+:func:`install` makes ``MAPLEAF.Motion`` resolve to this layer, so that MAPLEAF's own
+simulator runs on it unchanged (``docs/migrating-from-mapleaf.md``).
+
 ``AeroParameters`` is a submodule, as in MAPLEAF: ``from rigidmotion.mapleaf import
 AeroParameters``. :func:`to_core` and :func:`from_core` convert values between this
 layer and the main API.
@@ -37,6 +40,7 @@ from . import AeroParameters
 from .environment import EnvironmentalConditions
 from .forceMomentSystem import ForceMomentSystem
 from .inertia import Inertia
+from .install import install, installed, uninstall
 from .Integration import AdaptiveIntegrator, ClassicalIntegrator, IntegrationResult, integratorFactory
 from .Interpolation import (
     NoNaNLinearNDInterpolator,
@@ -82,11 +86,14 @@ __all__ = [
     "calculateCubicInterpCoefficients",
     "cubicInterp",
     "from_core",
+    "install",
+    "installed",
     "integratorFactory",
     "interpolateRigidBodyStates",
     "linInterp",
     "linInterpWeights",
     "to_core",
+    "uninstall",
 ]
 
 

@@ -1,8 +1,15 @@
 """MAPLEAF's ``ForceMomentSystem``: a force at a location plus a moment.
 
-A mutable wrapper over :class:`rigidmotion.forces.ForceMomentSystem`; moving and adding
-systems are the core's operations. The rigid bodies honour ``location``: a 6-DoF
-body moves the system to its CG (MAPLEAF ignored ``location``).
+Moving and adding systems (``getAt``, ``+``, ``-``) are done here on plain floats with
+the core's formulas (:meth:`rigidmotion.forces.ForceMomentSystem.at`), for speed.
+
+**The location at the body, as in MAPLEAF.** MAPLEAF's rigid bodies ignore
+``location``: they take ``force`` and ``moment`` as acting at the CG. MAPLEAF's own
+models rely on it: its rocket moves every component force to the CG itself, and its
+launch rail then returns ``ForceMomentSystem(F)`` (at the origin) meaning "no moment".
+:func:`coreAtCG` is the conversion the bodies use, and keeps that meaning by default;
+``honourLocation=True`` is the corrected behaviour of the core (the system is moved
+from ``location`` to the CG, ``M = moment + (location - CG) x F``).
 
 >>> fms = ForceMomentSystem(Vector(0, 0, 10), location=Vector(1, 0, 0))
 >>> fms.getAt(Vector(0, 0, 0)).moment
@@ -14,9 +21,10 @@ from __future__ import annotations
 from typing import Any
 
 from ..forces import ForceMomentSystem as _CoreForceMomentSystem
+from ..vector import Vector as _CoreVector
 from .vectors import Vector, core_vector
 
-__all__ = ["ForceMomentSystem"]
+__all__ = ["ForceMomentSystem", "coreAtCG"]
 
 _new_object = object.__new__
 
@@ -25,6 +33,12 @@ def _compat_vector(value: Any, name: str) -> Vector:
     if isinstance(value, Vector):
         return value
     return Vector._fromCore(core_vector(value, name))
+
+
+def _make(force: Vector, location: Vector, moment: Vector) -> ForceMomentSystem:
+    result = _new_object(ForceMomentSystem)
+    result.force, result.location, result.moment = force, location, moment
+    return result
 
 
 class ForceMomentSystem:
@@ -66,23 +80,36 @@ class ForceMomentSystem:
         result.force, result.location, result.moment = (Vector._fromCore(v) for v in core)
         return result
 
+    def _momentAt(self, point: Vector) -> Vector:
+        """``moment + (location - point) x force`` (the core's ``at`` formula, on floats)."""
+        force, location, moment = self.force, self.location, self.moment
+        ax, ay, az = location.X - point.X, location.Y - point.Y, location.Z - point.Z
+        fx, fy, fz = force.X, force.Y, force.Z
+        result = _new_object(Vector)
+        result.X = moment.X + (ay * fz - az * fy)
+        result.Y = moment.Y + (az * fx - ax * fz)
+        result.Z = moment.Z + (ax * fy - ay * fx)
+        return result
+
     def getAt(self, newLocation: Any) -> ForceMomentSystem:
         """The equivalent system applied at ``newLocation``: same force, moment adjusted."""
-        return ForceMomentSystem._fromCore(self._core().at(core_vector(newLocation, "newLocation")))
+        point = _compat_vector(newLocation, "newLocation")
+        return _make(self.force, point, self._momentAt(point))
 
     def __add__(self, other: Any) -> Any:
         """The sum, expressed at ``self.location``."""
         if not isinstance(other, ForceMomentSystem):
             return NotImplemented
-        return ForceMomentSystem._fromCore(self._core() + other._core())
+        moment = other._momentAt(self.location)
+        return _make(self.force + other.force, self.location, self.moment + moment)
 
     def __neg__(self) -> ForceMomentSystem:
-        return ForceMomentSystem._fromCore(-self._core())
+        return _make(-self.force, self.location, -self.moment)
 
     def __sub__(self, other: Any) -> Any:
         if not isinstance(other, ForceMomentSystem):
             return NotImplemented
-        return ForceMomentSystem._fromCore(self._core() - other._core())
+        return self + (-other)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, ForceMomentSystem):
@@ -102,3 +129,34 @@ class ForceMomentSystem:
 
     def __reduce__(self) -> tuple[Any, ...]:
         return (ForceMomentSystem, (self.force, self.location, self.moment))
+
+
+def coreAtCG(value: Any, CG: Any, honourLocation: bool = False) -> _CoreForceMomentSystem:
+    """The core system a 6-DoF body integrates, for a force callback's result ``value``.
+
+    Parameters
+    ----------
+    value : ForceMomentSystem
+        This layer's system (a core ``ForceMomentSystem`` is returned unchanged).
+    CG : Vector
+        The body's CG at this evaluation, body frame, m.
+    honourLocation : bool
+        False (default, MAPLEAF): ``force`` and ``moment`` act at the CG whatever
+        ``location`` says, so ``ForceMomentSystem(F)`` has no moment. True: the
+        system is moved from ``location`` to the CG (the core's behaviour).
+
+    >>> rail = ForceMomentSystem(Vector(0, 0, 10))  # at the origin: "no moment" in MAPLEAF
+    >>> coreAtCG(rail, Vector(0, 0, -1)).at(_CoreVector(0, 0, -1)).moment
+    Vector(0.0, 0.0, 0.0)
+    >>> coreAtCG(rail, Vector(1, 0, 0), honourLocation=True).at(_CoreVector(1, 0, 0)).moment
+    Vector(0.0, 10.0, 0.0)
+    """
+    if isinstance(value, _CoreForceMomentSystem):
+        return value
+    force, moment = value.force, value.moment
+    point = value.location if honourLocation else CG
+    return _CoreForceMomentSystem(
+        _CoreVector(force.X, force.Y, force.Z),
+        _CoreVector(point.X, point.Y, point.Z) if isinstance(point, Vector) else core_vector(point, "CG"),
+        _CoreVector(moment.X, moment.Y, moment.Z),
+    )

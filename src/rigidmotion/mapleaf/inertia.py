@@ -6,8 +6,8 @@ what the bodies integrate with; a ``MOI`` given about a point other than the CG 
 moved to the CG there (MAPLEAF ignored ``MOICentroidLocation``).
 
 Combination keeps every operand (MAPLEAF dropped one equal to ``self``) and never
-changes the list it is given. Its parallel-axis terms come from the core
-(:func:`rigidmotion.inertia._shift_terms`); the products of inertia that offsets
+changes the list it is given. Its parallel-axis terms ``m (|d|^2 I - d d^T)`` are
+formed with NumPy; the products of inertia that offsets
 produce are kept with the result and used by the bodies, though ``MOI`` shows only
 the diagonal, as in MAPLEAF. The sums are done here rather than by
 :meth:`rigidmotion.inertia.Inertia.combine` because MAPLEAF models contain point
@@ -29,7 +29,6 @@ import numpy as np
 from .._validation import finite_float
 from ..errors import InvalidTypeError, InvalidValueError, MassPropertiesError
 from ..inertia import Inertia as _CoreInertia
-from ..inertia import _shift_terms
 from ..vector import Vector as _CoreVector
 from .vectors import Vector, core_vector
 
@@ -43,8 +42,9 @@ def _compat_vector(value: Any, name: str) -> Vector:
 
 
 def _shift(mass: float, offset: _CoreVector) -> np.ndarray:
-    """The core's parallel-axis term ``m (|d|^2 I - d d^T)`` as a 3x3 array."""
-    return np.array(_shift_terms(mass, offset)).reshape(3, 3)
+    """The parallel-axis term ``m (|d|^2 I - d d^T)`` as a 3x3 array."""
+    d = np.array(offset, dtype=np.float64)
+    return mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
 
 
 class Inertia:

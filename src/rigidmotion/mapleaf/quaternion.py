@@ -1,9 +1,11 @@
 """MAPLEAF's ``Quaternion``: a mutable wrapper over :class:`rigidmotion.quaternion.Quaternion`.
 
 Hamilton product, scalar first ``(Q0, Q1, Q2, Q3) = (w, x, y, z)``; ``q.rotate(v_body)``
-gives global components and ``(q1 * q2).rotate(v) == q1.rotate(q2.rotate(v))``. Every
-computation is the core quaternion's; only :meth:`Quaternion.normalize` changes
-``self`` (MAPLEAF's documented in-place API), nothing else has side effects.
+gives global components and ``(q1 * q2).rotate(v) == q1.rotate(q2.rotate(v))``. The
+frequent operations (construction, products, ``rotate``, ``conjugate``, ``normalize``)
+are done here on plain floats with the core's formulas in the core's order (the same
+results bit for bit); the rest calls the core quaternion. Only
+:meth:`Quaternion.normalize` changes ``self`` (MAPLEAF's documented in-place API).
 
 Examples
 --------
@@ -17,16 +19,18 @@ True
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
-from ..errors import InvalidValueError
+from ..errors import InvalidTypeError, InvalidValueError
 from ..quaternion import Quaternion as _CoreQuaternion
-from ..quaternion import as_quaternion
-from .vectors import AngularVelocity, Vector, _is_number, core_vector
+from ..quaternion import as_quaternion, quaternion_rotate
+from .vectors import AngularVelocity, Vector, _component, _is_number, core_vector
 
-__all__ = ["Quaternion", "core_quaternion"]
+__all__ = ["Quaternion", "QuaternionOperandError", "core_quaternion"]
 
 _new_object = object.__new__
+_hypot = math.hypot
 _UNIT_AXES = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
 
 
@@ -39,6 +43,24 @@ def core_quaternion(value: Any, name: str = "quaternion") -> _CoreQuaternion:
     if isinstance(value, Quaternion):
         return value._core()
     return as_quaternion(value, name)
+
+
+def _make(w: float, x: float, y: float, z: float) -> Quaternion:
+    result = _new_object(Quaternion)
+    result.Q0, result.Q1, result.Q2, result.Q3 = w, x, y, z
+    return result
+
+
+def _refuse(operator: str, left: Any, right: Any) -> None:
+    """MAPLEAF raised AttributeError for ``q + x`` / ``q - x`` with a non-quaternion ``x``."""
+    raise QuaternionOperandError(
+        f"unsupported operand for {operator}: {left!r} ({type(left).__name__}) and {right!r} "
+        f"({type(right).__name__}); quaternions add to and subtract from quaternions only"
+    )
+
+
+class QuaternionOperandError(InvalidTypeError, AttributeError):
+    """``Quaternion + x`` with a non-quaternion ``x``: a TypeError that is also MAPLEAF's AttributeError."""
 
 
 class Quaternion:
@@ -71,8 +93,12 @@ class Quaternion:
         self, axisOfRotation: Any = None, angle: Any = None, components: Any = None, Q3: Any = None
     ) -> None:
         if Q3 is not None:
-            core = _CoreQuaternion(axisOfRotation, angle, components, Q3)
-        elif axisOfRotation is not None and angle is not None and components is None:
+            self.Q0 = _component(axisOfRotation, "Quaternion.Q0")
+            self.Q1 = _component(angle, "Quaternion.Q1")
+            self.Q2 = _component(components, "Quaternion.Q2")
+            self.Q3 = _component(Q3, "Quaternion.Q3")
+            return
+        if axisOfRotation is not None and angle is not None and components is None:
             core = _CoreQuaternion.from_axis_angle(core_vector(axisOfRotation, "axisOfRotation"), angle)
         elif components is not None and axisOfRotation is None and angle is None:
             core = as_quaternion(components, "components")
@@ -132,32 +158,47 @@ class Quaternion:
 
     # ------------------------------------------------------------------ algebra
     def __add__(self, other: Any) -> Any:
-        if isinstance(other, Quaternion):
-            return Quaternion._fromCore(self._core() + other._core())
-        return NotImplemented
+        if not isinstance(other, Quaternion):
+            _refuse("+", self, other)
+        return _make(self.Q0 + other.Q0, self.Q1 + other.Q1, self.Q2 + other.Q2, self.Q3 + other.Q3)
+
+    def __radd__(self, other: Any) -> Any:
+        _refuse("+", other, self)
 
     def __sub__(self, other: Any) -> Any:
-        if isinstance(other, Quaternion):
-            return Quaternion._fromCore(self._core() - other._core())
-        return NotImplemented
+        if not isinstance(other, Quaternion):
+            _refuse("-", self, other)
+        return _make(self.Q0 - other.Q0, self.Q1 - other.Q1, self.Q2 - other.Q2, self.Q3 - other.Q3)
+
+    def __rsub__(self, other: Any) -> Any:
+        _refuse("-", other, self)
 
     def __neg__(self) -> Quaternion:
-        return Quaternion._fromCore(-self._core())
+        return _make(-self.Q0, -self.Q1, -self.Q2, -self.Q3)
 
     def __mul__(self, other: Any) -> Any:
         """Hamilton product (``other`` acts first), an AngularVelocity read as a rotation
         vector (``q * w == q * w.toQuaternion()``), or a scaling by a number."""
         if isinstance(other, Quaternion):
-            return Quaternion._fromCore(self._core() * other._core())
+            aw, ax, ay, az = self.Q0, self.Q1, self.Q2, self.Q3
+            bw, bx, by, bz = other.Q0, other.Q1, other.Q2, other.Q3
+            return _make(
+                aw * bw - ax * bx - ay * by - az * bz,
+                aw * bx + ax * bw + ay * bz - az * by,
+                aw * by - ax * bz + ay * bw + az * bx,
+                aw * bz + ax * by - ay * bx + az * bw,
+            )
         if isinstance(other, AngularVelocity):
             return self * other.toQuaternion()
         if _is_number(other):
-            return Quaternion._fromCore(self._core() * other)
+            k = float(other)
+            return _make(self.Q0 * k, self.Q1 * k, self.Q2 * k, self.Q3 * k)
         return NotImplemented
 
     def __rmul__(self, other: Any) -> Any:
         if _is_number(other):
-            return Quaternion._fromCore(other * self._core())
+            k = float(other)
+            return _make(self.Q0 * k, self.Q1 * k, self.Q2 * k, self.Q3 * k)
         return NotImplemented
 
     def __truediv__(self, other: Any) -> Any:
@@ -170,7 +211,7 @@ class Quaternion:
 
     def norm(self) -> float:
         """Euclidean norm of the four components (not squared)."""
-        return self._core().norm()
+        return _hypot(self.Q0, self.Q1, self.Q2, self.Q3)
 
     def dotProduct(self, other: Quaternion) -> float:
         """Four-dimensional dot product."""
@@ -183,14 +224,16 @@ class Quaternion:
         >>> q.normalize() is q, q
         (True, Quaternion(1.0, 0.0, 0.0, 0.0))
         """
-        core = self._core()
-        if core.norm() != 1.0:
-            self.Q0, self.Q1, self.Q2, self.Q3 = core.normalized()
+        n = _hypot(self.Q0, self.Q1, self.Q2, self.Q3)
+        if n != 1.0:
+            if n == 0.0:
+                raise InvalidValueError("cannot normalize the zero quaternion")
+            self.Q0, self.Q1, self.Q2, self.Q3 = self.Q0 / n, self.Q1 / n, self.Q2 / n, self.Q3 / n
         return self
 
     def conjugate(self) -> Quaternion:
         """``(w, -x, -y, -z)``, a new object: the inverse rotation of a unit quaternion."""
-        return Quaternion._fromCore(self._core().conjugate())
+        return _make(self.Q0, -self.Q1, -self.Q2, -self.Q3)
 
     def inverse(self) -> Quaternion:
         """The multiplicative inverse ``conjugate / norm**2``."""
@@ -199,7 +242,15 @@ class Quaternion:
     # ------------------------------------------------------------------ rotations
     def rotate(self, vector: Any) -> Vector:
         """Rotate ``vector`` (body to global for an orientation); ``self`` is not changed."""
-        return Vector._fromCore(self._core().rotate(core_vector(vector)))
+        if not isinstance(vector, Vector):
+            vector = Vector._fromCore(core_vector(vector))
+        try:
+            x, y, z = quaternion_rotate(self.Q0, self.Q1, self.Q2, self.Q3, vector.X, vector.Y, vector.Z)
+        except ZeroDivisionError:
+            raise InvalidValueError("the zero quaternion does not represent a rotation") from None
+        result = _new_object(Vector)
+        result.X, result.Y, result.Z = x, y, z
+        return result
 
     def rotationAngle(self) -> float:
         """Angle of the shortest rotation, radians in [0, pi]."""

@@ -1,8 +1,11 @@
-"""MAPLEAF's ``Vector`` and ``AngularVelocity``: mutable wrappers over the core vectors.
+"""MAPLEAF's ``Vector`` and ``AngularVelocity``: mutable 3-vectors of plain floats.
 
-The components ``X``, ``Y``, ``Z`` are plain mutable attributes, as in MAPLEAF. Every
-computation converts to an immutable :class:`rigidmotion.vector.Vector`, calls its
-method or operator, and wraps the result: this module holds no formula of its own.
+The components ``X``, ``Y``, ``Z`` are plain mutable float attributes, as in MAPLEAF.
+The frequent operations (construction, ``+``, ``-``, scaling, dot and cross products,
+length, normalization) are done here directly on the floats, with the core's
+formulas in the core's order, so they give the core :class:`rigidmotion.vector.Vector`'s
+results bit for bit (``tests/mapleaf`` checks it) at MAPLEAF's cost; the rarer ones
+(``angle``, parsing) call the core. :meth:`Vector._core` converts at the body boundary.
 
 Examples
 --------
@@ -16,10 +19,11 @@ Vector(0.0, 0.0, 1.0)
 
 from __future__ import annotations
 
+import math
 from numbers import Real
 from typing import Any
 
-from ..errors import InvalidTypeError, InvalidValueError
+from ..errors import InvalidTypeError, InvalidValueError, NonFiniteError
 from ..vector import AngularVelocity as _CoreAngularVelocity
 from ..vector import Vector as _CoreVector
 from ..vector import as_vector
@@ -27,15 +31,29 @@ from ..vector import as_vector
 __all__ = ["AngularVelocity", "Vector", "core_vector"]
 
 _new_object = object.__new__
+_hypot = math.hypot
+_isfinite = math.isfinite
 
 
 def _is_number(value: Any) -> bool:
     return isinstance(value, Real) and not isinstance(value, bool)
 
 
-def _filled(number: Any) -> _CoreVector:
-    """A core vector with ``number`` in every component (MAPLEAF's ``v + number``)."""
-    return _CoreVector(number, number, number)
+def _component(value: Any, name: str) -> float:
+    """One component as a finite float: a number, or a 1-element array (as MAPLEAF's C doubles)."""
+    if isinstance(value, Real) and not isinstance(value, bool):
+        number = float(value)
+    elif getattr(value, "size", None) == 1 and hasattr(value, "reshape"):
+        # MAPLEAF's own models pass 1-element arrays (e.g. a 4x1 cubic's coefficient).
+        try:
+            number = float(value.reshape(-1)[0])
+        except (TypeError, ValueError):
+            raise InvalidTypeError(f"{name} must be a real number, got {value!r}") from None
+    else:
+        raise InvalidTypeError(f"{name} must be a real number, got {value!r} ({type(value).__name__})")
+    if not _isfinite(number):
+        raise NonFiniteError(f"{name} must be finite, got {number!r}")
+    return number
 
 
 def core_vector(value: Any, name: str = "vector") -> _CoreVector:
@@ -55,8 +73,9 @@ class Vector:
     Parameters
     ----------
     X, Y, Z : float
-        The components; or a single string such as ``"(1, 2, 3)"``, ``"1 2 3"`` or
-        ``"[1;2;3]"`` (brackets optional; commas, semicolons or spaces separate).
+        The components (numbers, or 1-element arrays as MAPLEAF accepts); or a single
+        string such as ``"(1, 2, 3)"``, ``"1 2 3"`` or ``"[1;2;3]"`` (brackets
+        optional; commas, semicolons or spaces separate).
 
     Notes
     -----
@@ -76,17 +95,24 @@ class Vector:
     __slots__ = ("X", "Y", "Z")
 
     def __init__(self, X: Any, Y: Any = None, Z: Any = None) -> None:
-        if Y is None and Z is None:
+        if Z is not None and Y is not None:
+            if type(X) is float and type(Y) is float and type(Z) is float:
+                total = X + Y + Z
+                if total - total == 0.0:  # all finite (fast path; else checked one by one)
+                    self.X, self.Y, self.Z = X, Y, Z
+                    return
+            name = type(self).__name__
+            self.X = _component(X, f"{name}.X")
+            self.Y = _component(Y, f"{name}.Y")
+            self.Z = _component(Z, f"{name}.Z")
+        elif Y is None and Z is None:
             if not isinstance(X, str):
                 raise InvalidTypeError(
                     f"{type(self).__name__} needs three numbers or one string like '(1, 2, 3)', got {X!r}"
                 )
-            core = _CoreVector.parse(X)
-        elif Y is None or Z is None:
-            raise InvalidTypeError(f"{type(self).__name__} needs three components, got {(X, Y, Z)!r}")
+            self.X, self.Y, self.Z = _CoreVector.parse(X)
         else:
-            core = _CoreVector(X, Y, Z)
-        self.X, self.Y, self.Z = core
+            raise InvalidTypeError(f"{type(self).__name__} needs three components, got {(X, Y, Z)!r}")
 
     # ------------------------------------------------------------------ conversion
     def _core(self) -> _CoreVector:
@@ -122,7 +148,7 @@ class Vector:
 
     def __eq__(self, other: object) -> bool:
         if isinstance(other, Vector):
-            return (self.X, self.Y, self.Z) == (other.X, other.Y, other.Z)
+            return self.X == other.X and self.Y == other.Y and self.Z == other.Z
         return False
 
     def __ne__(self, other: object) -> bool:
@@ -132,50 +158,77 @@ class Vector:
 
     # ------------------------------------------------------------------ arithmetic
     def __add__(self, other: Any) -> Any:
+        result = _new_object(type(self))
         if isinstance(other, Vector):
-            return type(self)._fromCore(self._core() + other._core())
-        if _is_number(other):
-            return type(self)._fromCore(self._core() + _filled(other))
-        return NotImplemented
+            result.X, result.Y, result.Z = self.X + other.X, self.Y + other.Y, self.Z + other.Z
+        elif _is_number(other):
+            k = float(other)
+            result.X, result.Y, result.Z = self.X + k, self.Y + k, self.Z + k
+        else:
+            return NotImplemented
+        return result
 
     def __radd__(self, other: Any) -> Any:
-        if _is_number(other):
-            return type(self)._fromCore(_filled(other) + self._core())
-        return NotImplemented
+        if not _is_number(other):
+            return NotImplemented
+        k = float(other)
+        result = _new_object(type(self))
+        result.X, result.Y, result.Z = k + self.X, k + self.Y, k + self.Z
+        return result
 
     def __sub__(self, other: Any) -> Any:
+        result = _new_object(type(self))
         if isinstance(other, Vector):
-            return type(self)._fromCore(self._core() - other._core())
-        if _is_number(other):
-            return type(self)._fromCore(self._core() - _filled(other))
-        return NotImplemented
+            result.X, result.Y, result.Z = self.X - other.X, self.Y - other.Y, self.Z - other.Z
+        elif _is_number(other):
+            k = float(other)
+            result.X, result.Y, result.Z = self.X - k, self.Y - k, self.Z - k
+        else:
+            return NotImplemented
+        return result
 
     def __rsub__(self, other: Any) -> Any:
-        if _is_number(other):
-            return type(self)._fromCore(_filled(other) - self._core())
-        return NotImplemented
+        if not _is_number(other):
+            return NotImplemented
+        k = float(other)
+        result = _new_object(type(self))
+        result.X, result.Y, result.Z = k - self.X, k - self.Y, k - self.Z
+        return result
 
     def __neg__(self) -> Any:
-        return type(self)._fromCore(-self._core())
+        result = _new_object(type(self))
+        result.X, result.Y, result.Z = -self.X, -self.Y, -self.Z
+        return result
 
     def __mul__(self, other: Any) -> Any:
         if isinstance(other, Vector):
-            return self._core().dot(other._core())
-        if _is_number(other):
-            return type(self)._fromCore(self._core() * other)
-        return NotImplemented
+            return self.X * other.X + self.Y * other.Y + self.Z * other.Z
+        if not _is_number(other):
+            return NotImplemented
+        k = float(other)
+        result = _new_object(type(self))
+        result.X, result.Y, result.Z = self.X * k, self.Y * k, self.Z * k
+        return result
 
     def __rmul__(self, other: Any) -> Any:
-        if _is_number(other):
-            return type(self)._fromCore(other * self._core())
-        return NotImplemented
+        if not _is_number(other):
+            return NotImplemented
+        k = float(other)
+        result = _new_object(type(self))
+        result.X, result.Y, result.Z = self.X * k, self.Y * k, self.Z * k
+        return result
 
     def __truediv__(self, other: Any) -> Any:
         if isinstance(other, Vector):
             raise InvalidTypeError(f"cannot divide {self!r} by the vector {other!r}: divide by a number")
-        if _is_number(other):
-            return type(self)._fromCore(self._core() / other)
-        return NotImplemented
+        if not _is_number(other):
+            return NotImplemented
+        k = float(other)
+        if k == 0.0:
+            raise InvalidValueError(f"cannot divide {self!r} by zero")
+        result = _new_object(type(self))
+        result.X, result.Y, result.Z = self.X / k, self.Y / k, self.Z / k
+        return result
 
     def __rtruediv__(self, other: Any) -> Any:
         raise InvalidTypeError(f"cannot divide {other!r} by the vector {self!r}")
@@ -187,7 +240,7 @@ class Vector:
         >>> Vector(3, 4, 0).length()
         5.0
         """
-        return self._core().norm()
+        return _hypot(self.X, self.Y, self.Z)
 
     def normalize(self) -> Vector:
         """A new unit :class:`Vector` along this one; the zero vector gives ``(0, 0, 0)``.
@@ -195,10 +248,14 @@ class Vector:
         >>> Vector(0, 0, 2).normalize()
         Vector(0.0, 0.0, 1.0)
         """
-        core = self._core()
-        if core == _CoreVector.zero():
-            return Vector._fromCore(core)
-        return Vector._fromCore(core.normalized())
+        x, y, z = self.X, self.Y, self.Z
+        length = _hypot(x, y, z)
+        result = _new_object(Vector)
+        if length == 0.0:
+            result.X, result.Y, result.Z = 0.0, 0.0, 0.0
+        else:
+            result.X, result.Y, result.Z = x / length, y / length, z / length
+        return result
 
     def crossProduct(self, other: Vector) -> Vector:
         """Right-handed cross product ``self x other`` (a plain :class:`Vector`).
@@ -206,9 +263,15 @@ class Vector:
         >>> Vector(0, 1, 0).crossProduct(Vector(0, 0, 1))
         Vector(1.0, 0.0, 0.0)
         """
-        if not isinstance(other, Vector | _CoreVector):
-            raise InvalidTypeError(f"crossProduct needs a Vector, got {other!r} ({type(other).__name__})")
-        return Vector._fromCore(self._core().cross(core_vector(other)))
+        if not isinstance(other, Vector):
+            if not isinstance(other, _CoreVector):
+                raise InvalidTypeError(f"crossProduct needs a Vector, got {other!r} ({type(other).__name__})")
+            other = Vector._fromCore(other)
+        ax, ay, az = self.X, self.Y, self.Z
+        bx, by, bz = other.X, other.Y, other.Z
+        result = _new_object(Vector)
+        result.X, result.Y, result.Z = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        return result
 
     def angle(self, other: Vector) -> float:
         """Angle between the two vectors, radians in [0, pi] (accurate at every angle).
@@ -246,8 +309,9 @@ class AngularVelocity(Vector):
     ) -> None:
         given = (axisOfRotation is not None, angularVel is not None, rotationVector is not None)
         if given == (True, True, True):
-            core = _CoreVector(axisOfRotation, angularVel, rotationVector)
-        elif given == (True, True, False):
+            Vector.__init__(self, axisOfRotation, angularVel, rotationVector)
+            return
+        if given == (True, True, False):
             core = _CoreAngularVelocity.from_axis_rate(
                 core_vector(axisOfRotation, "axisOfRotation"), angularVel
             )
