@@ -1,6 +1,6 @@
 """Rigid bodies: 6-DoF, 3-DoF and stateful bodies, and their equations of motion."""
 
-from ._base import BodyStep
+from ._base import BodyStep, callback_name
 from .body import RigidBody, RigidBody3DoF, StatefulRigidBody
 from .equations import SixDoFEquations, ThreeDoFEquations
 
@@ -11,4 +11,5 @@ __all__ = [
     "SixDoFEquations",
     "StatefulRigidBody",
     "ThreeDoFEquations",
+    "callback_name",
 ]

@@ -2,8 +2,8 @@
 
 A body owns a flat float64 array ``y`` (the integrator's state) and turns it into
 state objects for the user's callbacks. Bodies with an attitude re-centre a local
-attitude chart at the start of every step (see :mod:`rigidmotion.bodies.kernels`);
-the hooks :meth:`_Body._begin_step` and :meth:`_Body._end_step` do that.
+attitude chart at the start of every step (see :mod:`rigidmotion.bodies.layout`),
+through the Integrator's ``begin_step`` hook, in place.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from .._validation import finite_float
 from ..errors import CallbackError, InvalidTypeError, InvalidValueError, NonFiniteError
 from ..integrate import Integrator
 
-__all__ = ["BodyStep"]
+__all__ = ["BodyStep", "callback_name", "check_callback_result_finite"]
 
 
 class BodyStep(NamedTuple):
@@ -101,7 +101,8 @@ class _Body:
     """Integration bookkeeping shared by every body (private base class)."""
 
     def _init_integrator(
-        self, y0: np.ndarray, t0: float, method: str, groups: list[tuple[str, int]], options: dict[str, Any]
+        self, y0: np.ndarray, t0: float, method: str, groups: list[tuple[str, int]], options: dict[str, Any],
+        begin_step: Any = None,
     ) -> None:
         if not isinstance(method, str):
             raise InvalidTypeError(f"method must be a method name, got {method!r}")
@@ -111,15 +112,9 @@ class _Body:
         options["rtol"] = tolerance_array(options["rtol"], groups, "rtol")
         options["atol"] = tolerance_array(options["atol"], groups, "atol")
         self._groups = groups
-        self._integrator = Integrator(self._rhs, finite_float(t0, "t0"), y0, method=method, **options)
+        self._integrator = Integrator(self._rhs, finite_float(t0, "t0"), y0, method=method,
+                                      begin_step=begin_step, **options)  # fmt: skip
         self._fixed_dt = options.get("first_step")
-
-    # ------------------------------------------------------------------ hooks
-    def _begin_step(self) -> None:
-        """Prepare the integrator for a step from the current state (re-centre charts)."""
-
-    def _end_step(self) -> None:
-        """Fold the step's result back into the body's own bookkeeping."""
 
     def _rhs(self, t: float, y: Any) -> Any:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -156,9 +151,7 @@ class _Body:
             dt = finite_float(dt, "dt")
             if dt == 0.0:
                 raise InvalidValueError("dt must be non-zero")
-        self._begin_step()
         result = self._integrator.step(dt, t_bound=t_bound)
-        self._end_step()
         return BodyStep(result.t_old, result.t, result.h, result.h_next, result.error_norm, result.n_rejected)
 
     def advance_to(self, t: float, dt: float | None = None) -> list[BodyStep]:

@@ -33,12 +33,20 @@ from ..vector import Vector
 from ._base import _Body, callback_name, check_callback_result_finite
 from .equations import SixDoFEquations, ThreeDoFEquations
 from .kernels import chart_attitude, chart_rate
+from .layout import (
+    CHART_SIZE_SIX_DOF,
+    GROUPS_SIX_DOF,
+    GROUPS_THREE_DOF,
+    PHYSICAL_SIZE_SIX_DOF,
+    SIZE_THREE_DOF,
+    begin_step,
+    chart_from_physical,
+    physical_from_chart,
+)
 
 __all__ = ["RigidBody", "RigidBody3DoF", "StatefulRigidBody"]
 
 _new = tuple.__new__
-_SIX_DOF_GROUPS = [("position", 3), ("velocity", 3), ("attitude", 3), ("angular_velocity", 3)]
-_THREE_DOF_GROUPS = [("position", 3), ("velocity", 3)]
 
 
 class _ChartBody(_Body):
@@ -51,36 +59,38 @@ class _ChartBody(_Body):
         self._equations = equations
         self._options = dict(options)
         self._method = method
-        groups = list(_SIX_DOF_GROUPS if self._six_dof else _THREE_DOF_GROUPS)
+        groups = list(GROUPS_SIX_DOF if self._six_dof else GROUPS_THREE_DOF)
         template = self._variables
         if template is not None:
             groups += [(name, _size_of(value)) for name, value in template.variables.items()]
         chart = self._chart_of(rigid, template)
         if self._six_dof and template is None:
             self._rhs = self._rhs_six_dof  # type: ignore[method-assign]
-        self._init_integrator(chart, t0, method, groups, self._options)
+        recentre = self._recentre if self._six_dof else None
+        self._init_integrator(chart, t0, method, groups, self._options, recentre)
 
     # ------------------------------------------------------------------ state objects
-    def _flat_rigid(self, y: list[float], q0: tuple[float, ...] | None = None) -> list[float]:
+    def _flat_rigid(self, y: list[float], q0: Any = None) -> list[float]:
         """Flat rigid-body layout (13 or 6 values) from the chart layout."""
         if not self._six_dof:
-            return y[0:6]
-        q = chart_attitude(*(q0 or self._q0), y[6], y[7], y[8])
-        return y[0:6] + list(q) + y[9:12]
+            return y[0:SIZE_THREE_DOF]
+        s = [0.0] * PHYSICAL_SIZE_SIX_DOF
+        physical_from_chart(y, self._q0 if q0 is None else q0, s)
+        return s
 
     def _callback_state(self, flat: list[float], y: list[float]) -> Any:
         rigid = _new(RigidBodyState if self._six_dof else RigidBodyState3DoF, flat)
         template = self._variables
         if template is None:
             return rigid
-        n = 12 if self._six_dof else 6
+        n = CHART_SIZE_SIX_DOF if self._six_dof else SIZE_THREE_DOF
         result, _ = template._rebuild_from(flat + y[n:], 0)
         return result
 
     @property
     def state(self) -> Any:
         """The current state (a new object; assign to replace it)."""
-        y = self._integrator.y.tolist()
+        y = self._integrator.y_list()
         return self._callback_state(self._flat_rigid(y), y)
 
     @state.setter
@@ -110,8 +120,9 @@ class _ChartBody(_Body):
         """The integration array of a state, with the attitude chart centred on it (sets ``q0``)."""
         flat = list(rigid)
         if self._six_dof:
-            self._q0 = tuple(flat[6:10])
-            chart = [*flat[0:6], 0.0, 0.0, 0.0, *flat[10:13]]
+            chart = [0.0] * CHART_SIZE_SIX_DOF
+            self._q0 = [0.0] * 4  # the chart centre, changed in place by every step's re-centring
+            chart_from_physical(flat, chart, self._q0)
         else:
             chart = flat
         if template is not None:
@@ -156,22 +167,9 @@ class _ChartBody(_Body):
         return out
 
     # ------------------------------------------------------------------ chart re-centring
-    def _begin_step(self) -> None:
-        if not self._six_dof:
-            return
-        integrator = self._integrator
-        y = integrator.y  # a copy, ours to change
-        tx, ty, tz = y[6:9].tolist()
-        if tx == 0.0 and ty == 0.0 and tz == 0.0:
-            return
-        # Re-centre the chart: q0 <- q0 exp(theta), theta <- 0. The derivative at the
-        # step end stays valid except its theta rate, which at theta = 0 is w itself.
-        self._q0 = chart_attitude(*self._q0, tx, ty, tz)
-        f = integrator.f
-        y[6:9] = 0.0
-        if f is not None:
-            f[6:9] = y[9:12]
-        integrator.reset(integrator.t, y, f=f, h=integrator.h_next)
+    def _recentre(self, y: np.ndarray, f: np.ndarray, f_valid: bool) -> bool:
+        """The Integrator's ``begin_step`` hook: re-centre the chart in place (see ``layout.begin_step``)."""
+        return begin_step(y, self._q0, f, f_valid)
 
     def dense_output(self) -> Any:
         """Interpolant of the last step: a function of ``t`` in [t_old, t] returning states.
@@ -179,7 +177,7 @@ class _ChartBody(_Body):
         It stays valid after later steps (it keeps the step's own attitude chart).
         """
         interpolant = self._integrator.dense_output()
-        q0 = self._q0 if self._six_dof else None
+        q0 = tuple(self._q0) if self._six_dof else None  # this step's chart (the centre moves on)
 
         def state_at(t: float) -> Any:
             y = np.asarray(interpolant(t), dtype=np.float64).tolist()
