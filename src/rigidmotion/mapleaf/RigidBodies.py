@@ -27,8 +27,7 @@ from __future__ import annotations
 from typing import Any
 
 from .._validation import finite_float
-from ..bodies import SixDoFEquations, ThreeDoFEquations
-from ..bodies._base import callback_name
+from ..bodies import SixDoFEquations, ThreeDoFEquations, callback_name
 from ..bodies.kernels import rotate
 from ..errors import CallbackError, InvalidTypeError
 from ..forces import ForceMomentSystem as _CoreForceMomentSystem

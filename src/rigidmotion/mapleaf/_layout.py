@@ -4,7 +4,7 @@ A layout turns a MAPLEAF-style value (a number, a Vector, a 3-DoF or 6-DoF state
 or a StateList of those) into a flat list of floats, rebuilds values from such a
 list, and flattens the derivative objects that MAPLEAF derivative functions return.
 
-6-DoF states use the core bodies' attitude chart (:mod:`rigidmotion.bodies.kernels`):
+6-DoF states use the core bodies' layout and attitude chart (:mod:`rigidmotion.bodies.layout`):
 the orientation is ``q0 * exp(theta)`` with ``q0`` the orientation at the start of
 the step and ``theta`` a body-frame rotation vector that starts at zero, integrated
 with ``d(theta)/dt = Jr(theta)^-1 omega_body``. The derivative's ``angularVelocity``
@@ -17,7 +17,14 @@ from __future__ import annotations
 from numbers import Real
 from typing import Any
 
-from ..bodies.kernels import chart_attitude, chart_rate, rotate, rotate_inverse
+from ..bodies.kernels import chart_rate, rotate, rotate_inverse
+from ..bodies.layout import (
+    CHART_SIZE_SIX_DOF,
+    PHYSICAL_SIZE_SIX_DOF,
+    SIZE_THREE_DOF,
+    chart_from_physical,
+    physical_from_chart,
+)
 from ..errors import CallbackError, InvalidTypeError
 from ..quaternion import Quaternion as _CoreQuaternion
 from ._statelist import StateList
@@ -109,8 +116,8 @@ class _Vector:
 class _State3DoF:
     """A RigidBodyState_3DoF: position, velocity."""
 
-    size = 6
-    groups = ("default",) * 6
+    size = SIZE_THREE_DOF
+    groups = ("default",) * SIZE_THREE_DOF
 
     def flatten(self, value: Any, out: list[float]) -> None:
         out.extend(core_vector(value.position, "position"))
@@ -135,17 +142,13 @@ class _State3DoF:
 class _State6DoF:
     """A RigidBodyState on the attitude chart of the current step (see the module docstring)."""
 
-    size = 12
+    size = CHART_SIZE_SIX_DOF
     groups = ("default",) * 6 + ("rotation",) * 6
 
     def __init__(self) -> None:
-        self.q0: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
+        self.q0 = [1.0, 0.0, 0.0, 0.0]
 
     def flatten(self, value: Any, out: list[float]) -> None:
-        out.extend(core_vector(value.position, "position"))
-        out.extend(core_vector(value.velocity, "velocity"))
-        out.extend((0.0, 0.0, 0.0))
-        out.extend(core_vector(value.angularVelocity, "angularVelocity"))
         orientation = value.orientation
         if isinstance(orientation, Quaternion):
             orientation = orientation._core()
@@ -153,14 +156,26 @@ class _State6DoF:
             raise InvalidTypeError(
                 f"a RigidBodyState's orientation must be a Quaternion, got {orientation!r}"
             )
-        self.q0 = tuple(orientation._unit())
+        physical = [
+            *core_vector(value.position, "position"), *core_vector(value.velocity, "velocity"),
+            *orientation._unit(), *core_vector(value.angularVelocity, "angularVelocity"),
+        ]  # fmt: skip
+        chart = [0.0] * CHART_SIZE_SIX_DOF
+        chart_from_physical(physical, chart, self.q0)
+        out.extend(chart)
+
+    def _physical(self, y: list[float], i: int) -> list[float]:
+        s = [0.0] * PHYSICAL_SIZE_SIX_DOF
+        physical_from_chart(y[i : i + CHART_SIZE_SIX_DOF], self.q0, s)
+        return s
 
     def build(self, y: list[float], i: int) -> RigidBodyState:
+        s = self._physical(y, i)
         result = _new_object(RigidBodyState)
-        result.position = _compat(Vector, y[i : i + 3])
-        result.velocity = _compat(Vector, y[i + 3 : i + 6])
-        result.orientation = Quaternion._fromCore(chart_attitude(*self.q0, *y[i + 6 : i + 9]))
-        result.angularVelocity = _compat(AngularVelocity, y[i + 9 : i + 12])
+        result.position = _compat(Vector, s[0:3])
+        result.velocity = _compat(Vector, s[3:6])
+        result.orientation = Quaternion._fromCore(tuple(s[6:10]))
+        result.angularVelocity = _compat(AngularVelocity, s[10:13])
         return result
 
     def rate(self, derivative: Any, y: list[float], i: int, out: list[float]) -> None:
@@ -168,9 +183,8 @@ class _State6DoF:
         out.extend(_xyz(_field(derivative, "velocity", kind), "velocity"))
         out.extend(_xyz(_field(derivative, "acceleration", kind), "acceleration"))
         omega_global = _xyz(_field(derivative, "angularVelocity", kind), "angularVelocity")
-        theta = y[i + 6 : i + 9]
-        q = chart_attitude(*self.q0, *theta)
-        out.extend(chart_rate(*theta, *rotate_inverse(*q, *omega_global)))
+        q = self._physical(y, i)[6:10]
+        out.extend(chart_rate(*y[i + 6 : i + 9], *rotate_inverse(*q, *omega_global)))
         out.extend(_xyz(_field(derivative, "angularAccel", kind), "angularAccel"))
 
     def derivative(self, average: list[float], i: int) -> RigidBodyStateDerivative:
