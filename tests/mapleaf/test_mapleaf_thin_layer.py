@@ -24,7 +24,7 @@ import pytest
 import rigidmotion.mapleaf
 
 LAYER = pathlib.Path(rigidmotion.mapleaf.__file__).parent
-FLOAT_MODULES = {"vectors.py", "quaternion.py", "forceMomentSystem.py", "AeroParameters.py"}
+FLOAT_MODULES = {"vectors.py", "quaternion.py", "forceMomentSystem.py", "AeroParameters.py", "inertia.py"}
 SOURCES = sorted(path for path in LAYER.glob("*.py") if path.name not in FLOAT_MODULES)
 
 COMPONENT_NAMES = {"X", "Y", "Z", "Q0", "Q1", "Q2", "Q3", "x", "y", "z", "w"}

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..interpolation import LinearNDTable, LinearTable, cubic_hermite, interpolation_weights
 from .RigidBodyStates import interpolateRigidBodyStates
-from .vectors import Vector, core_vector
+from .vectors import Vector, _is_number
 
 __all__ = [
     "NoNaNLinearNDInterpolator",
@@ -26,20 +26,43 @@ __all__ = [
 ]
 
 
+_KEY_TABLES: dict[int, tuple[list[Any], LinearTable]] = {}
+_KEY_TABLES_SIZE = 64
+
+
+def _key_table(X: Any) -> LinearTable:
+    """A keys-only table for ``X``, reused while a list ``X`` holds the same keys."""
+    if type(X) is not list:
+        keys = np.asarray(X, dtype=np.float64)
+        return LinearTable(keys, np.zeros_like(keys))
+    entry = _KEY_TABLES.get(id(X))
+    if entry is not None and entry[0] == X:
+        return entry[1]
+    table = LinearTable(X, [0.0] * len(X))
+    if len(_KEY_TABLES) >= _KEY_TABLES_SIZE:
+        _KEY_TABLES.clear()
+    _KEY_TABLES[id(X)] = (list(X), table)
+    return table
+
+
 def linInterp(X: Any, Y: Any, desiredX: float) -> Any:
     """Linear interpolation in sorted ``X``, clamped to the end values outside (no extrapolation).
 
     ``Y`` holds numbers, Vectors (the result is a Vector) or rows of numbers (the
-    result is an array). ``X`` must be strictly increasing.
+    result is an array). ``X`` must be strictly increasing. The weights are the core
+    table's (:meth:`rigidmotion.interpolation.LinearTable.weights`); the table of a
+    list ``X`` is kept while the list holds the same keys.
 
     >>> linInterp([0.0, 10.0], [Vector(0, 0, 0), Vector(10, 20, 0)], 2.5)
     Vector(2.5, 5.0, 0.0)
     """
-    values = list(Y)
-    if values and isinstance(values[0], Vector):
-        table = LinearTable(X, [tuple(core_vector(v, "Y")) for v in values])
-        return Vector._fromCore(table(float(desiredX)).tolist())
-    return LinearTable(X, values)(float(desiredX))
+    first = Y[0] if len(Y) else None
+    if isinstance(first, Vector) or _is_number(first):
+        i_lo, w_lo, i_hi, w_hi = _key_table(X).weights(float(desiredX))
+        if len(Y) != len(X):
+            return LinearTable(X, list(Y))(float(desiredX))  # the core reports the mismatch
+        return Y[i_lo] * w_lo + Y[i_hi] * w_hi  # the core table's combination
+    return LinearTable(X, list(Y))(float(desiredX))
 
 
 def linInterpWeights(X: Any, desiredX: float) -> Any:

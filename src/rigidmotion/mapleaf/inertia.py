@@ -29,7 +29,6 @@ import numpy as np
 from .._validation import finite_float
 from ..errors import InvalidTypeError, InvalidValueError, MassPropertiesError
 from ..inertia import Inertia as _CoreInertia
-from ..vector import Vector as _CoreVector
 from .vectors import Vector, core_vector
 
 __all__ = ["Inertia"]
@@ -41,10 +40,20 @@ def _compat_vector(value: Any, name: str) -> Vector:
     return Vector._fromCore(core_vector(value, name))
 
 
-def _shift(mass: float, offset: _CoreVector) -> np.ndarray:
-    """The parallel-axis term ``m (|d|^2 I - d d^T)`` as a 3x3 array."""
-    d = np.array(offset, dtype=np.float64)
-    return mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+_Tensor = tuple[float, float, float, float, float, float]  # xx, yy, zz, xy, xz, yz
+
+
+def _shift(mass: float, dx: float, dy: float, dz: float) -> _Tensor:
+    """The parallel-axis term ``m (|d|^2 I - d d^T)`` (symmetric: 6 entries)."""
+    return (
+        mass * (dy * dy + dz * dz), mass * (dx * dx + dz * dz), mass * (dx * dx + dy * dy),
+        -mass * dx * dy, -mass * dx * dz, -mass * dy * dz,
+    )  # fmt: skip
+
+
+def _matrix(t: _Tensor) -> np.ndarray:
+    xx, yy, zz, xy, xz, yz = t
+    return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
 
 
 class Inertia:
@@ -78,25 +87,26 @@ class Inertia:
             if MOICentroidLocation is None
             else _compat_vector(MOICentroidLocation, "MOICentroidLocation")
         )
-        self._full: tuple[Any, np.ndarray] | None = None
+        self._full: tuple[Any, _Tensor] | None = None
 
     # ------------------------------------------------------------------ conversion
     def _snapshot(self) -> tuple[Any, ...]:
         return (tuple(self.MOI), tuple(self.CG), self.mass, tuple(self.MOICentroidLocation))
 
-    def _tensorAboutCentroid(self) -> np.ndarray:
-        """The full tensor about ``MOICentroidLocation`` (diagonal unless from a combination)."""
+    def _tensorAboutCentroid(self) -> _Tensor:
+        """The tensor about ``MOICentroidLocation`` (diagonal unless from a combination)."""
         full = self._full
         if full is not None and full[0] == self._snapshot():
-            return full[1].copy()
-        return np.diag(tuple(core_vector(self.MOI, "MOI")))
+            return full[1]
+        moi = self.MOI
+        return (float(moi[0]), float(moi[1]), float(moi[2]), 0.0, 0.0, 0.0)
 
     def _cacheKey(self) -> tuple[Any, ...]:
         """Everything :meth:`_core` depends on (equal keys give equal core inertias)."""
         full = self._full
         snapshot = self._snapshot()
         if full is not None and full[0] == snapshot:
-            return (*snapshot, full[1].tobytes())
+            return (*snapshot, full[1])
         return snapshot
 
     def _core(self) -> _CoreInertia:
@@ -108,13 +118,15 @@ class Inertia:
             return _CoreInertia(self.mass, cg, tuple(core_vector(self.MOI, "MOI")))
         tensor = self._tensorAboutCentroid()
         if point != cg:
-            tensor -= _shift(self.mass, point - cg)
-        return _CoreInertia(self.mass, cg, tensor)
+            shift = _shift(self.mass, *(point - cg))
+            tensor = tuple(a - b for a, b in zip(tensor, shift, strict=True))
+        return _CoreInertia(self.mass, cg, _matrix(tensor))
 
     @classmethod
     def _fromCore(cls, core: _CoreInertia) -> Inertia:
         result = cls(Vector._fromCore(core.moments), Vector._fromCore(core.cg), core.mass)
-        result._full = (result._snapshot(), core.tensor)
+        t = core.tensor_tuple
+        result._full = (result._snapshot(), (t[0], t[4], t[8], t[1], t[2], t[5]))
         return result
 
     # ------------------------------------------------------------------ combination
@@ -193,24 +205,24 @@ class Inertia:
 
 def _combined(parts: list[Inertia], point: Vector | None) -> Inertia:
     """Total mass, CG and tensor of ``parts`` (each about its CG), about ``point`` or the CG."""
-    total = 0.0
-    first_moment = _CoreVector.zero()
+    total = mx = my = mz = 0.0
+    centres = []
     for part in parts:
         mass = finite_float(part.mass, "mass")
         if mass < 0.0:
             raise MassPropertiesError(f"every mass must be >= 0, got {mass!r} in {part}")
+        cg = _compat_vector(part.CG, "CG")
+        centres.append((mass, cg))
         total += mass
-        first_moment = first_moment + core_vector(part.CG, "CG") * mass
-    cg = first_moment / total if total > 0.0 else _CoreVector.zero()
-    about = cg if point is None else core_vector(point, "Point")
-    tensor = np.zeros((3, 3))
-    for part in parts:
-        tensor += part._tensorAboutCentroid() + _shift(part.mass, about - core_vector(part.CG, "CG"))
-    result = Inertia(
-        Vector._fromCore(tensor.diagonal().tolist()),
-        Vector._fromCore(cg),
-        total,
-        None if point is None else point,
-    )
-    result._full = (result._snapshot(), tensor)
+        mx, my, mz = mx + cg.X * mass, my + cg.Y * mass, mz + cg.Z * mass
+    cg = Vector(mx / total, my / total, mz / total) if total > 0.0 else Vector(0.0, 0.0, 0.0)
+    about = cg if point is None else _compat_vector(point, "Point")
+    tensor = [0.0] * 6
+    for part, (mass, centre) in zip(parts, centres, strict=True):
+        own = part._tensorAboutCentroid()
+        shift = _shift(mass, about.X - centre.X, about.Y - centre.Y, about.Z - centre.Z)
+        for i in range(6):
+            tensor[i] += own[i] + shift[i]
+    result = Inertia(Vector(tensor[0], tensor[1], tensor[2]), cg, total, None if point is None else point)
+    result._full = (result._snapshot(), tuple(tensor))
     return result

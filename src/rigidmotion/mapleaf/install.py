@@ -33,6 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import RigidMotionError
+from .vectors import AngularVelocity, Vector
 
 __all__ = ["CYTHON_CLIENTS", "LAYER_SUBMODULES", "install", "installed", "uninstall"]
 
@@ -93,29 +94,30 @@ class _CythonBoundary:
         return self._cython_vector
 
     def to_cython(self, value: Any) -> Any:
-        from .vectors import Vector
-
         if isinstance(value, Vector):
             return self.cython_vector()(value.X, value.Y, value.Z)
         return value
 
     def from_cython(self, value: Any) -> Any:
-        from .vectors import Vector
-
-        kind = self.cython_vector()
-        if isinstance(value, kind):
+        kind = type(value)
+        if kind is float or kind is int or value is None:
+            return value
+        if isinstance(value, self.cython_vector()):
             return Vector(value.X, value.Y, value.Z)
-        if type(value) is tuple:
+        if kind is tuple:
             return tuple(self.from_cython(item) for item in value)
         return value
 
     def wrap(self, function: Any) -> Any:
-        to_cython, from_cython = self.to_cython, self.from_cython
+        boundary = self
+        layer_types = (Vector, AngularVelocity)
 
         def converted(*args: Any, **kwargs: Any) -> Any:
-            args = tuple(to_cython(a) for a in args)
-            kwargs = {key: to_cython(value) for key, value in kwargs.items()}
-            return from_cython(function(*args, **kwargs))
+            cython_vector = boundary._cython_vector or boundary.cython_vector()
+            args = [cython_vector(a.X, a.Y, a.Z) if type(a) in layer_types else a for a in args]
+            if kwargs:
+                kwargs = {key: boundary.to_cython(value) for key, value in kwargs.items()}
+            return boundary.from_cython(function(*args, **kwargs))
 
         converted.__name__ = getattr(function, "__name__", "function")
         converted.__doc__ = getattr(function, "__doc__", None)

@@ -196,6 +196,8 @@ class Quaternion:
         return NotImplemented
 
     def __rmul__(self, other: Any) -> Any:
+        if isinstance(other, AngularVelocity):  # av * q == av.toQuaternion() * q
+            return other.toQuaternion() * self
         if _is_number(other):
             k = float(other)
             return _make(self.Q0 * k, self.Q1 * k, self.Q2 * k, self.Q3 * k)

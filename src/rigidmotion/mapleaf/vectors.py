@@ -35,8 +35,14 @@ _hypot = math.hypot
 _isfinite = math.isfinite
 
 
+_FAST_NUMBERS = frozenset((float, int))
+
+
 def _is_number(value: Any) -> bool:
-    return isinstance(value, Real) and not isinstance(value, bool)
+    kind = type(value)
+    if kind is float or kind is int:
+        return True
+    return isinstance(value, Real) and kind is not bool
 
 
 def _component(value: Any, name: str) -> float:
@@ -96,10 +102,12 @@ class Vector:
 
     def __init__(self, X: Any, Y: Any = None, Z: Any = None) -> None:
         if Z is not None and Y is not None:
-            if type(X) is float and type(Y) is float and type(Z) is float:
-                total = X + Y + Z
+            fast = _FAST_NUMBERS
+            if type(X) in fast and type(Y) in fast and type(Z) in fast:
+                x, y, z = float(X), float(Y), float(Z)
+                total = x + y + z
                 if total - total == 0.0:  # all finite (fast path; else checked one by one)
-                    self.X, self.Y, self.Z = X, Y, Z
+                    self.X, self.Y, self.Z = x, y, z
                     return
             name = type(self).__name__
             self.X = _component(X, f"{name}.X")
@@ -326,13 +334,6 @@ class AngularVelocity(Vector):
                 f"rotationVector={rotationVector!r}"
             )
         self.X, self.Y, self.Z = core
-
-    def __mul__(self, other: Any) -> Any:
-        from .quaternion import Quaternion
-
-        if isinstance(other, Quaternion):
-            return self.toQuaternion() * other
-        return Vector.__mul__(self, other)
 
     def toQuaternion(self) -> Any:
         """The rotation by this rotation vector (``omega * dt`` after scaling by a step).
