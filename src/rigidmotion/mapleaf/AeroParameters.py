@@ -67,57 +67,60 @@ class _LastInputs:
 _LAST = _LastInputs()
 
 
-def _key(state: Any, environment: Any) -> tuple[Any, ...]:
-    """Every value of ``state`` and ``environment`` that a function of this module reads."""
-    v = state.velocity
-    try:
-        q = state.orientation
-    except AttributeError:
-        q = None
-    if isinstance(environment, LocalConditions):
-        return (v.X, v.Y, v.Z, None if q is None else tuple(q), environment)
-    wind = environment[5]
-    extra = environment[8] if len(environment) > 8 else None
-    return (
-        v.X, v.Y, v.Z, None if q is None else (q.Q0, q.Q1, q.Q2, q.Q3),
-        environment[0], environment[1], environment[2], environment[3], environment[4],
-        wind.X, wind.Y, wind.Z, extra,
-    )  # fmt: skip
-
-
-def _inputs(state: Any, environment: Any) -> _LastInputs:
-    """The cache entry for these inputs (rebuilt when any value they hold has changed)."""
-    try:
-        key = _key(state, environment)
-    except (AttributeError, TypeError, IndexError):
-        key = None  # an unusual input: not cached, converted (and checked) below
-    last = _LAST
-    if key is None or key != last.key:
-        core, conditions = core_state(state), _conditions(environment)
-        if key is None:
-            fresh = _LastInputs()
-            fresh.state, fresh.conditions = core, conditions
-            return fresh
-        last.key, last.state, last.conditions, last.results = key, core, conditions, {}
-    return last
-
-
-def _cached(name: Any, compute: Any, state: Any, environment: Any) -> Any:
-    entry = _inputs(state, environment)
-    results = entry.results
-    try:
-        return results[name]
-    except KeyError:
-        value = results[name] = compute(entry.state, entry.conditions)
-        return value
-
-
 def _conditions(environment: Any) -> LocalConditions:
     if isinstance(environment, LocalConditions):
         return environment
     if isinstance(environment, EnvironmentalConditions):
         return environment.toLocalConditions()
     return EnvironmentalConditions(*environment).toLocalConditions()
+
+
+def _altitude(state: Any, conditions: LocalConditions) -> float:
+    return conditions.altitude
+
+
+def _key(state: Any, environment: Any) -> tuple[Any, ...]:
+    """Every value of ``state`` and ``environment`` that a function of this module reads."""
+    v = state.velocity
+    if type(environment) is not LocalConditions:
+        wind = environment[5]
+        try:
+            q = state.orientation
+        except AttributeError:  # a 3-DoF state
+            return (v.X, v.Y, v.Z, None, wind.X, wind.Y, wind.Z, *environment[:5], *environment[8:])
+        return (
+            v.X, v.Y, v.Z, q.Q0, q.Q1, q.Q2, q.Q3, wind.X, wind.Y, wind.Z, *environment[:5], *environment[8:]
+        )  # fmt: skip
+    try:
+        q = tuple(state.orientation)
+    except AttributeError:
+        q = None
+    return (v.X, v.Y, v.Z, q, environment)
+
+
+def _miss(key: Any, state: Any, environment: Any) -> _LastInputs:
+    """Convert the inputs; remember them unless they could not be keyed."""
+    entry = _LAST if key is not None else _LastInputs()
+    entry.key, entry.state, entry.conditions = key, core_state(state), _conditions(environment)
+    entry.results = {}
+    return entry
+
+
+def _cached(name: Any, compute: Any, state: Any, environment: Any) -> Any:
+    """``compute(core_state, conditions)``, from the cache while the inputs' values are the same."""
+    try:
+        key = _key(state, environment)
+    except (AttributeError, TypeError, IndexError):
+        key = None  # an unusual input: not cached, converted (and checked) by _miss
+    entry = _LAST
+    if key is None or key != entry.key:
+        entry = _miss(key, state, environment)
+    results = entry.results
+    try:
+        return results[name]
+    except KeyError:
+        value = results[name] = compute(entry.state, entry.conditions)
+        return value
 
 
 def _normal_direction(state: Any, conditions: LocalConditions) -> _CoreVector:
@@ -145,7 +148,7 @@ def getNormalAeroForceDirection(state: Any, environment: Any) -> Vector:
 
 def getAltitude(state: Any, environment: Any, _: Any = None) -> float:
     """The environment's altitude above sea level, m."""
-    return _conditions(environment).altitude
+    return _cached("altitude", _altitude, state, environment)
 
 
 def getMachNumber(state: Any, environment: Any, _: Any = None) -> float:

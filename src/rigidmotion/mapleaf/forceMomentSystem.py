@@ -30,7 +30,7 @@ _new_object = object.__new__
 
 
 def _compat_vector(value: Any, name: str) -> Vector:
-    if isinstance(value, Vector):
+    if type(value) is Vector or isinstance(value, Vector):
         return value
     return Vector._fromCore(core_vector(value, name))
 

@@ -105,6 +105,8 @@ class _CythonBoundary:
         if isinstance(value, self.cython_vector()):
             return Vector(value.X, value.Y, value.Z)
         if kind is tuple:
+            if all(type(item) is float for item in value):
+                return value
             return tuple(self.from_cython(item) for item in value)
         return value
 
@@ -117,7 +119,8 @@ class _CythonBoundary:
             args = [cython_vector(a.X, a.Y, a.Z) if type(a) in layer_types else a for a in args]
             if kwargs:
                 kwargs = {key: boundary.to_cython(value) for key, value in kwargs.items()}
-            return boundary.from_cython(function(*args, **kwargs))
+            result = function(*args, **kwargs)
+            return result if type(result) is float else boundary.from_cython(result)
 
         converted.__name__ = getattr(function, "__name__", "function")
         converted.__doc__ = getattr(function, "__doc__", None)

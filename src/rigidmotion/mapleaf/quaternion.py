@@ -25,7 +25,7 @@ from typing import Any
 from ..errors import InvalidTypeError, InvalidValueError
 from ..quaternion import Quaternion as _CoreQuaternion
 from ..quaternion import as_quaternion, quaternion_rotate
-from .vectors import AngularVelocity, Vector, _component, _is_number, core_vector
+from .vectors import _FAST_NUMBERS, AngularVelocity, Vector, _component, _is_number, core_vector
 
 __all__ = ["Quaternion", "QuaternionOperandError", "core_quaternion"]
 
@@ -93,6 +93,16 @@ class Quaternion:
         self, axisOfRotation: Any = None, angle: Any = None, components: Any = None, Q3: Any = None
     ) -> None:
         if Q3 is not None:
+            fast = _FAST_NUMBERS
+            if (
+                type(axisOfRotation) in fast and type(angle) in fast and type(components) in fast
+                and type(Q3) in fast
+            ):  # fmt: skip
+                w, x, y, z = float(axisOfRotation), float(angle), float(components), float(Q3)
+                total = w + x + y + z
+                if total - total == 0.0:  # all finite (else checked one by one below)
+                    self.Q0, self.Q1, self.Q2, self.Q3 = w, x, y, z
+                    return
             self.Q0 = _component(axisOfRotation, "Quaternion.Q0")
             self.Q1 = _component(angle, "Quaternion.Q1")
             self.Q2 = _component(components, "Quaternion.Q2")
@@ -174,7 +184,9 @@ class Quaternion:
         _refuse("-", other, self)
 
     def __neg__(self) -> Quaternion:
-        return _make(-self.Q0, -self.Q1, -self.Q2, -self.Q3)
+        result = _new_object(Quaternion)
+        result.Q0, result.Q1, result.Q2, result.Q3 = -self.Q0, -self.Q1, -self.Q2, -self.Q3
+        return result
 
     def __mul__(self, other: Any) -> Any:
         """Hamilton product (``other`` acts first), an AngularVelocity read as a rotation
@@ -182,12 +194,12 @@ class Quaternion:
         if isinstance(other, Quaternion):
             aw, ax, ay, az = self.Q0, self.Q1, self.Q2, self.Q3
             bw, bx, by, bz = other.Q0, other.Q1, other.Q2, other.Q3
-            return _make(
-                aw * bw - ax * bx - ay * by - az * bz,
-                aw * bx + ax * bw + ay * bz - az * by,
-                aw * by - ax * bz + ay * bw + az * bx,
-                aw * bz + ax * by - ay * bx + az * bw,
-            )
+            result = _new_object(Quaternion)
+            result.Q0 = aw * bw - ax * bx - ay * by - az * bz
+            result.Q1 = aw * bx + ax * bw + ay * bz - az * by
+            result.Q2 = aw * by - ax * bz + ay * bw + az * bx
+            result.Q3 = aw * bz + ax * by - ay * bx + az * bw
+            return result
         if isinstance(other, AngularVelocity):
             return self * other.toQuaternion()
         if _is_number(other):
@@ -235,7 +247,9 @@ class Quaternion:
 
     def conjugate(self) -> Quaternion:
         """``(w, -x, -y, -z)``, a new object: the inverse rotation of a unit quaternion."""
-        return _make(self.Q0, -self.Q1, -self.Q2, -self.Q3)
+        result = _new_object(Quaternion)
+        result.Q0, result.Q1, result.Q2, result.Q3 = self.Q0, -self.Q1, -self.Q2, -self.Q3
+        return result
 
     def inverse(self) -> Quaternion:
         """The multiplicative inverse ``conjugate / norm**2``."""
@@ -246,12 +260,13 @@ class Quaternion:
         """Rotate ``vector`` (body to global for an orientation); ``self`` is not changed."""
         if not isinstance(vector, Vector):
             vector = Vector._fromCore(core_vector(vector))
+        result = _new_object(Vector)
         try:
-            x, y, z = quaternion_rotate(self.Q0, self.Q1, self.Q2, self.Q3, vector.X, vector.Y, vector.Z)
+            result.X, result.Y, result.Z = quaternion_rotate(
+                self.Q0, self.Q1, self.Q2, self.Q3, vector.X, vector.Y, vector.Z
+            )
         except ZeroDivisionError:
             raise InvalidValueError("the zero quaternion does not represent a rotation") from None
-        result = _new_object(Vector)
-        result.X, result.Y, result.Z = x, y, z
         return result
 
     def rotationAngle(self) -> float:

@@ -104,10 +104,11 @@ class Vector:
         if Z is not None and Y is not None:
             fast = _FAST_NUMBERS
             if type(X) in fast and type(Y) in fast and type(Z) in fast:
-                x, y, z = float(X), float(Y), float(Z)
-                total = x + y + z
-                if total - total == 0.0:  # all finite (fast path; else checked one by one)
-                    self.X, self.Y, self.Z = x, y, z
+                total = X + Y + Z
+                if total - total == 0:  # all finite (fast path; else checked one by one)
+                    self.X = X if type(X) is float else float(X)
+                    self.Y = Y if type(Y) is float else float(Y)
+                    self.Z = Z if type(Z) is float else float(Z)
                     return
             name = type(self).__name__
             self.X = _component(X, f"{name}.X")
@@ -271,12 +272,15 @@ class Vector:
         >>> Vector(0, 1, 0).crossProduct(Vector(0, 0, 1))
         Vector(1.0, 0.0, 0.0)
         """
-        if not isinstance(other, Vector):
+        try:
+            bx, by, bz = other.X, other.Y, other.Z
+        except AttributeError:
             if not isinstance(other, _CoreVector):
-                raise InvalidTypeError(f"crossProduct needs a Vector, got {other!r} ({type(other).__name__})")
-            other = Vector._fromCore(other)
+                raise InvalidTypeError(
+                    f"crossProduct needs a Vector, got {other!r} ({type(other).__name__})"
+                ) from None
+            bx, by, bz = other
         ax, ay, az = self.X, self.Y, self.Z
-        bx, by, bz = other.X, other.Y, other.Z
         result = _new_object(Vector)
         result.X, result.Y, result.Z = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
         return result
