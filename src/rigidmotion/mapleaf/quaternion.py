@@ -25,7 +25,7 @@ from typing import Any
 from ..errors import InvalidTypeError, InvalidValueError
 from ..quaternion import Quaternion as _CoreQuaternion
 from ..quaternion import as_quaternion, quaternion_rotate
-from .vectors import _FAST_NUMBERS, AngularVelocity, Vector, _component, _is_number, core_vector
+from .vectors import AngularVelocity, Vector, _component, _is_number, core_vector
 
 __all__ = ["Quaternion", "QuaternionOperandError", "core_quaternion"]
 
@@ -93,12 +93,11 @@ class Quaternion:
         self, axisOfRotation: Any = None, angle: Any = None, components: Any = None, Q3: Any = None
     ) -> None:
         if Q3 is not None:
-            fast = _FAST_NUMBERS
-            if (
-                type(axisOfRotation) in fast and type(angle) in fast and type(components) in fast
-                and type(Q3) in fast
-            ):  # fmt: skip
-                w, x, y, z = float(axisOfRotation), float(angle), float(components), float(Q3)
+            try:  # the fast path: four numbers
+                w, x, y, z = axisOfRotation + 0.0, angle + 0.0, components + 0.0, Q3 + 0.0
+            except TypeError:
+                w = None
+            if type(w) is float and type(x) is float and type(y) is float and type(z) is float:
                 total = w + x + y + z
                 if total - total == 0.0:  # all finite (else checked one by one below)
                     self.Q0, self.Q1, self.Q2, self.Q3 = w, x, y, z

@@ -101,15 +101,21 @@ class Vector:
     __slots__ = ("X", "Y", "Z")
 
     def __init__(self, X: Any, Y: Any = None, Z: Any = None) -> None:
+        try:  # the fast path: three numbers (``+ 0.0`` turns ints into floats)
+            x, y, z = X + 0.0, Y + 0.0, Z + 0.0
+        except TypeError:
+            x = y = z = None
+        if type(x) is float and type(y) is float and type(z) is float:
+            total = x + y + z
+            if total - total == 0.0:  # all finite (else checked one by one below)
+                self.X = x
+                self.Y = y
+                self.Z = z
+                return
+        self._initSlow(X, Y, Z)
+
+    def _initSlow(self, X: Any, Y: Any, Z: Any) -> None:
         if Z is not None and Y is not None:
-            fast = _FAST_NUMBERS
-            if type(X) in fast and type(Y) in fast and type(Z) in fast:
-                total = X + Y + Z
-                if total - total == 0:  # all finite (fast path; else checked one by one)
-                    self.X = X if type(X) is float else float(X)
-                    self.Y = Y if type(Y) is float else float(Y)
-                    self.Z = Z if type(Z) is float else float(Z)
-                    return
             name = type(self).__name__
             self.X = _component(X, f"{name}.X")
             self.Y = _component(Y, f"{name}.Y")

@@ -1,0 +1,158 @@
+"""``rigidmotion.mapleaf.install()``: MAPLEAF.Motion resolves to the layer (issue 15).
+
+CI has no MAPLEAF, so a fake ``MAPLEAF`` package is written to a tmp folder: its own
+``Motion/__init__.py`` fails if it is ever executed, its ``Motion/CythonVector.py``
+stands in for the compiled class, and a ``Rocket`` module imports from Motion the way
+MAPLEAF's models do. Each case runs in a fresh interpreter.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from rigidmotion.mapleaf import Vector
+from rigidmotion.mapleaf.install import LAYER_SUBMODULES, _CythonBoundary
+
+FAKE = {
+    "MAPLEAF/__init__.py": '__version__ = "0.8.16"\n',
+    "MAPLEAF/Motion/__init__.py": 'raise ImportError("MAPLEAF\'s own Motion must not be imported")\n',
+    "MAPLEAF/Motion/CythonVector.py": textwrap.dedent(
+        """
+        class Vector:  # stands in for MAPLEAF's compiled cdef class
+            def __init__(self, X, Y, Z):
+                self.X, self.Y, self.Z = float(X), float(Y), float(Z)
+        """
+    ),
+    "MAPLEAF/Rocket/__init__.py": "",
+    "MAPLEAF/Rocket/model.py": textwrap.dedent(
+        """
+        from MAPLEAF.Motion import AeroParameters, ForceMomentSystem, Interpolation, Vector
+        from MAPLEAF.Motion.Interpolation import linInterp
+        from MAPLEAF.Motion.RigidBodyStates import RigidBodyState
+        import MAPLEAF.Motion
+        import MAPLEAF.Motion.CythonVector as cython_vector
+
+        def rail_force():
+            return ForceMomentSystem(Vector(0, 0, 10))
+        """
+    ),
+}
+
+
+@pytest.fixture
+def fake_mapleaf(tmp_path):
+    for name, text in FAKE.items():
+        path = tmp_path / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    return tmp_path
+
+
+def _run(folder, code: str) -> subprocess.CompletedProcess:
+    script = f"import sys\nsys.path.insert(0, {str(folder)!r})\n" + textwrap.dedent(code)
+    return subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+
+
+def test_install_makes_mapleaf_motion_the_layer(fake_mapleaf):
+    done = _run(
+        fake_mapleaf,
+        """
+        import rigidmotion.mapleaf
+        rigidmotion.mapleaf.install()
+        from MAPLEAF.Rocket import model
+        import MAPLEAF.Motion
+        assert model.Vector is rigidmotion.mapleaf.Vector
+        assert model.linInterp is rigidmotion.mapleaf.linInterp
+        assert model.AeroParameters.getMachNumber is rigidmotion.mapleaf.AeroParameters.getMachNumber
+        assert model.Interpolation.cubicInterp is rigidmotion.mapleaf.cubicInterp
+        assert model.RigidBodyState is rigidmotion.mapleaf.RigidBodyState
+        assert MAPLEAF.Motion.RigidBody is rigidmotion.mapleaf.RigidBody
+        assert sys.modules["MAPLEAF.Motion"] is MAPLEAF.Motion
+        # The compiled classes stay MAPLEAF's own, found in MAPLEAF's Motion folder.
+        assert model.cython_vector.__file__.endswith("Motion/CythonVector.py")
+        assert rigidmotion.mapleaf.installed()
+        print("ok")
+        """,
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "ok"
+
+
+def test_install_is_idempotent_and_uninstall_restores(fake_mapleaf):
+    done = _run(
+        fake_mapleaf,
+        """
+        import rigidmotion.mapleaf
+        rigidmotion.mapleaf.install()
+        rigidmotion.mapleaf.install()
+        rigidmotion.mapleaf.uninstall()
+        assert not rigidmotion.mapleaf.installed()
+        try:
+            import MAPLEAF.Motion
+        except ImportError as exc:
+            print(exc)
+        """,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "must not be imported" in done.stdout
+
+
+def test_install_after_mapleaf_motion_was_imported_raises(fake_mapleaf):
+    done = _run(
+        fake_mapleaf,
+        """
+        import types
+        sys.modules["MAPLEAF.Motion"] = types.ModuleType("MAPLEAF.Motion")  # MAPLEAF's own, imported
+        import rigidmotion.mapleaf
+        try:
+            rigidmotion.mapleaf.install()
+        except RuntimeError as exc:
+            print(type(exc).__name__, exc)
+        """,
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("InstallError MAPLEAF.Motion was already imported: call")
+
+
+def test_every_layer_submodule_is_registered(fake_mapleaf):
+    done = _run(
+        fake_mapleaf,
+        f"""
+        import importlib, rigidmotion.mapleaf
+        rigidmotion.mapleaf.install()
+        for name in {list(LAYER_SUBMODULES)!r}:
+            module = importlib.import_module("MAPLEAF.Motion." + name)
+            real = importlib.import_module("rigidmotion.mapleaf." + name)
+            assert set(module.__all__) == set(real.__all__), name
+        print("ok")
+        """,
+    )
+    assert done.returncode == 0, done.stderr
+
+
+class _FakeCythonVector:
+    def __init__(self, X, Y, Z):
+        self.X, self.Y, self.Z = X, Y, Z
+
+
+def _typed(vector, factor):
+    """Like a Cython ``cpdef f(Vector v, double k)``: refuses anything but its own Vector."""
+    if type(vector) is not _FakeCythonVector:
+        raise TypeError("Argument 'vector' has incorrect type")
+    return vector.X * factor, _FakeCythonVector(vector.X, vector.Y * factor, 0.0)
+
+
+def test_the_cython_boundary_converts_layer_vectors_both_ways():
+    boundary = _CythonBoundary()
+    boundary._cython_vector = _FakeCythonVector
+    wrapped = boundary.wrap(_typed)
+    number, vector = wrapped(Vector(2, 3, 4), 2.0)
+    assert number == 4.0
+    assert type(vector) is Vector and vector == Vector(2.0, 6.0, 0.0)
+    assert wrapped.__wrapped__ is _typed
+    with pytest.raises(TypeError, match="has incorrect type"):
+        _typed(Vector(1, 2, 3), 1.0)
