@@ -203,3 +203,10 @@ def test_quaternion_float_arithmetic_equals_the_core(p, q, v):
     assert tuple(lp.rotate(Vector(*v))) == tuple(cp.rotate(CoreVector(*v)))
     assert lp.norm() == cp.norm()
     assert tuple(Quaternion(*p).normalize()) == tuple(cp.normalized()) or cp.norm() == 1.0
+
+
+@settings(max_examples=200)
+@given(vectors.filter(lambda v: math.hypot(*v) > 1e-6), st.floats(-20.0, 20.0))
+def test_axis_angle_construction_equals_the_core(axis, angle):
+    q = Quaternion(axisOfRotation=Vector(*axis), angle=angle)
+    assert tuple(q) == tuple(CoreQuaternion.from_axis_angle(CoreVector(*axis), angle))

@@ -109,9 +109,28 @@ def _miss(key: Any, state: Any, environment: Any) -> _LastInputs:
 def _cached(name: Any, compute: Any, state: Any, environment: Any) -> Any:
     """``compute(core_state, conditions)``, from the cache while the inputs' values are the same."""
     try:
-        key = _key(state, environment)
+        if type(environment) is LocalConditions:
+            raise TypeError
+        v, q, wind = state.velocity, state.orientation, environment[5]
+        key = (
+            v.X,
+            v.Y,
+            v.Z,
+            q.Q0,
+            q.Q1,
+            q.Q2,
+            q.Q3,
+            wind.X,
+            wind.Y,
+            wind.Z,
+            *environment[:5],
+            *environment[8:],
+        )  # fmt: skip  (the common case of _key, inlined)
     except (AttributeError, TypeError, IndexError):
-        key = None  # an unusual input: not cached, converted (and checked) by _miss
+        try:
+            key = _key(state, environment)
+        except (AttributeError, TypeError, IndexError):
+            key = None  # an unusual input: not cached, converted (and checked) by _miss
     entry = _LAST
     if key is None or key != entry.key:
         entry = _miss(key, state, environment)

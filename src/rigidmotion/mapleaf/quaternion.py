@@ -31,6 +31,9 @@ __all__ = ["Quaternion", "QuaternionOperandError", "core_quaternion"]
 
 _new_object = object.__new__
 _hypot = math.hypot
+_sin = math.sin
+_cos = math.cos
+_isfinite = math.isfinite
 _UNIT_AXES = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
 
 
@@ -108,6 +111,13 @@ class Quaternion:
             self.Q3 = _component(Q3, "Quaternion.Q3")
             return
         if axisOfRotation is not None and angle is not None and components is None:
+            if type(axisOfRotation) is Vector and type(angle) is float and _isfinite(angle):
+                ax, ay, az = axisOfRotation.X, axisOfRotation.Y, axisOfRotation.Z
+                length = _hypot(ax, ay, az)
+                if length != 0.0:  # the core's from_axis_angle, on floats
+                    k = _sin(0.5 * angle) / length
+                    self.Q0, self.Q1, self.Q2, self.Q3 = _cos(0.5 * angle), ax * k, ay * k, az * k
+                    return
             core = _CoreQuaternion.from_axis_angle(core_vector(axisOfRotation, "axisOfRotation"), angle)
         elif components is not None and axisOfRotation is None and angle is None:
             core = as_quaternion(components, "components")
