@@ -35,6 +35,7 @@ from .scenario import Scenario, load_scenario
 from .scenario.folder import OutputFolderError, check_output_folder, replace_output_folder
 from .scenario.outputs import write_outputs
 from .scenario.summary import format_summary, summarize
+from .simulation.engines import load_engine
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_OK", "EXIT_RUN_FAILED", "build_parser", "main"]
 
@@ -85,7 +86,16 @@ def _run(args: argparse.Namespace) -> int:
         _error(f"--output {args.output!r}: cannot create the output folder: {exc.strerror or exc}")
         return EXIT_BAD_INPUT
     label = "built-in example" if args.scenario is None else args.scenario
-    print(f"running {scenario.name} ({label}) ...", file=sys.stderr)
+    if args.engine is not None:
+        run.simulation.engine = args.engine
+    try:
+        choice, plan = run.simulation.choose_engine()
+    except RigidMotionError as exc:  # --engine compiled on a model that does not compile, or no numba
+        _error(f"{label}: {exc}")
+        return EXIT_BAD_INPUT
+    print(f"running {scenario.name} ({label}) on the {choice.describe()} engine ...", file=sys.stderr)
+    if plan is not None:
+        load_engine(plan)  # the first run ever compiles it (and says so); the clock below measures the run
     _import_what_runs_need()
     start = time.perf_counter()
     try:
@@ -199,6 +209,10 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("-o", "--output", default=DEFAULT_OUTPUT,
                      help=f"output folder (default: ./{DEFAULT_OUTPUT})")  # fmt: skip
     run.add_argument("--no-plots", action="store_true", help="do not draw the PNG plots")
+    run.add_argument("--engine", choices=("auto", "python", "compiled"),
+                     help="auto: the compiled engine when numba is installed and the scenario compiles, "
+                          "else the Python path; python or compiled to choose one (default: the "
+                          "scenario's integrator.engine, itself auto by default)")  # fmt: skip
     run.add_argument("--overwrite", action="store_true",
                      help="replace the output folder even if it holds files other than a run's "
                           "results (the whole folder is replaced)")  # fmt: skip

@@ -30,6 +30,7 @@ Events are rows ``(kind, index, value, direction, terminal)`` of
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -174,7 +175,10 @@ def _environment(packer: _Packer, env: Any) -> None:
     h[sm.H_ALT_KIND], h[sm.H_ALT] = _altitude_record(env.altitude_function, "environment.altitude")
     atmosphere = env.atmosphere
     h[sm.H_ATM_RAISE] = 1.0 if atmosphere.outside == "raise" else 0.0
-    h[sm.H_ATM_LO], h[sm.H_ATM_HI] = atmosphere.altitude_range
+    # An unbounded side is +-inf; the engine takes finite parameters only, and +-float max bounds
+    # every finite altitude exactly as +-inf does (a non-finite altitude is a fault anyway).
+    lo, hi = atmosphere.altitude_range
+    h[sm.H_ATM_LO], h[sm.H_ATM_HI] = max(lo, -sys.float_info.max), min(hi, sys.float_info.max)
     h[sm.H_ATM_GAS], h[sm.H_ATM_GAS + 1] = atmosphere.gas_constant, atmosphere.gamma
     if type(atmosphere) is ConstantAtmosphere:
         h[sm.H_ATM_VALUES : sm.H_ATM_VALUES + 5] = atmosphere.properties(0.0)

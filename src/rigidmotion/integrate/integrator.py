@@ -276,6 +276,11 @@ class Integrator:
         return self._controller
 
     @property
+    def on_reject(self) -> Callable[[float, float, float], Any] | None:
+        """The callback called for every discarded attempt, or ``None``."""
+        return self._on_reject
+
+    @property
     def h_next(self) -> float | None:
         """Suggested next step (signed), or ``None`` before the first adaptive step."""
         return self._h_next

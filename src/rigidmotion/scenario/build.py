@@ -221,5 +221,5 @@ def build_run(data: dict, resources: dict, metadata: dict[str, Any]) -> Scenario
     simulation = Simulation(body, end["t_end"], events=_events(data, environment), probes=probes,
                             output_times=output_times, record_steps=output["record_steps"],
                             dt=integrator["dt"], max_steps=integrator["max_steps"],
-                            metadata={**metadata, "units": units})  # fmt: skip
+                            metadata={**metadata, "units": units}, engine=integrator["engine"])  # fmt: skip
     return ScenarioRun(environment, forces, mass, body, simulation, tuple(thrusts))

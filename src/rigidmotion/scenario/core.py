@@ -120,6 +120,9 @@ def parse_scenario(
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise _error(Source(name), [Problem("", f"not valid TOML: {exc}")]) from None
+    except RecursionError:
+        problem = Problem("", "not valid TOML here: tables or arrays nested too deeply")
+        raise _error(Source(name), [problem]) from None
     return scenario_from_dict(data, name, base)
 
 

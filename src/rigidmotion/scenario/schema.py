@@ -273,6 +273,9 @@ INTEGRATOR = Table({
     "min_step": Key("number", "smallest step (adaptive)", "s", minimum=SMALLEST_TOLERANCE, maximum=MAX_TIME),
     "max_steps": Key("integer", "safety limit on the number of steps", default=1_000_000, minimum=1,
                      maximum=1e9),
+    "engine": Key("choice", "auto: the compiled engine when numba is installed and the model compiles, "
+                  "else the Python path; python or compiled to choose one", default="auto",
+                  choices=("auto", "python", "compiled")),
 }, "the integrator")  # fmt: skip
 
 END = Table({

@@ -22,9 +22,9 @@ from ..vector import Vector
 __all__ = ["format_summary", "position_at", "summarize"]
 
 
-def _event_time(events: list[dict[str, Any]], name: str) -> float | None:
-    times = [e["time"] for e in events if e["name"] == name]
-    return float(times[0]) if times else None
+def _event(events: list[dict[str, Any]], name: str) -> dict[str, Any] | None:
+    """The first located event called ``name`` (time, and the position and velocity there), or None."""
+    return next((e for e in events if e["name"] == name), None)
 
 
 def position_at(traj: Any, t: float) -> Vector:
@@ -62,10 +62,13 @@ def summarize(result: Any, run: Any, scenario: Any) -> dict[str, Any]:
         "flight_time_s": float(t[-1] - t[0]),
         "samples": len(traj),
     }
-    apogee = _event_time(result.events, "apogee")
+    summary["engine"] = getattr(result, "engine", "python")
+    summary["engine_reason"] = getattr(result, "engine_reason", "")
+    apogee = _event(result.events, "apogee")
     if apogee is not None:
-        summary["apogee_time_s"] = apogee
-        summary["apogee_altitude_m"] = altitude(position_at(traj, apogee))
+        summary["apogee_time_s"] = float(apogee["time"])
+        where = Vector(*apogee["position"]) if "position" in apogee else position_at(traj, apogee["time"])
+        summary["apogee_altitude_m"] = altitude(where)
         summary["apogee_from"] = "event"
     else:
         i = int(np.argmax(heights))
@@ -101,12 +104,18 @@ def _vector(values: list[float], digits: int = 1) -> str:
     return "(" + ", ".join(f"{v:.{digits}f}" for v in values) + ")"
 
 
+def _engine_line(summary: dict[str, Any]) -> str:
+    engine, reason = summary.get("engine", "python"), summary.get("engine_reason", "")
+    return f"{engine} ({reason})" if reason else engine
+
+
 def format_summary(summary: dict[str, Any]) -> str:
     """The summary as an aligned two-column text table."""
     note = " (highest sample)" if summary["apogee_from"] == "samples" else ""
     rows = [
         ("scenario", f"{summary['scenario']} ({summary['body_kind']}, {summary['method']})"),
         ("stopped by", f"{summary['termination']} after {summary['steps']} steps"),
+        ("engine", _engine_line(summary)),
         ("apogee", f"{summary['apogee_altitude_m']:.1f} m at t = {summary['apogee_time_s']:.3f} s{note}"),
         ("max speed", f"{summary['max_speed_m_s']:.1f} m/s at t = {summary['max_speed_time_s']:.3f} s"),
     ]

@@ -24,10 +24,11 @@ from ..errors import InvalidTypeError, InvalidValueError
 from ..integrate.driver import DriveOptions, LazyDense, Stepping, drive
 from ..integrate.events import EventDetector, EventOccurrence, EventSpec
 from ..integrate.integrator import check_max_steps
+from .engines import EngineChoice, check_engine, run_compiled, select_engine
 from .events import Event
 from .trajectory import Trajectory
 
-__all__ = ["Simulation", "SimulationResult"]
+__all__ = ["Simulation", "SimulationResult", "event_record"]
 
 
 class _Recorder:
@@ -54,7 +55,7 @@ class _Recorder:
             self.add(t, dense(t))
 
     def event(self, occurrence: EventOccurrence) -> None:
-        self.found.append({"name": self.names[occurrence.index], "time": occurrence.t})
+        self.found.append(event_record(self.names[occurrence.index], occurrence.t, occurrence.y))
 
     def step_end(self, t: float, state: Any, dense: LazyDense, final: bool) -> None:
         if (self.keep_steps or final) and self.times[-1] != t:
@@ -70,15 +71,33 @@ def _probe_value(name: str, probe: Callable[[float, Any], Any], t: float, state:
     raise InvalidTypeError(f"probe {name!r} must return a float or a 3-vector, got {value!r} at t={t!r}")
 
 
+def event_record(name: str, t: float, state: Any) -> dict[str, Any]:
+    """What a run records of a located event: its name, time, and the position and velocity there.
+
+    >>> from rigidmotion import RigidBodyState3DoF, Vector
+    >>> event_record("apogee", 2.0, RigidBodyState3DoF(Vector(1, 2, 3)))["position"]
+    [1.0, 2.0, 3.0]
+    """
+    rigid = getattr(state, "rigid_body", state)
+    return {"name": name, "time": float(t), "position": [float(v) for v in rigid.position],
+            "velocity": [float(v) for v in rigid.velocity]}  # fmt: skip
+
+
 @dataclass(frozen=True)
 class SimulationResult:
-    """Why a run stopped, with its counters (also stored in the trajectory's metadata)."""
+    """Why a run stopped, with its counters (also stored in the trajectory's metadata).
+
+    ``events`` lists the located events (:func:`event_record`), ``engine`` the engine
+    that ran (``"python"`` or ``"compiled"``) and ``engine_reason`` why it was chosen.
+    """
 
     trajectory: Trajectory
     reason: str
     steps: int
     nfev: int
     events: list[dict[str, Any]]
+    engine: str = "python"
+    engine_reason: str = ""
 
 
 class Simulation:
@@ -114,6 +133,15 @@ class Simulation:
         the bar appears only for runs longer than a second.
     metadata : mapping, optional
         Extra JSON-serialisable entries for the trajectory's metadata.
+    engine : {"auto", "python", "compiled"}
+        ``"auto"`` (default): the compiled engine when numba is installed and the body
+        and every event and probe have compiled twins (bodies built from the library's
+        force models, mass models and environment; :class:`StandardProbe` probes;
+        ground impact, apogee and :class:`Threshold` events), else the Python path.
+        ``"python"`` or ``"compiled"`` choose one (``"compiled"`` raises
+        :class:`~rigidmotion.errors.NotCompilable` naming what does not compile). Both
+        give the same trajectory to round-off and the integration error; see
+        :mod:`rigidmotion.simulation.engines`.
 
     Examples
     --------
@@ -139,6 +167,7 @@ class Simulation:
         max_steps: int = 1_000_000,
         progress: bool | None = None,
         metadata: Mapping[str, Any] | None = None,
+        engine: str = "auto",
     ) -> None:
         for name in ("step", "dense_output", "reset", "state", "time"):
             if not hasattr(body, name):
@@ -158,6 +187,8 @@ class Simulation:
         self.max_steps = check_max_steps(max_steps)
         self.progress = progress
         self.metadata = dict(metadata or {})
+        self.engine = check_engine(engine)
+        self._choice: tuple[Any, tuple[EngineChoice, Any]] | None = None
 
     def _check_output_times(self, output_times: Any) -> np.ndarray:
         if output_times is None:
@@ -177,8 +208,25 @@ class Simulation:
         """Run and return the :class:`Trajectory` (see :meth:`run_detailed` for counters)."""
         return self.run_detailed().trajectory
 
+    def choose_engine(self) -> tuple[EngineChoice, Any]:
+        """``(choice, plan)``: the engine this run will use, why, and the compiled plan if any.
+
+        The answer is kept while the engine setting and the body's time and state are
+        unchanged, so asking before :meth:`run` costs nothing twice.
+        """
+        key = (self.engine, self.body.time, tuple(self.body.state) if self.engine != "python" else None)
+        if self._choice is None or self._choice[0] != key:
+            self._choice = (key, select_engine(self.engine, self.body, self.events, self.probes))
+        return self._choice[1]
+
     def run_detailed(self) -> SimulationResult:
         """Run and return the trajectory with the reason the run stopped and its counters."""
+        choice, plan = self.choose_engine()
+        if plan is not None:
+            return run_compiled(self, plan, choice)
+        return self._run_python(choice)
+
+    def _run_python(self, choice: EngineChoice) -> SimulationResult:
         body = self.body
         t0 = body.time
         recorder = _Recorder(self.probes, [e.name for e in self.events], self.record_steps)
@@ -210,9 +258,10 @@ class Simulation:
             body.reset(outcome.y, outcome.t)
             reason = self.events[outcome.stop.index].name
         steps = integrator.n_accepted - steps0
-        metadata = {**self.metadata, **_run_metadata(body, reason, steps, recorder.found)}
+        metadata = {**self.metadata, **_run_metadata(body, reason, steps, recorder.found), "engine": "python"}
         trajectory = _trajectory(recorder, metadata, t0 > self.t_end)
-        return SimulationResult(trajectory, reason, steps, body.nfev - nfev0, recorder.found)
+        return SimulationResult(trajectory, reason, steps, body.nfev - nfev0, recorder.found, "python",
+                                choice.reason)  # fmt: skip
 
 
 def _as_event(event: Any) -> Event:

@@ -1,0 +1,180 @@
+"""Which engine runs a :class:`~rigidmotion.simulation.Simulation`, and the compiled run itself.
+
+There is one integration engine with two ways of running it (see ``docs/simulation.md``):
+
+``"python"``
+    The body's own callbacks, stepped by the NumPy :class:`~rigidmotion.integrate.Integrator`.
+``"compiled"``
+    The same model rebuilt from the library's blocks as a compiled twin
+    (:func:`rigidmotion.compiled.twin.compile_plan`) and flown by the jitted loop of
+    :mod:`rigidmotion.compiled`, which runs the same step-control core
+    (:mod:`rigidmotion.integrate.control`) and the same formulas.
+``"auto"`` (the default)
+    The compiled engine when numba is installed and every part of the model has a
+    compiled twin; otherwise the Python path, and :attr:`EngineChoice.reason` says why
+    in one line.
+
+Both return the same :class:`~rigidmotion.simulation.Trajectory`: columns, probes,
+events and metadata (``metadata["engine"]`` says which ran).
+"""
+
+from __future__ import annotations
+
+import contextlib
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidValueError, NotCompilable, RigidMotionError
+
+__all__ = ["ENGINES", "EngineChoice", "check_engine", "load_engine", "run_compiled", "select_engine"]
+
+#: The engine names ``Simulation(engine=...)``, scenarios and ``--engine`` accept.
+ENGINES = ("auto", "python", "compiled")
+
+
+@dataclass(frozen=True)
+class EngineChoice:
+    """The engine that runs (``"compiled"`` or ``"python"``) and why, in one line."""
+
+    engine: str
+    reason: str
+
+    def describe(self) -> str:
+        """One line for a log or the CLI, e.g. ``"compiled (numba)"``."""
+        return f"{self.engine} ({self.reason})"
+
+
+def check_engine(engine: Any) -> str:
+    """``engine`` if it is one of :data:`ENGINES`, else an error naming the valid ones.
+
+    >>> check_engine("auto")
+    'auto'
+    """
+    if not isinstance(engine, str) or engine not in ENGINES:
+        raise InvalidValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+    return engine
+
+
+def select_engine(engine: str, body: Any, events: Any, probes: Any) -> tuple[EngineChoice, Any]:
+    """``(choice, plan)``: the engine for a run and, for the compiled one, its plan.
+
+    ``engine="compiled"`` raises :class:`~rigidmotion.errors.NotCompilable` (or a
+    :class:`~rigidmotion.errors.RigidMotionError` without numba) where ``"auto"``
+    falls back to the Python path.
+    """
+    if check_engine(engine) == "python":
+        return EngineChoice("python", "engine='python' was asked for"), None
+    from ..compiled._jit import HAVE_NUMBA
+
+    if not HAVE_NUMBA:
+        if engine == "compiled":
+            raise RigidMotionError("engine='compiled' needs numba: pip install 'rigidmotion[compiled]'")
+        return EngineChoice("python", "numba is not installed: pip install 'rigidmotion[compiled]'"), None
+    from ..compiled.twin import compile_plan
+
+    try:
+        _check_integrator(getattr(body, "integrator", None))
+        plan = compile_plan(body, events=events, probes=probes)
+    except NotCompilable as exc:
+        if engine == "compiled":
+            raise
+        return EngineChoice("python", f"not compilable: {exc}"), None
+    return EngineChoice("compiled", "numba"), plan
+
+
+def load_engine(plan: Any) -> None:
+    """Load (and on the first run ever, compile) the engine of ``plan`` now rather than inside the run.
+
+    The command line calls it before starting its clock, so that the printed run time
+    measures the run.
+    """
+    from ..compiled import simulate_compiled
+
+    # One fixed step of a millisecond: the first call of a cached engine in a process loads its
+    # machine code (~0.4 s); the run then measures the integration alone. A fault of the model
+    # in that millisecond is left for the run itself to report.
+    with contextlib.suppress(RigidMotionError):
+        simulate_compiled(plan.model, plan.state, plan.params, plan.t0 + 1e-3, probes=plan.probes_function,
+                          n_probes=len(plan.probe_names), six_dof=plan.six_dof, t0=plan.t0, method="RK4",
+                          dt=1e-3)  # fmt: skip
+
+
+def _check_integrator(integrator: Any) -> None:
+    """Raise NotCompilable for integrator options that only the Python path can honour."""
+    from ..integrate.controllers import ConstantController, Controller
+
+    if integrator is None:
+        return  # compile_plan names the unknown body
+    if not isinstance(integrator.controller, Controller | ConstantController):
+        raise NotCompilable(
+            f"the controller {integrator.controller!r} is a user object, which only the Python path can call"
+        )
+    if integrator.on_reject is not None:
+        raise NotCompilable("on_reject is a Python callback, which the compiled engine cannot call")
+
+
+def run_compiled(simulation: Any, plan: Any, choice: EngineChoice) -> Any:
+    """Run ``simulation`` on the compiled engine with ``plan``; the same result as the Python path.
+
+    The body is left at the run's end state and time, as after a Python run.
+    """
+    from ..compiled import simulate_compiled
+    from .runner import SimulationResult, event_record
+    from .trajectory import Trajectory
+
+    body = simulation.body
+    integrator = body.integrator
+    config = integrator.config
+    result = simulate_compiled(
+        plan.model, plan.state, plan.params, simulation.t_end, probes=plan.probes_function,
+        n_probes=len(plan.probe_names), events=plan.event_table, output_times=simulation.output_times,
+        record_steps=simulation.record_steps, six_dof=plan.six_dof, t0=plan.t0,
+        method=integrator.tableau.name, dt=_first_step(simulation, integrator),
+        progress=simulation.progress is not False,
+        rtol=np.asarray(config.rtol), atol=np.asarray(config.atol), norm=("rms", "max")[config.norm],
+        min_step=config.min_step, max_step=config.max_step, controller=integrator.controller,
+        max_steps=simulation.max_steps,
+    )  # fmt: skip
+    found = []
+    for (index, t), state in zip(result.events, result.event_states, strict=True):
+        found.append(event_record(plan.event_names[index], t, _rigid_state(state)))
+    reason = "end_time"
+    if result.reason == "event":  # the last event found is the terminal one
+        reason = plan.event_names[result.events[-1][0]]
+    states = result.states
+    # The plan's first columns are the simulation's probes, in order (then those the events need).
+    probes = {name: result.probes[:, k] for k, name in enumerate(simulation.probes)}
+    metadata = {
+        **simulation.metadata,
+        "method": integrator.tableau.name,
+        "adaptive": bool(integrator.adaptive),
+        "termination": reason,
+        "steps": int(result.n_accepted),
+        "rejected_steps": int(result.n_rejected),
+        "nfev": int(result.nfev),
+        "events": found,
+        "engine": choice.engine,
+    }
+    if plan.six_dof:
+        trajectory = Trajectory(result.t, states[:, 0:3], states[:, 3:6], states[:, 6:10], states[:, 10:13],
+                                probes=probes, metadata=metadata)  # fmt: skip
+    else:
+        trajectory = Trajectory(result.t, states[:, 0:3], states[:, 3:6], probes=probes, metadata=metadata)
+    body.reset(trajectory.state_at(len(trajectory) - 1), float(result.t[-1]))
+    return SimulationResult(trajectory, reason, int(result.n_accepted), int(result.nfev), found, "compiled",
+                            choice.reason)  # fmt: skip
+
+
+def _first_step(simulation: Any, integrator: Any) -> float | None:
+    """The step of a fixed-step run (or the first trial step of an adaptive one), as on the Python path."""
+    h = simulation.dt if simulation.dt is not None else integrator.h_next
+    return None if h is None else abs(h)
+
+
+def _rigid_state(values: np.ndarray) -> Any:
+    from ..states import RigidBodyState, RigidBodyState3DoF
+
+    flat = [float(v) for v in values]
+    return tuple.__new__(RigidBodyState if len(flat) == 13 else RigidBodyState3DoF, flat)
