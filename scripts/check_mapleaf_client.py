@@ -88,6 +88,59 @@ sys.__stdout__.write("RESULT " + json.dumps({
 }) + "\n")
 """
 
+# RigidBody.timeStep alone (trivial callbacks), MAPLEAF's Motion or the layer; one JSON line.
+TIMESTEP_RUNNER = r"""
+import json, sys, time
+mode, method, steps = sys.argv[1], sys.argv[2], int(sys.argv[3])
+if mode == "layer":
+    import rigidmotion.mapleaf
+    rigidmotion.mapleaf.install()
+from MAPLEAF.IO import SimDefinition
+from MAPLEAF.Motion import AngularVelocity, ForceMomentSystem, Inertia, Quaternion, RigidBody
+from MAPLEAF.Motion import RigidBodyState, Vector
+force = ForceMomentSystem(Vector(0.0, 0.0, 20.0), moment=Vector(0.01, 0.0, 0.0))
+inertia = Inertia(Vector(1.0, 1.0, 0.2), Vector(0.0, 0.0, 0.0), 2.0)
+spin = AngularVelocity(0.1, 0.0, 3.0)
+state = RigidBodyState(Vector(0, 0, 0), Vector(0, 0, 1), Quaternion(1, 0, 0, 0), spin)
+sim_def = SimDefinition(dictionary={"SimControl.TimeStepAdaptation.controller": "PID"}, silent=True)
+body = RigidBody(state, lambda t, s: force, lambda t, s: inertia, method, simDefinition=sim_def)
+dt = 0.01
+start = time.perf_counter()
+for _ in range(steps):
+    result = body.timeStep(dt)
+    dt = result.dt * result.timeStepAdaptationFactor
+wall = time.perf_counter() - start
+sys.__stdout__.write("RESULT " + json.dumps({"wall": wall, "per_step_us": wall / steps * 1e6}) + "\n")
+"""
+
+
+def timestep_ratios(python: Path, repeats: int, layer_src: Path | None = None) -> list[str]:
+    """Median ``RigidBody.timeStep`` cost, MAPLEAF's Motion vs the layer, RK4 and RK45Adaptive."""
+    env = dict(os.environ)
+    if layer_src is not None:
+        env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(layer_src), env.get("PYTHONPATH")]))
+    rows = ["| RigidBody.timeStep | MAPLEAF us/step | layer us/step | ratio |", "|---|---|---|---|"]
+    for method in ("RK4", "RK45Adaptive"):
+        costs: dict[str, list[float]] = {"mapleaf": [], "layer": []}
+        for _ in range(repeats):
+            for mode in costs:
+                done = subprocess.run(
+                    [str(python), "-c", TIMESTEP_RUNNER, mode, method, "2000"],
+                    env=env, capture_output=True, text=True,
+                )  # fmt: skip
+                line = next((x for x in done.stdout.splitlines() if x.startswith("RESULT ")), None)
+                if line is None:
+                    print(done.stderr[-2000:], file=sys.stderr)
+                    continue
+                costs[mode].append(json.loads(line[len("RESULT ") :])["per_step_us"])
+        if all(costs.values()):
+            m, layer = statistics.median(costs["mapleaf"]), statistics.median(costs["layer"])
+            rows.append(f"| {method} | {m:.1f} | {layer:.1f} | {layer / m:.2f}x |")
+        else:
+            rows.append(f"| {method} | failed | failed | n/a |")
+        print(rows[-1], flush=True)
+    return rows
+
 
 def _run(cmd: list[str], cwd: Path | None = None) -> None:
     print("+", " ".join(str(c) for c in cmd), flush=True)
@@ -248,12 +301,15 @@ def main() -> None:
         pstats.Stats(str(stats_path)).sort_stats("tottime").print_stats(30)
         return
     rows = compare(python, examples_dir, args.examples, args.repeats, args.layer_src)
+    step_rows = timestep_ratios(python, args.repeats, args.layer_src)
     print()
     print(
         f"MAPLEAF {MAPLEAF_VERSION} on its own Motion vs on rigidmotion.mapleaf "
         f"({args.repeats} interleaved repeats, median wall time; ratio = layer / MAPLEAF)"
     )
     print("\n".join(rows))
+    print()
+    print("\n".join(step_rows))
 
 
 if __name__ == "__main__":

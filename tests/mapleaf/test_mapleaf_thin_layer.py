@@ -68,8 +68,8 @@ AERO_NAMES = {
 }  # fmt: skip
 
 
-def _trees():
-    return [(path.name, ast.parse(path.read_text(), filename=str(path))) for path in SOURCES]
+def _trees(sources=SOURCES):
+    return [(path.name, ast.parse(path.read_text(), filename=str(path))) for path in sources]
 
 
 def _is_component(node: ast.AST) -> bool:
@@ -140,7 +140,7 @@ def test_layer_imports_only_the_main_api_numpy_and_the_standard_library():
         "pathlib",
     }
     found = []
-    for name, tree in _trees():
+    for name, tree in _trees(sorted(LAYER.glob("*.py"))):
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom) and node.level == 0:
                 roots = {node.module.split(".")[0]}
@@ -148,7 +148,7 @@ def test_layer_imports_only_the_main_api_numpy_and_the_standard_library():
                 roots = {alias.name.split(".")[0] for alias in node.names}
             else:
                 continue
-            unexpected = roots - allowed_roots - {"matplotlib"}
+            unexpected = roots - allowed_roots - {"matplotlib"}  # every module, value types too
             if unexpected or ("matplotlib" in roots and name != "quaternion.py"):
                 found.append(f"{name}:{node.lineno} {sorted(roots)}")
     assert found == []
