@@ -22,6 +22,7 @@ __all__ = [
     "InvalidValueError",
     "MassPropertiesError",
     "MaxStepsError",
+    "ModelFaultError",
     "NonFiniteError",
     "NotCompilable",
     "RigidMotionError",
@@ -86,6 +87,10 @@ class StepSizeError(IntegrationError):
 
 class MaxStepsError(IntegrationError):
     """An integration reached its ``max_steps`` limit, or cannot reach its end within it."""
+
+
+class ModelFaultError(IntegrationError):
+    """A compiled model reported a fault (e.g. a state outside a table whose policy is "raise")."""
 
 
 class StiffnessError(MaxStepsError):

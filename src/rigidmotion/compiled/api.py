@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import IntegrationError, InvalidTypeError, InvalidValueError, RigidMotionError, StepSizeError
+from ..errors import IntegrationError, InvalidTypeError, InvalidValueError, ModelFaultError, StepSizeError
 from ._options import RunOptions, prepare
 from .engine import STATUS, make_engine
 
@@ -109,7 +109,7 @@ def raise_failure(info: np.ndarray, options: RunOptions) -> None:
         )
     code = info[5]
     meaning = " (outside a table whose policy is raise)" if code == 1.0 else ""
-    raise RigidMotionError(f"the compiled model reported fault code {code:g}{meaning} at t={t!r}")
+    raise ModelFaultError(f"the compiled model reported fault code {code:g}{meaning} at t={t!r}")
 
 
 def simulate_compiled(model: Any, state: Any, params: Any, t_end: float, *, probes: Any = None,
@@ -164,7 +164,7 @@ def simulate_compiled(model: Any, state: Any, params: Any, t_end: float, *, prob
         An adaptive step cannot meet the tolerance, or a step does not advance time.
     IntegrationError
         A non-finite state, or ``max_steps`` reached.
-    RigidMotionError
+    ModelFaultError
         The model reported a fault (its code and ``t`` in the message).
     """
     options = prepare(state, t_end, six_dof=six_dof, n_probes=n_probes, events=events,

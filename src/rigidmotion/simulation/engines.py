@@ -21,14 +21,24 @@ events and metadata (``metadata["engine"]`` says which ran).
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..errors import InvalidValueError, NotCompilable, RigidMotionError
 
-__all__ = ["ENGINES", "EngineChoice", "check_engine", "load_engine", "run_compiled", "select_engine"]
+__all__ = [
+    "ENGINES",
+    "EngineChoice",
+    "check_engine",
+    "compiled_unavailable",
+    "load_engine",
+    "run_compiled",
+    "select_engine",
+]
 
 #: The engine names ``Simulation(engine=...)``, scenarios and ``--engine`` accept.
 ENGINES = ("auto", "python", "compiled")
@@ -57,6 +67,20 @@ def check_engine(engine: Any) -> str:
     return engine
 
 
+def compiled_unavailable() -> str | None:
+    """Why the compiled engine cannot run in this installation, or ``None`` when it can.
+
+    It needs numba, and the package as files on disk: numba caches compiled code beside
+    real source files, so a package imported from a zip archive runs on the Python path.
+    Nothing of :mod:`rigidmotion.compiled` is imported to find out.
+    """
+    if importlib.util.find_spec("numba") is None:
+        return "numba is not installed: pip install 'rigidmotion[compiled]'"
+    if not Path(__file__).is_file():
+        return "rigidmotion is imported from an archive, where numba cannot cache compiled code"
+    return None
+
+
 def select_engine(engine: str, body: Any, events: Any, probes: Any) -> tuple[EngineChoice, Any]:
     """``(choice, plan)``: the engine for a run and, for the compiled one, its plan.
 
@@ -66,12 +90,11 @@ def select_engine(engine: str, body: Any, events: Any, probes: Any) -> tuple[Eng
     """
     if check_engine(engine) == "python":
         return EngineChoice("python", "engine='python' was asked for"), None
-    from ..compiled._jit import HAVE_NUMBA
-
-    if not HAVE_NUMBA:
+    missing = compiled_unavailable()
+    if missing is not None:
         if engine == "compiled":
-            raise RigidMotionError("engine='compiled' needs numba: pip install 'rigidmotion[compiled]'")
-        return EngineChoice("python", "numba is not installed: pip install 'rigidmotion[compiled]'"), None
+            raise RigidMotionError(f"engine='compiled' cannot run: {missing}")
+        return EngineChoice("python", missing), None
     from ..compiled.twin import compile_plan
 
     try:

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._validation import finite_float
-from ..errors import InvalidTypeError, InvalidValueError
+from ..errors import InvalidTypeError, InvalidValueError, ModelFaultError
 from ..integrate.driver import DriveOptions, LazyDense, Stepping, drive
 from ..integrate.events import EventDetector, EventOccurrence, EventSpec
 from ..integrate.integrator import check_max_steps
@@ -222,9 +222,18 @@ class Simulation:
     def run_detailed(self) -> SimulationResult:
         """Run and return the trajectory with the reason the run stopped and its counters."""
         choice, plan = self.choose_engine()
-        if plan is not None:
+        if plan is None:
+            return self._run_python(choice)
+        try:
             return run_compiled(self, plan, choice)
-        return self._run_python(choice)
+        except ModelFaultError as fault:
+            # The compiled model reports only a fault code; the Python path's own error names
+            # the table, the value and its range (and stops at the same place).
+            self._run_python(EngineChoice("python", f"rerun to diagnose: {fault}"))
+            raise ModelFaultError(
+                f"{fault}, but the Python path ran through: the engines disagree here, which is a "
+                "defect; please report it with the scenario"
+            ) from fault
 
     def _run_python(self, choice: EngineChoice) -> SimulationResult:
         body = self.body
