@@ -54,7 +54,7 @@ EXAMPLES = {
 # Runs inside the venv, in a fresh interpreter per simulation; prints one JSON line.
 RUNNER = r"""
 import json, os, sys, time
-mode, sim_path, profile_path = sys.argv[1], sys.argv[2], sys.argv[3]
+mode, sim_path, profile_path, overrides = sys.argv[1], sys.argv[2], sys.argv[3], json.loads(sys.argv[4])
 if mode == "layer":
     import rigidmotion.mapleaf
     rigidmotion.mapleaf.install()
@@ -64,6 +64,8 @@ from MAPLEAF.SimulationRunners import Simulation
 sim_def = SimDefinition(sim_path, silent=True)
 sim_def.setValue("SimControl.plot", "None")
 sim_def.setValue("SimControl.loggingLevel", "0")
+for key, value in overrides.items():
+    sim_def.setValue(key, value)
 sim = Simulation(simDefinition=sim_def, silent=True)
 start = time.perf_counter()
 if profile_path:
@@ -208,7 +210,12 @@ def setup_venv(venv: Path) -> Path:
 
 
 def run_one(
-    python: Path, mode: str, simulation: Path, profile: str = "", layer_src: Path | None = None
+    python: Path,
+    mode: str,
+    simulation: Path,
+    profile: str = "",
+    layer_src: Path | None = None,
+    overrides: dict[str, str] | None = None,
 ) -> dict:
     """Run one simulation in a fresh interpreter of the venv; return its RESULT record.
 
@@ -220,7 +227,7 @@ def run_one(
         env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(layer_src), env.get("PYTHONPATH")]))
     with tempfile.TemporaryDirectory() as work:  # MAPLEAF writes its result folders here
         done = subprocess.run(
-            [str(python), "-c", RUNNER, mode, str(simulation), profile],
+            [str(python), "-c", RUNNER, mode, str(simulation), profile, json.dumps(overrides or {})],
             env=env,
             cwd=work,
             capture_output=True,
@@ -243,7 +250,12 @@ def _cell(record: dict, key: str) -> str:
 
 
 def compare(
-    python: Path, examples_dir: Path, names: list[str], repeats: int, layer_src: Path | None = None
+    python: Path,
+    examples_dir: Path,
+    names: list[str],
+    repeats: int,
+    layer_src: Path | None = None,
+    overrides: dict[str, str] | None = None,
 ) -> list[str]:
     """Interleaved repeats (MAPLEAF, layer, MAPLEAF, ...) of each example; the table rows."""
     rows = [
@@ -256,7 +268,7 @@ def compare(
         runs: dict[str, list[dict]] = {"mapleaf": [], "layer": []}
         for _ in range(repeats):
             for mode in ("mapleaf", "layer"):
-                record = run_one(python, mode, simulation, layer_src=layer_src)
+                record = run_one(python, mode, simulation, layer_src=layer_src, overrides=overrides)
                 runs[mode].append(record)
                 if "error" in record:
                     print(record["error"], file=sys.stderr)
@@ -283,9 +295,18 @@ def main() -> None:
     parser.add_argument("--examples", nargs="+", choices=sorted(EXAMPLES), default=list(EXAMPLES))
     parser.add_argument("--repeats", type=int, default=3, help="interleaved runs per mode (median wall)")
     parser.add_argument("--setup-only", action="store_true", help="build the venv and stop")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a simulation-definition value, e.g. Environment.LaunchSite.railLength=5",
+    )
+    parser.add_argument("--no-timestep", action="store_true", help="skip the RigidBody.timeStep ratios")
     parser.add_argument("--layer-src", type=Path, help="take rigidmotion from this src folder")
     parser.add_argument("--profile", choices=sorted(EXAMPLES), help="cProfile one layer run, print the top")
     args = parser.parse_args()
+    overrides = dict(item.split("=", 1) for item in args.set)
     examples_dir = setup_venv(args.venv)
     python = venv_python(args.venv)
     if args.setup_only:
@@ -294,14 +315,14 @@ def main() -> None:
     if args.profile:
         stats_path = Path(tempfile.gettempdir()) / f"mapleaf-layer-{args.profile}.prof"
         simulation = examples_dir / EXAMPLES[args.profile]
-        record = run_one(python, "layer", simulation, str(stats_path), args.layer_src)
+        record = run_one(python, "layer", simulation, str(stats_path), args.layer_src, overrides)
         print(record)
         import pstats
 
         pstats.Stats(str(stats_path)).sort_stats("tottime").print_stats(30)
         return
-    rows = compare(python, examples_dir, args.examples, args.repeats, args.layer_src)
-    step_rows = timestep_ratios(python, args.repeats, args.layer_src)
+    rows = compare(python, examples_dir, args.examples, args.repeats, args.layer_src, overrides)
+    step_rows = [] if args.no_timestep else timestep_ratios(python, args.repeats, args.layer_src)
     print()
     print(
         f"MAPLEAF {MAPLEAF_VERSION} on its own Motion vs on rigidmotion.mapleaf "

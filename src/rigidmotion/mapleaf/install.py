@@ -35,7 +35,7 @@ from typing import Any
 from ..errors import RigidMotionError
 from .vectors import AngularVelocity, Vector
 
-__all__ = ["CYTHON_CLIENTS", "LAYER_SUBMODULES", "install", "installed", "uninstall"]
+__all__ = ["CYTHON_CLIENTS", "LAYER_SUBMODULES", "InstallError", "install", "installed", "uninstall"]
 
 LAYER_SUBMODULES = (
     "AeroParameters",
