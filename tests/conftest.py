@@ -1,4 +1,8 @@
-"""A temporary engine cache for the compiled tests (never the user's ``~/.cache``).
+"""A temporary engine cache for the whole test session (never the user's ``~/.cache``).
+
+Every `Simulation` of a library-built body runs on the compiled engine when numba is
+installed (``engine="auto"``), so every test folder, and the command-line tests' child
+processes (which inherit the environment), compile into this folder.
 
 Engines are memoized per process, so the folder is set once for the session,
 before any engine is built, and the memo is cleared at the start; a test checks
