@@ -35,6 +35,7 @@ from ..scenario import Scenario, scenario_from_dict
 from ..scenario.schema import SCHEMA, ArrayOf, Key, Union
 from ..scenario.summary import position_at
 from ..vector import Vector
+from .batching import run_batched
 from .dispersions import apply_dispersions, get_path
 
 __all__ = ["COLUMNS", "ChunkTask", "run_chunk", "run_scenarios", "validated_scenario"]
@@ -48,7 +49,12 @@ COLUMNS = (
 
 
 def run_scenarios(scenarios: Sequence[Scenario]) -> list[Any]:
-    """The default batch runner: run each dispersed scenario of a chunk on the Python path.
+    """The default batch runner: the dispersed scenarios of a chunk on the engine each chooses.
+
+    Compiled-capable runs (the default ``integrator.engine = "auto"`` with numba
+    installed) go through the compiled batch engine together, each result
+    bit-identical to running it alone; the others run one by one on the Python path
+    (see :mod:`rigidmotion.montecarlo.batching`).
 
     Parameters
     ----------
@@ -61,13 +67,7 @@ def run_scenarios(scenarios: Sequence[Scenario]) -> list[Any]:
         One item per scenario, in order: its ``SimulationResult``, or the exception
         its run raised (one failing run does not stop the others).
     """
-    results: list[Any] = []
-    for scenario in scenarios:
-        try:
-            results.append(scenario.run())
-        except Exception as exc:  # recorded in the row; the ensemble goes on
-            results.append(exc)
-    return results
+    return run_batched(scenarios)
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,8 @@ method.
 
 from __future__ import annotations
 
+import importlib.util
+import multiprocessing
 import os
 import signal
 from collections.abc import Callable, Iterable, Iterator
@@ -52,6 +54,19 @@ def _ignore_interrupts() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def _init_worker() -> None:
+    """Process-worker initializer: ignore Ctrl-C, and one compiled-engine thread per process.
+
+    The processes are the parallelism: a batch inside a worker runs its bodies on one
+    thread, so ``workers`` processes use ``workers`` cores (not ``workers`` squared threads).
+    """
+    _ignore_interrupts()
+    if importlib.util.find_spec("numba") is not None:
+        import numba
+
+        numba.set_num_threads(1)
+
+
 class ProcessExecutor(Executor):
     """A pool of local worker processes (the default); ``workers`` defaults to the CPU count.
 
@@ -69,7 +84,10 @@ class ProcessExecutor(Executor):
 
     def imap_unordered(self, function: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(self.workers, initializer=_ignore_interrupts)
+            # forkserver, not fork: a parent that ran the compiled batch engine holds OpenMP
+            # threads, and forking such a process is unsafe (GNU OpenMP terminates the child).
+            context = multiprocessing.get_context("forkserver")
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_init_worker)
         try:
             yield from _bounded(self._pool.submit, function, items, 2 * self.workers)
         except BaseException:

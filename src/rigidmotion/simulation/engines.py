@@ -34,6 +34,8 @@ __all__ = [
     "ENGINES",
     "EngineChoice",
     "check_engine",
+    "compiled_arguments",
+    "compiled_result",
     "compiled_unavailable",
     "load_engine",
     "run_compiled",
@@ -138,28 +140,48 @@ def _check_integrator(integrator: Any) -> None:
         raise NotCompilable("on_reject is a Python callback, which the compiled engine cannot call")
 
 
+def compiled_arguments(simulation: Any, plan: Any) -> dict[str, Any]:
+    """The keyword arguments of :func:`~rigidmotion.compiled.simulate_compiled` (and of
+    :func:`~rigidmotion.compiled.simulate_batch`) that run ``simulation`` with ``plan``,
+    after ``model, state, params, t_end``: the body's method, tolerances, step limits and
+    controller, the simulation's events, output times, probes and limits."""
+    integrator = simulation.body.integrator
+    config = integrator.config
+    return {
+        "probes": plan.probes_function, "n_probes": len(plan.probe_names), "events": plan.event_table,
+        "output_times": simulation.output_times, "record_steps": simulation.record_steps,
+        "six_dof": plan.six_dof, "t0": plan.t0, "method": integrator.tableau.name,
+        "dt": _first_step(simulation, integrator), "rtol": np.asarray(config.rtol),
+        "atol": np.asarray(config.atol), "norm": ("rms", "max")[config.norm], "min_step": config.min_step,
+        "max_step": config.max_step, "controller": integrator.controller, "max_steps": simulation.max_steps,
+        "progress": simulation.progress is not False,
+    }  # fmt: skip
+
+
 def run_compiled(simulation: Any, plan: Any, choice: EngineChoice) -> Any:
     """Run ``simulation`` on the compiled engine with ``plan``; the same result as the Python path.
 
     The body is left at the run's end state and time, as after a Python run.
     """
     from ..compiled import simulate_compiled
+
+    arguments = compiled_arguments(simulation, plan)
+    result = simulate_compiled(plan.model, plan.state, plan.params, simulation.t_end, **arguments)
+    return compiled_result(simulation, plan, choice, result)
+
+
+def compiled_result(simulation: Any, plan: Any, choice: EngineChoice, result: Any) -> Any:
+    """The :class:`~rigidmotion.simulation.runner.SimulationResult` of a compiled run of ``simulation``.
+
+    ``result`` is the :class:`~rigidmotion.compiled.CompiledResult` (from a single or a
+    batch run); the trajectory has the Python path's columns, probes, events and
+    metadata, and the body is left at the run's end state and time.
+    """
     from .runner import SimulationResult, event_record
     from .trajectory import Trajectory
 
     body = simulation.body
     integrator = body.integrator
-    config = integrator.config
-    result = simulate_compiled(
-        plan.model, plan.state, plan.params, simulation.t_end, probes=plan.probes_function,
-        n_probes=len(plan.probe_names), events=plan.event_table, output_times=simulation.output_times,
-        record_steps=simulation.record_steps, six_dof=plan.six_dof, t0=plan.t0,
-        method=integrator.tableau.name, dt=_first_step(simulation, integrator),
-        progress=simulation.progress is not False,
-        rtol=np.asarray(config.rtol), atol=np.asarray(config.atol), norm=("rms", "max")[config.norm],
-        min_step=config.min_step, max_step=config.max_step, controller=integrator.controller,
-        max_steps=simulation.max_steps,
-    )  # fmt: skip
     found = []
     for (index, t), state in zip(result.events, result.event_states, strict=True):
         found.append(event_record(plan.event_names[index], t, _rigid_state(state)))
