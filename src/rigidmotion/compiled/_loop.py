@@ -10,21 +10,30 @@ by every engine.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
 
-from ._jit import njit
+from ..integrate.control import _LOW_WEIGHT, NORM_MAX
+from ._jit import HAVE_NUMBA, njit
+
+if HAVE_NUMBA:
+    from numba import carray, types
+    from numba.extending import intrinsic
 
 __all__ = [
     "EVENT_COLUMNS",
     "INFO_SIZE",
     "RunSpec",
     "TableauRecord",
+    "borrowed",
     "bracket",
     "crossing",
+    "error_norm_into",
     "grow",
-    "stage_sum",
+    "keep_alive",
+    "part",
 ]
 
 #: Columns of an event table row: kind, index, value, direction, terminal count.
@@ -76,22 +85,14 @@ class RunSpec(NamedTuple):
 
 
 @njit
-def stage_sum(y, h, weights, k, m, out):
-    """``out = y + sum_{l<m} (h weights[l]) k[l]`` (the stepper's one sum, a scalar loop)."""
-    for j in range(y.shape[0]):
-        acc = y[j]
-        for col in range(m):
-            acc += (h * weights[col]) * k[col, j]
-        out[j] = acc
-
-
-@njit
 def grow(rows, n):
     """``rows`` with room for row ``n`` (doubled when full)."""
     if n < rows.shape[0]:
         return rows
     bigger = np.empty((max(2 * rows.shape[0], 4), rows.shape[1]))
-    bigger[: rows.shape[0]] = rows
+    for i in range(rows.shape[0]):
+        for j in range(rows.shape[1]):
+            bigger[i, j] = rows[i, j]
     return bigger
 
 
@@ -116,3 +117,80 @@ def bracket(t_old, t_new, g_old, g_new):
     else:
         lo, hi, g_lo, g_hi = t_new, t_old, g_new, g_old
     return lo, hi, g_lo, g_hi, 4.0 * _EPS * max(abs(lo), abs(hi), 1e-300)
+
+
+@njit(inline="always")
+def _weighted_into(error, scale, w, norm):
+    """:func:`~rigidmotion.integrate.control.weighted_norm` with ``w = error / scale`` in a buffer."""
+    n = error.shape[0]
+    for i in range(n):
+        w[i] = error[i] / scale[i]
+    if norm == NORM_MAX:  # np.max(np.abs(w)): NaN propagates
+        m = abs(w[0])
+        for i in range(1, n):
+            v = abs(w[i])
+            if v > m or v != v:
+                m = v
+        return m
+    return math.sqrt(np.dot(w, w) / n)  # the core's very BLAS dot, so the sum is the same
+
+
+@njit(inline="always")
+def error_norm_into(error, y_old, y_new, config, scale, w, error_low, has_low):
+    """The core's :func:`~rigidmotion.integrate.control.error_norm` (and ``error_scale``) written
+    for speed: the same rule and the same float operations in the same order, into the
+    buffers ``scale`` and ``w`` instead of five temporary arrays per step.
+
+    ``error_low`` is used when ``has_low`` (DOP853). ``tests/compiled/test_error_norm.py``
+    checks that both agree bit for bit; change them together.
+    """
+    for i in range(error.shape[0]):
+        a, b = abs(y_old[i]), abs(y_new[i])
+        m = a if (a > b or a != a) else b  # np.maximum: NaN propagates
+        scale[i] = config.atol[i] + config.rtol[i] * m
+    err = _weighted_into(error, scale, w, config.norm)
+    if has_low:
+        err_low = _weighted_into(error_low, scale, w, config.norm)
+        denominator = err * err + _LOW_WEIGHT * err_low * err_low
+        err = err * err / math.sqrt(denominator) if denominator > 0.0 else 0.0
+    return err if math.isfinite(err) else math.inf
+
+
+# -- arrays without a reference count ---------------------------------------------------------
+#
+# Numba counts references to an array's memory with atomic increments and decrements, and
+# it emits them wherever an array is passed to a function or taken from a record; in the
+# step loop they cost more than the arithmetic (measured: two thirds of its time, and worse
+# in a parallel batch, where the threads' counts on shared arrays contend). A *borrowed*
+# view has no reference count (its meminfo is NULL, which numba's increments skip): the
+# loop works on borrowed views of arrays whose owners outlive it, the caller's arguments
+# or buffers that :func:`keep_alive` holds until the loop ends.
+
+if HAVE_NUMBA:
+
+    @intrinsic
+    def _data_pointer(typingctx, array, offset):
+        """Pointer to element ``offset`` of the C-contiguous ``array``'s data."""
+        sig = types.CPointer(array.dtype)(array, offset)
+
+        def codegen(context, builder, signature, args):
+            data = context.make_array(signature.args[0])(context, builder, args[0]).data
+            return builder.gep(data, [args[1]])
+
+        return sig, codegen
+
+    @njit(inline="always")
+    def borrowed(array):
+        """A view of the C-contiguous ``array`` without a reference count (see above)."""
+        return carray(_data_pointer(array, 0), array.shape)
+
+    @njit(inline="always")
+    def part(store, offset, shape):
+        """A borrowed C-contiguous view of ``shape`` into the flat ``store`` from ``offset``."""
+        return carray(_data_pointer(store, offset), shape)
+
+
+@njit
+def keep_alive(owner):
+    """Uses ``owner``, so that it lives (and its borrowed views stay valid) up to this call."""
+    return owner.shape[0]

@@ -21,11 +21,23 @@ from numba.typed import List
 from rigidmotion.bodies.kernels import angular_acceleration, chart_rate, inverse_symmetric, rotate
 from rigidmotion.bodies.layout import begin_step, chart_from_physical, physical_from_chart
 from rigidmotion.compiled._jit import njit
-from rigidmotion.compiled._loop import INFO_SIZE, bracket, crossing, grow, stage_sum
+from rigidmotion.compiled._loop import (
+    INFO_SIZE,
+    RunSpec,
+    TableauRecord,
+    borrowed,
+    bracket,
+    crossing,
+    error_norm_into,
+    grow,
+    keep_alive,
+    part,
+)
 from rigidmotion.compiled.models import no_probes as probes  # @probes
 from rigidmotion.compiled.models import standard_model as model  # @model
 from rigidmotion.integrate.control import (
     Status,
+    StepConfig,
     accept_factor,
     brent_next,
     brent_start,
@@ -33,7 +45,6 @@ from rigidmotion.integrate.control import (
     clip_step,
     dense_coefficients,
     dense_value,
-    error_norm,
     first_step,
     first_step_trial,
     next_step,
@@ -49,8 +60,12 @@ _EPS = float(np.finfo(np.float64).eps)
 
 
 @njit(inline="always")
-def rhs(t, y, q0, p, s, out, dy):
-    """``dy = f(t, y)`` in the chart of ``q0``; returns the model's fault code (0: none)."""
+def rhs(t, y, q0, p, s, out, k, row):
+    """``k[row] = f(t, y)`` in the chart of ``q0``; returns the model's fault code (0: none).
+
+    Inlined (into :func:`evaluate` and the stage loop only); it writes a row of ``k``
+    by index rather than through a view, so the hot loop passes no array to a call.
+    """
     if six_dof:
         physical_from_chart(y, q0, s)
         model(t, s, p, out)
@@ -62,17 +77,24 @@ def rhs(t, y, q0, p, s, out, dy):
         dwx, dwy, dwz = angular_acceleration(j, j_inv, j_dot, wx, wy, wz, out[3], out[4], out[5])
         dtx, dty, dtz = chart_rate(y[6], y[7], y[8], wx, wy, wz)
         inv_m = 1.0 / out[9]
-        dy[3], dy[4], dy[5] = gfx * inv_m + out[6], gfy * inv_m + out[7], gfz * inv_m + out[8]
-        dy[6], dy[7], dy[8] = dtx, dty, dtz
-        dy[9], dy[10], dy[11] = dwx, dwy, dwz
+        k[row, 3], k[row, 4], k[row, 5] = gfx * inv_m + out[6], gfy * inv_m + out[7], gfz * inv_m + out[8]
+        k[row, 6], k[row, 7], k[row, 8] = dtx, dty, dtz
+        k[row, 9], k[row, 10], k[row, 11] = dwx, dwy, dwz
     else:
         for i in range(6):
             s[i] = y[i]
         model(t, s, p, out)
         inv_m = 1.0 / out[9]
-        dy[3], dy[4], dy[5] = out[0] * inv_m + out[6], out[1] * inv_m + out[7], out[2] * inv_m + out[8]
-    dy[0], dy[1], dy[2] = y[3], y[4], y[5]
+        k[row, 3], k[row, 4] = out[0] * inv_m + out[6], out[1] * inv_m + out[7]
+        k[row, 5] = out[2] * inv_m + out[8]
+    k[row, 0], k[row, 1], k[row, 2] = y[3], y[4], y[5]
     return out[_FAULT]
+
+
+@njit
+def evaluate(t, y, q0, p, s, out, k, row):
+    """:func:`rhs` as a called function, for the evaluations outside the stage loop."""
+    return rhs(t, y, q0, p, s, out, k, row)
 
 
 @njit
@@ -85,49 +107,86 @@ def physical(y, q0, s):
             s[i] = y[i]
 
 
-@njit
-def attempt(t, h, y, q0, p, s, out, k, a, c, first, last, ytmp):
-    """Stages ``first .. last - 1`` of a step of ``h`` from ``(t, y)``; returns ``(fault, t_fault)``."""
+@njit(inline="always")
+def stages(t, h, y, q0, p, s, out, k, a, c, first, last, ytmp):
+    """Stages ``first .. last - 1`` of a step of ``h`` from ``(t, y)`` into ``k``; returns
+    ``(fault, t_fault, stage)`` (``stage`` the faulting one, -1: none). The stage sums
+    ``y + sum_{l<i} (h a[i, l]) k[l]`` are scalar loops (stage 0: ``y`` itself at ``t + 0 h``)."""
     for i in range(first, last):
-        stage_sum(y, h, a[i], k, i, ytmp)
+        for j in range(N):
+            acc = y[j]
+            for col in range(i):
+                acc += (h * a[i, col]) * k[col, j]
+            ytmp[j] = acc
         t_stage = t + c[i] * h
-        fault = rhs(t_stage, ytmp, q0, p, s, out, k[i])
+        fault = rhs(t_stage, ytmp, q0, p, s, out, k, i)
         if fault != 0.0:
-            return fault, t_stage
-    return 0.0, t
+            return fault, t_stage, i
+    return 0.0, t, -1
 
 
-@njit
-def try_step(t, h, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, adaptive):
-    """One attempt of ``h``: ``(err, fault, t_fault, finite)``; ``ynew`` the new integration array."""
-    fault, t_fault = attempt(t, h, y, q0, p, s, out, k, tab.a, tab.c, 1, tab.stages, ytmp)
+@njit(inline="always")
+def combine(start, h, weights, k, m, out):
+    """``out = start + sum_{l<m} (h weights[l]) k[l]``, a scalar loop."""
+    for j in range(N):
+        acc = start[j]
+        for col in range(m):
+            acc += (h * weights[col]) * k[col, j]
+        out[j] = acc
+
+
+@njit(inline="always")
+def estimate(h, weights, k, m, out):
+    """``out = sum_{l<m} (h weights[l]) k[l]`` (the error estimate; ``0 + x == x``, so this equals
+    summing onto an array of zeros)."""
+    for j in range(N):
+        acc = 0.0
+        for col in range(m):
+            acc += (h * weights[col]) * k[col, j]
+        out[j] = acc
+
+
+@njit(inline="always")
+def try_step(t, h, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first, counts):
+    """One attempt of ``h``: ``(err, fault, t_fault, finite)``; ``ynew`` the new integration array.
+
+    ``work`` (2, N) holds the error norm's buffers. Evaluates stages ``first ..``
+    (``first = 0``: ``f(t, y)`` too, which a retry reuses);
+    ``counts[1]`` (nfev) counts ``f(t, y)`` and the other ``stages - 1``, as before the fold.
+    """
+    fault, t_fault, stage = stages(t, h, y, q0, p, s, out, k, tab.a, tab.c, first, tab.stages, ytmp)
+    counts[1] += (1 - first) + (tab.stages - 1 if stage != 0 else 0)
     if fault != 0.0:
         return math.inf, fault, t_fault, True
+    m = tab.stages
     if tab.fsal:
-        ynew[:] = ytmp
+        for j in range(N):
+            ynew[j] = ytmp[j]
     else:
-        stage_sum(y, h, tab.b, k, tab.stages, ynew)
+        combine(y, h, tab.b, k, m, ynew)
     total = 0.0
     for i in range(N):
-        total += ynew[i] + k[tab.stages - 1, i]
+        total += ynew[i] + k[m - 1, i]
     if not adaptive:
         return 0.0, 0.0, t, math.isfinite(total)
-    stage_sum(np.zeros(N), h, tab.e, k, tab.stages, err_vec)
+    estimate(h, tab.e, k, m, err_vec)
     if tab.has_low:
-        stage_sum(np.zeros(N), h, tab.e_low, k, tab.stages, ytmp)
-        err = error_norm(err_vec, y, ynew, config, ytmp)
-    else:
-        err = error_norm(err_vec, y, ynew, config)
+        estimate(h, tab.e_low, k, m, ytmp)
+    # The core's error_norm, written into buffers (see _loop.error_norm_into and its test).
+    err = error_norm_into(err_vec, y, ynew, config, work[0], work[1], ytmp, tab.has_low)
     return err, 0.0, t, math.isfinite(total)
 
 
-@njit
-def take_step(t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, adaptive, counts):
+@njit(inline="always")
+def take_step(t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first,
+              counts):  # fmt: skip
     """One accepted step from ``t`` trying ``h`` first: ``(h, h_try, t_new, err, rejected, status, t_fault)``
     with ``h`` the last proposal (``h_try`` is it clipped at ``t_end``).
 
-    ``counts``: [n_rejected, nfev, fault code] (updated). Rejected attempts retry with
+    ``counts``: [n_rejected, nfev, fault code] (updated). ``first = 0`` when ``f(t, y)`` is
+    not in ``k[0]`` yet (the first attempt evaluates it). Rejected attempts retry with
     the core's :func:`retry_step`; a step that does not advance ``t`` is refused.
+    Inlined into :func:`integrate` (its one caller): the hot loop passes no array to a call.
     """
     if adaptive:
         h = math.copysign(min(max(abs(h), config.min_step), config.max_step), h)
@@ -137,8 +196,8 @@ def take_step(t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec
         if t_new == t:
             return h, h_try, t_new, 0.0, rejected, int(Status.STALLED.value), t
         err, fault, t_fault, finite = try_step(t, h_try, y, q0, p, s, out, k, tab, config, ytmp, ynew,
-                                               err_vec, adaptive)  # fmt: skip
-        counts[1] += tab.stages - 1
+                                               err_vec, work, adaptive, first, counts)  # fmt: skip
+        first = 1
         if fault != 0.0:
             counts[2] = fault
             return h, h_try, t_new, err, rejected, int(Status.MODEL_FAULT.value), t_fault
@@ -154,7 +213,7 @@ def take_step(t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec
 
 
 @njit
-def start_step(t, t_end, y, q0, p, s, out, k, config, ytmp, ynew, spec, counts):
+def start_step(t, t_end, y, q0, p, s, out, k, config, ytmp, spec, counts):
     """The signed first step: ``spec.first_step`` or the core's automatic first step."""
     direction = 1.0 if t_end > t else -1.0
     if spec.first_step > 0.0:
@@ -163,9 +222,9 @@ def start_step(t, t_end, y, q0, p, s, out, k, config, ytmp, ynew, spec, counts):
     h0 = first_step_trial(y, k[0], config, span)
     for i in range(N):
         ytmp[i] = y[i] + (h0 * direction) * k[0, i]
-    rhs(t + h0 * direction, ytmp, q0, p, s, out, ynew)
+    evaluate(t + h0 * direction, ytmp, q0, p, s, out, k, 1)  # adaptive methods have >= 2 stages
     counts[1] += 1
-    return math.copysign(first_step(y, k[0], ynew, h0, config, span), direction)
+    return math.copysign(first_step(y, k[0], k[1], h0, config, span), direction)
 
 
 @njit
@@ -195,7 +254,7 @@ def push(rows, n, lead, t, s, vals, n_probes):
 @njit
 def dense_stages(t, h, y, q0, p, s, out, k, tab, counts):
     """The step's continuous extension: extra stages, then the coefficients ``Q`` (core)."""
-    fault, _ = attempt(t, h, y, q0, p, s, out, k, tab.a, tab.c, tab.stages, tab.total_stages, np.empty(N))
+    fault, _, _ = stages(t, h, y, q0, p, s, out, k, tab.a, tab.c, tab.stages, tab.total_stages, np.empty(N))
     counts[1] += tab.total_stages - tab.stages
     if fault != 0.0:
         counts[2] = fault
@@ -274,7 +333,8 @@ def any_crossing(t_new, ynew, q0, p, s, vals, spec, g):
     for e in range(events.shape[0]):
         if crossing(events[e, 3], g[0, e], g[1, e]):
             return True
-    g[0, :] = g[1, :]
+    for e in range(events.shape[0]):
+        g[0, e] = g[1, e]
     return False
 
 
@@ -297,10 +357,13 @@ def record_events(t_old, t_new, y, ynew, coef, q0, p, s, vals, spec, g, hits, ev
         n_ev += 1
         terminal = spec.events[e, 4]
         if terminal > 0.0 and hits[e] >= terminal:
-            span = t_new - t_old
-            ynew[:] = dense_value(y, coef, (t_e - t_old) / span) if t_e != t_new else ynew
+            if t_e != t_new:
+                y_e = dense_value(y, coef, (t_e - t_old) / (t_new - t_old))
+                for j in range(N):
+                    ynew[j] = y_e[j]
             return ev, n_ev, t_e, True
-    g[0, :] = g[1, :]
+    for e in range(spec.events.shape[0]):
+        g[0, e] = g[1, e]
     return ev, n_ev, t_new, False
 
 
@@ -321,7 +384,7 @@ def record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows, n_
     return rows, n_rows, pending
 
 
-@njit
+@njit(inline="always")
 def needs_dense(t_old, t_new, spec, pending):
     """Whether the step needs its dense output (events to check, or an output time inside)."""
     if spec.events.shape[0]:
@@ -374,7 +437,57 @@ def start(state0, p, spec, tab, k, y, q0, s, out, vals, g):
     sample(spec.t0, y, q0, p, s, vals, spec.n_probes)
     rows = push(rows, 0, -1.0, spec.t0, s, vals, spec.n_probes)
     g_values(spec.events, spec.t0, s, vals, g[0])
-    return rows, rhs(spec.t0, y, q0, p, s, out, k[0])
+    return rows, evaluate(spec.t0, y, q0, p, s, out, k, 0)
+
+
+@njit
+def local_records(p, spec, config, tab):
+    """Borrowed views (no reference counts, see :func:`~rigidmotion.compiled._loop.borrowed`) of
+    the run's arrays, which the caller owns for the whole run: the records the loop passes
+    around, and in a batch the arrays every thread shares, are never reference-counted."""
+    spec = RunSpec(spec.t0, spec.t_end, spec.first_step, spec.adaptive, spec.max_steps, spec.record_steps,
+                   borrowed(spec.output_times), borrowed(spec.events), spec.n_probes)  # fmt: skip
+    config = StepConfig(borrowed(config.rtol), borrowed(config.atol), config.norm, config.error_order,
+                        config.min_step, config.max_step, config.beta1, config.beta2, config.beta3,
+                        config.safety, config.min_factor, config.max_factor, config.reject_max)  # fmt: skip
+    tab = TableauRecord(borrowed(tab.a), borrowed(tab.b), borrowed(tab.c), borrowed(tab.e),
+                        borrowed(tab.e_low), borrowed(tab.dense_pt), tab.stages, tab.total_stages, tab.fsal,
+                        tab.has_low, tab.end_stage)  # fmt: skip
+    return borrowed(p), spec, config, tab
+
+
+@njit
+def work_size(n_stages, n_probes, n_events):
+    """Entries of the store that holds a run's work arrays (see :func:`work_arrays`)."""
+    return n_stages * N + 6 * N + 4 + NP + MODEL_OUTPUTS + n_probes + 3 * n_events + 3
+
+
+@njit
+def work_arrays(store, n_stages, n_probes, n_events):
+    """The run's work arrays as borrowed views of ``store`` (which the caller keeps alive):
+    ``k, y, ytmp, ynew, err_vec, work (2, N), q0, s, out, vals, g (2, n_events), hits, counts``."""
+    base = n_stages * N
+    k = part(store, 0, (n_stages, N))
+    y, ytmp = part(store, base, (N,)), part(store, base + N, (N,))
+    ynew, err_vec = part(store, base + 2 * N, (N,)), part(store, base + 3 * N, (N,))
+    work = part(store, base + 4 * N, (2, N))
+    base += 6 * N
+    q0, s = part(store, base, (4,)), part(store, base + 4, (NP,))
+    base += 4 + NP
+    out, vals = part(store, base, (MODEL_OUTPUTS,)), part(store, base + MODEL_OUTPUTS, (n_probes,))
+    base += MODEL_OUTPUTS + n_probes
+    g, hits = part(store, base, (2, n_events)), part(store, base + 2 * n_events, (n_events,))
+    counts = part(store, base + 3 * n_events, (3,))
+    return k, y, ytmp, ynew, err_vec, work, q0, s, out, vals, g, hits, counts
+
+
+@njit(inline="always")
+def quiet_step(t_old, t_new, spec, pending):
+    """Whether an accepted step needs nothing of :func:`after_step` (no events, no output time
+    inside, no record): the common step of a run that records only its end."""
+    if spec.events.shape[0] or spec.record_steps or t_new == spec.t_end:
+        return False
+    return not needs_dense(t_old, t_new, spec, pending)
 
 
 @njit
@@ -386,21 +499,20 @@ def integrate(state0, p, spec, config, tab):
     events found ``index, t, s, probes``; ``info`` (``INFO_SIZE``) status, accepted
     and rejected steps, nfev, the time reached (or of the failure) and the fault code.
     """
-    k = np.zeros((tab.total_stages, N))
-    y, q0, s, out = np.zeros(N), np.zeros(4), np.zeros(NP), np.zeros(MODEL_OUTPUTS)
-    vals = np.zeros(spec.n_probes)
-    ytmp, ynew, err_vec = np.zeros(N), np.zeros(N), np.zeros(N)
-    n_events = spec.events.shape[0]
-    g, hits = np.zeros((2, n_events)), np.zeros(n_events)
+    p, spec, config, tab = local_records(p, spec, config, tab)
+    store = np.zeros(work_size(tab.total_stages, spec.n_probes, spec.events.shape[0]))
+    k, y, ytmp, ynew, err_vec, work, q0, s, out, vals, g, hits, counts = work_arrays(
+        store, tab.total_stages, spec.n_probes, spec.events.shape[0]
+    )
     ev = np.empty((2, 2 + NP + spec.n_probes))
-    cnt, counts = np.zeros(4, dtype=np.int64), np.zeros(3)
+    cnt = np.zeros(4, dtype=np.int64)
     cnt[0] = 1
     rows, counts[2] = start(state0, p, spec, tab, k, y, q0, s, out, vals, g)
     counts[1] = 1
     t, t_end = spec.t0, spec.t_end
     status = int(Status.MODEL_FAULT.value) if counts[2] != 0.0 else 0
     if status == 0:
-        h = start_step(t, t_end, y, q0, p, s, out, k, config, ytmp, ynew, spec, counts)
+        h = start_step(t, t_end, y, q0, p, s, out, k, config, ytmp, spec, counts)
     err1 = err2 = 1.0
     n_acc = 0
     f_valid = True
@@ -410,15 +522,10 @@ def integrate(state0, p, spec, config, tab):
             break
         if six_dof:
             begin_step(y, q0, k[0], f_valid)
-        if not f_valid:
-            counts[1] += 1
-            counts[2] = rhs(t, y, q0, p, s, out, k[0])
-            if counts[2] != 0.0:
-                status = int(Status.MODEL_FAULT.value)
-                break
         h, h_try, t_new, err, rejected, status, t_fail = take_step(
-            t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, spec.adaptive, counts
-        )
+            t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, work, spec.adaptive,
+            1 if f_valid else 0, counts,
+        )  # fmt: skip
         if status:
             t = t_fail
             break
@@ -426,17 +533,24 @@ def integrate(state0, p, spec, config, tab):
             factor = accept_factor(err, err1, err2, config)
             err2, err1 = err1, err
             h = next_step(h, h_try, factor, rejected, config)
-        rows, ev, t_stop, status = after_step(t, t_new, h_try, y, ynew, q0, p, s, out, vals, k, tab, spec, g,
-                                              hits, rows, ev, cnt, counts)  # fmt: skip
-        if status == int(Status.MODEL_FAULT.value):
-            break
+        t_stop = t_new
+        cnt[3] = 0
+        if not quiet_step(t, t_new, spec, cnt[2]):
+            rows, ev, t_stop, status = after_step(t, t_new, h_try, y, ynew, q0, p, s, out, vals, k, tab, spec,
+                                                  g, hits, rows, ev, cnt, counts)  # fmt: skip
+            if status == int(Status.MODEL_FAULT.value):
+                break
         f_valid = tab.fsal or (cnt[3] == 1 and tab.end_stage >= 0)
         if f_valid:
-            k[0, :] = k[tab.stages - 1 if tab.fsal else tab.end_stage, :]
-        y[:] = ynew
+            last = tab.stages - 1 if tab.fsal else tab.end_stage
+            for j in range(N):
+                k[0, j] = k[last, j]
+        for j in range(N):
+            y[j] = ynew[j]
         t = t_stop
         n_acc += 1
     info = np.array([float(status), float(n_acc), counts[0], counts[1], t, counts[2]])
+    keep_alive(store)  # the borrowed views are not used after this
     return rows[: cnt[0]].copy(), ev[: cnt[1]].copy(), info
 
 
@@ -456,5 +570,6 @@ def integrate_batch(states, params, spec, config, tab):
         r, e, body_info = integrate(states[i], params[i], spec, config, tab)
         rows[i] = r
         events[i] = e
-        info[i, :] = body_info
+        for j in range(INFO_SIZE):
+            info[i, j] = body_info[j]
     return rows, events, info
