@@ -74,6 +74,11 @@ def _step_config(n: int, groups: Any, rtol: Any, atol: Any, options: dict[str, A
 
 
 def _unit_quaternions(q: np.ndarray, name: str) -> None:
+    if q.ndim == 1:  # one state: plain floats are several times faster than NumPy reductions
+        w, x, y, z = q.tolist()
+        n2 = w * w + x * x + y * y + z * z
+        if abs(n2 - 1.0) <= _UNIT_TOLERANCE:
+            return
     n2 = np.sum(q * q, axis=-1)
     bad = np.abs(n2 - 1.0) > _UNIT_TOLERANCE
     if np.any(bad):
@@ -92,7 +97,8 @@ def check_states(states: Any, name: str, n_state: int, batch: bool) -> np.ndarra
     shape = f"(N, {n_state})" if batch else f"({n_state},)"
     if array.shape[-1:] != (n_state,) or array.ndim != (2 if batch else 1):
         raise InvalidValueError(f"{name} must have shape {shape}, got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
+    # A finite sum means finite entries (the full check runs only when the sum is not finite).
+    if not math.isfinite(array.sum()) and not np.all(np.isfinite(array)):
         raise InvalidValueError(f"{name} must be finite, got non-finite values")
     if n_state == 13:
         _unit_quaternions(array[..., 6:10], name)

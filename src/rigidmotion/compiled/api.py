@@ -189,7 +189,7 @@ def _parameters(params: Any) -> np.ndarray:
             raise InvalidTypeError(f"params must be an array of real numbers, got {params!r}") from None
         if p.ndim != 1:
             raise InvalidValueError(f"params must be one-dimensional, got shape {p.shape}")
-    if not math.isfinite(float(np.sum(p))) and not np.all(np.isfinite(p)):
+    if not math.isfinite(p.sum()) and not np.all(np.isfinite(p)):
         bad = np.flatnonzero(~np.isfinite(p)).tolist()
         raise InvalidValueError(f"params must be finite, got non-finite entries at {bad}")
     return p
