@@ -96,7 +96,7 @@ def test_three_dof_body_equals_the_core_body():
 
 # ====================================================================== 6-DoF
 def test_six_dof_body_equals_the_core_body():
-    body = RigidBody(_initial(), _forces, _inertia, "RK4")
+    body = RigidBody(_initial(), _forces, _inertia, "RK4", honourForceLocation=True)
     core = rm.RigidBody(
         to_core(_initial()), lambda t, s: to_core(_forces(t, s)), to_core(_inertia(0, 0)), method="RK4"
     )
@@ -111,7 +111,7 @@ def test_six_dof_body_equals_the_core_body():
 
 
 def test_derivative_equals_the_core_body_derivative():
-    body = RigidBody(_initial(), _forces, _inertia)
+    body = RigidBody(_initial(), _forces, _inertia, honourForceLocation=True)
     core = rm.RigidBody(to_core(_initial()), lambda t, s: to_core(_forces(t, s)), to_core(_inertia(0, 0)))
     d = body.getRigidBodyStateDerivative(0.0, _initial())
     expected = core.derivative(0.0, to_core(_initial()))
@@ -124,15 +124,20 @@ def test_derivative_equals_the_core_body_derivative():
     assert np.allclose(list(d.angularVelocity), list(omega_global), rtol=0, atol=16 * EPS)
 
 
-def test_force_location_is_honoured():
-    """MAPLEAF ignored ForceMomentSystem.location (section 12, item 15): a force F along z
-    at r = (1, 0, 0) from the CG gives the moment r x F = (0, -F, 0)."""
+def test_force_location_is_honoured_on_request():
+    """MAPLEAF ignored ForceMomentSystem.location (section 12, item 15), and its own code
+    relies on it (the launch rail's ForceMomentSystem(F) at the origin means "no moment"),
+    so the layer keeps that by default; honourForceLocation=True moves a force F along z at
+    r = (1, 0, 0) from the CG to the moment r x F = (0, -F, 0), the core's rule."""
     load = ForceMomentSystem(Vector(0, 0, 6.0), location=Vector(1, 0, 0))
-    body = RigidBody(
-        RigidBodyState(), lambda t, s: load, lambda t, s: Inertia(Vector(2, 3, 4), Vector(0, 0, 0), 1.0)
-    )
-    d = body.getRigidBodyStateDerivative(0.0, RigidBodyState())
-    assert list(d.angularAccel) == [0.0, -2.0, 0.0]  # -6 / Iyy, exact
+
+    def body(**options):
+        inertia = Inertia(Vector(2, 3, 4), Vector(0, 0, -1.0), 1.0)
+        return RigidBody(RigidBodyState(), lambda t, s: load, lambda t, s: inertia, **options)
+
+    d = body(honourForceLocation=True).getRigidBodyStateDerivative(0.0, RigidBodyState())
+    assert list(d.angularAccel) == [0.0, -2.0, 0.0]  # r = (1, 0, 1) from the CG: -6 / Iyy, exact
+    assert list(body().getRigidBodyStateDerivative(0.0, RigidBodyState()).angularAccel) == [0.0, 0.0, 0.0]
 
 
 def test_moi_about_another_point_is_moved_to_the_cg():
@@ -161,7 +166,7 @@ def test_inertia_callback_is_called_once_per_evaluation():
 def test_full_inertia_tensor_is_accepted():
     """MAPLEAF supported only a diagonal inertia; a core Inertia with products works."""
     tensor = rm.Inertia.from_products(2.0, rm.Vector(0, 0, 0), (2.0, 3.0, 4.0), (0.5, 0.0, 0.0))
-    body = RigidBody(_initial(), _forces, lambda t, s: tensor, "RK4")
+    body = RigidBody(_initial(), _forces, lambda t, s: tensor, "RK4", honourForceLocation=True)
     core = rm.RigidBody(to_core(_initial()), lambda t, s: to_core(_forces(t, s)), tensor, method="RK4")
     body.timeStep(0.01)
     core.step(0.01)

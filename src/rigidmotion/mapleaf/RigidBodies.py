@@ -6,8 +6,10 @@ The derivative functions delegate to the core bodies' equations
 (an integrator of :func:`~rigidmotion.mapleaf.integratorFactory`, which runs on
 :class:`rigidmotion.integrate.Integrator` with the core bodies' attitude chart).
 
-Compared with MAPLEAF (see ``docs/migrating-from-mapleaf.md``): the force system's
-``location`` and the inertia's ``MOICentroidLocation`` are honoured, the inertia
+Compared with MAPLEAF (see ``docs/migrating-from-mapleaf.md``): the force system acts
+at the CG whatever its ``location`` says, as in MAPLEAF (``honourForceLocation=True``
+moves it from its location instead, the core's rule); the inertia's
+``MOICentroidLocation`` is honoured, the inertia
 callback is called once per evaluation (no finite-difference CG velocity), full
 inertia tensors (a core :class:`rigidmotion.Inertia`) are accepted, and every body
 has a ``startTime``.
@@ -34,7 +36,7 @@ from ..forces import ForceMomentSystem as _CoreForceMomentSystem
 from ..states import RigidBodyState as _CoreState
 from ..vector import Vector as _CoreVector
 from ._statelist import StateList
-from .forceMomentSystem import ForceMomentSystem
+from .forceMomentSystem import ForceMomentSystem, coreAtCG
 from .inertia import Inertia
 from .Integration import integratorFactory
 from .quaternion import Quaternion
@@ -145,8 +147,10 @@ class RigidBody_3DoF:
 class RigidBody(RigidBody_3DoF):
     """A 6-DoF rigid body (the main class).
 
-    ``forceParam(time, state)`` returns a ForceMomentSystem in the body frame (its
-    ``location`` is honoured); ``inertiaParam(time, state)`` returns an Inertia (or a
+    ``forceParam(time, state)`` returns a ForceMomentSystem in the body frame, acting at
+    the CG as in MAPLEAF (MAPLEAF's own code builds ``ForceMomentSystem(F)`` at the origin
+    meaning "no moment"); ``honourForceLocation=True`` moves it from its ``location`` to
+    the CG instead. ``inertiaParam(time, state)`` returns an Inertia (or a
     core :class:`rigidmotion.Inertia`, which may have products of inertia). The state
     is a :class:`~rigidmotion.mapleaf.RigidBodyState` (body-frame angular velocity).
 
@@ -169,7 +173,10 @@ class RigidBody(RigidBody_3DoF):
         discardedTimeStepCallback: Any = None,
         simDefinition: Any = None,
         startTime: float = 0,
+        *,
+        honourForceLocation: bool = False,
     ) -> None:
+        self.honourForceLocation = bool(honourForceLocation)
         super().__init__(
             rigidBodyState, forceParam, inertiaParam, startTime, integrationMethod, discardedTimeStepCallback,
             simDefinition,
@@ -184,12 +191,16 @@ class RigidBody(RigidBody_3DoF):
     def _makeEquations(self) -> Any:
         self._inertiaKey: Any = None
         self._inertiaCore: Any = None
+        self._lastCG: Any = _CoreVector(0.0, 0.0, 0.0)
         return SixDoFEquations(self._coreForce, self._coreInertia)
 
     def _coreForce(self, time: float, state: Any) -> Any:
         value = _evaluate(self.forceFunc, time, state)
         if isinstance(value, ForceMomentSystem):
-            return value._core()
+            # MAPLEAF's meaning: force and moment act at the CG whatever the location says
+            # (its launch rail's ForceMomentSystem(F) "has no moment"). The core equations
+            # evaluate the inertia, which records the CG, before the forces.
+            return coreAtCG(value, self._lastCG, self.honourForceLocation)
         if isinstance(value, _CoreForceMomentSystem):
             return value
         raise CallbackError(
@@ -200,12 +211,14 @@ class RigidBody(RigidBody_3DoF):
     def _coreInertia(self, time: float, state: Any) -> Any:
         value = _evaluate(self.inertiaFunc, time, state)
         if not isinstance(value, Inertia):
+            self._lastCG = (value[0] if isinstance(value, tuple) else value).cg
             return value
         # Converting (and validating) costs more than the rest of an evaluation; the last
         # conversion is reused while the mass properties are the same.
         key = value._cacheKey()
         if key != self._inertiaKey:
             self._inertiaKey, self._inertiaCore = key, value._core()
+        self._lastCG = self._inertiaCore.cg
         return self._inertiaCore
 
     def getRigidBodyStateDerivative(self, time: float, state: Any) -> RigidBodyStateDerivative:
