@@ -34,6 +34,16 @@ ATTITUDE = tuple(f"attitudeQuaternionWrtNed_{c}" for c in "WXYZ")
 needs_source = pytest.mark.skipif(not SOURCE.is_dir(), reason="the published check-case data is not here")
 
 
+def table_sources(case: int) -> list[Path]:
+    """The published files a packaged table was derived from (its ``source:`` header lines).
+
+    The shared folder may hold more simulators' files than a table was made from (it now
+    holds sim_03 and sim_05 too); a table is checked against exactly its own sources.
+    """
+    header = load_nesc_reference(case).header
+    return [SOURCE / line.split()[1] for line in header if line.startswith("source: ")]
+
+
 @pytest.mark.parametrize("case", nesc_reference_cases())
 def test_tables_load_with_every_compared_quantity(case):
     table = load_nesc_reference(case)
@@ -91,7 +101,7 @@ def test_times_match_within_a_microsecond():
 @pytest.mark.parametrize("case", nesc_reference_cases())
 def test_tables_agree_with_the_published_time_histories(case):
     table = load_nesc_reference(case)
-    files = sorted(SOURCE.glob(f"Atmos_{case:02d}_sim_*.csv"))
+    files = table_sources(case)
     runs = []
     for path in files:
         with path.open(newline="") as handle:
@@ -114,7 +124,7 @@ def test_attitude_reference_against_the_published_euler_angles():
     table = load_nesc_reference(3)
     angles = []
     q = table.attitude(30.0)
-    for path in sorted(SOURCE.glob("Atmos_03_sim_*.csv")):
+    for path in table_sources(3):
         with path.open(newline="") as handle:
             row = list(csv.DictReader(handle))[-1]
         roll, pitch, yaw = (math.radians(float(row[f"eulerAngle_deg_{a}"])) for a in ("Roll", "Pitch", "Yaw"))

@@ -48,7 +48,9 @@ def test_every_published_simulator_passes_its_own_comparison(case):
     # Each simulator is inside [min, max] of the published values, so |sim - median| <= spread
     # holds by construction: this checks the file reading, the time matching (sim_06 prints
     # 9.999999999999897 for 10 s) and the attitude from Euler angles, not the physics.
-    files = sorted(SOURCE.glob(f"Atmos_{case:02d}_sim_*.csv"))
+    # The simulators the packaged table was made from (the shared folder may hold more).
+    header = load_nesc_reference(case).header
+    files = [SOURCE / line.split()[1] for line in header if line.startswith("source: ")]
     assert len(files) == 4
     for path in files:
         result = compare_with_reference(case, read_study_csv(path), TIMES, require_all=False)
