@@ -6,6 +6,7 @@ value and what was expected, and they are cheap enough for constructors.
 
 from __future__ import annotations
 
+import inspect
 import math
 from numbers import Real
 from typing import Any
@@ -61,3 +62,35 @@ def finite_array(value: Any, name: str, shape: tuple[int, ...] | None = None) ->
         bad = np.flatnonzero(~np.isfinite(array.ravel()))
         raise NonFiniteError(f"{name} must be finite, got non-finite entries at flat indices {bad.tolist()}")
     return array
+
+
+def check_signature(function: Any, name: str, arguments: str) -> Any:
+    """``function`` if it is callable with the comma-separated positional ``arguments``, else an error.
+
+    ``check_signature(f, "fun", "t, y")`` refuses ``lambda t: ...`` at once, with a message
+    naming the callable and the call it must accept, instead of a bare TypeError from
+    deep inside a run. Callables whose signature Python cannot inspect pass.
+
+    >>> check_signature(lambda t, y: 0.0, "fun", "t, y") is not None
+    True
+    >>> check_signature(lambda t: 0.0, "fun", "t, y")
+    Traceback (most recent call last):
+    ...
+    rigidmotion.errors.InvalidTypeError: fun must be callable as fun(t, y); <lambda> takes (t)
+    """
+    if not callable(function):
+        raise InvalidTypeError(f"{name} must be callable as {name}({arguments}), got {function!r}")
+    try:
+        signature = inspect.signature(function)
+    except (TypeError, ValueError):  # builtins and some extension types
+        return function
+    try:
+        signature.bind(*([None] * len(arguments.split(","))))
+    except TypeError:
+        label = getattr(function, "__qualname__", None) or repr(function)
+        parameters = ", ".join(signature.parameters)
+        raise InvalidTypeError(
+            f"{name} must be callable as {name}({arguments}); {label.split('.')[-1]} takes ({parameters})"
+        ) from None
+    return function
+

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .._validation import positive_float
+from .._validation import check_signature, positive_float
 from ..errors import CallbackError, InvalidTypeError
 from ..forces import ForceMomentSystem
 from ..inertia import Inertia
@@ -93,15 +93,13 @@ class SixDoFEquations:
     __slots__ = ("_constant", "_forces", "_gravity", "_inertia", "_source")
 
     def __init__(self, forces: Any, inertia: Any, gravity: Any = None) -> None:
-        if not callable(forces):
-            raise InvalidTypeError(f"forces must be callable as forces(t, state), got {forces!r}")
-        self._forces = forces
+        self._forces = check_signature(forces, "forces", "t, state")
         self._source = inertia
         self._gravity = _GravityTerm(gravity)
         if isinstance(inertia, Inertia):
             self._constant = _mass_properties(inertia, ZERO_RATE)
             self._inertia = None
-        elif callable(inertia):
+        elif callable(inertia) and check_signature(inertia, "inertia", "t, state"):
             self._constant = None
             self._inertia = inertia
         else:
@@ -198,11 +196,9 @@ class ThreeDoFEquations:
     __slots__ = ("_forces", "_gravity", "_mass", "_mass_fn")
 
     def __init__(self, forces: Any, mass: Any, gravity: Any = None) -> None:
-        if not callable(forces):
-            raise InvalidTypeError(f"forces must be callable as forces(t, state), got {forces!r}")
-        self._forces = forces
+        self._forces = check_signature(forces, "forces", "t, state")
         self._gravity = _GravityTerm(gravity)
-        if callable(mass) and not isinstance(mass, Inertia):
+        if callable(mass) and not isinstance(mass, Inertia) and check_signature(mass, "mass", "t, state"):
             self._mass, self._mass_fn = None, mass
         else:
             self._mass, self._mass_fn = _mass_value(mass, "mass"), None

@@ -20,7 +20,12 @@ def tolerance(value: Any, name: str, n: int, positive: bool) -> float | np.ndarr
     >>> tolerance(1e-6, "rtol", 3, positive=False)
     1e-06
     """
-    array = np.asarray(value, dtype=np.float64) if not isinstance(value, float | int) else None
+    try:
+        array = np.asarray(value, dtype=np.float64) if not isinstance(value, float | int) else None
+    except (TypeError, ValueError):
+        raise InvalidTypeError(
+            f"{name} must be a number or an array of {n} numbers, got {value!r}"
+        ) from None
     bound = "> 0" if positive else ">= 0"
     if array is None or array.ndim == 0:
         number = finite_float(value if array is None else float(array), name)

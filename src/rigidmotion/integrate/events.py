@@ -38,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from .._validation import check_signature
 from ..errors import EventError, InvalidTypeError, InvalidValueError
 
 __all__ = ["EventDetector", "EventOccurrence", "EventSpec", "as_event_specs", "locate_event"]
@@ -66,6 +67,7 @@ class EventSpec:
             return fun
         if not callable(fun):
             raise InvalidTypeError(f"an event must be callable as g(t, y), got {fun!r}")
+        check_signature(fun, "an event g", "t, y")
         terminal = getattr(fun, "terminal", False)
         if isinstance(terminal, bool) or (isinstance(terminal, int | np.integer) and terminal >= 0):
             count = int(terminal)
@@ -87,6 +89,10 @@ def as_event_specs(events: Any) -> tuple[EventSpec, ...]:
         return ()
     if callable(events) or isinstance(events, EventSpec):
         events = [events]
+    if not isinstance(events, list | tuple) and not hasattr(events, "__iter__"):
+        raise InvalidTypeError(
+            f"events must be an event function g(t, y) or a sequence of them, got {events!r}"
+        )
     return tuple(EventSpec.from_function(e) for e in events)
 
 

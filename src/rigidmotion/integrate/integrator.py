@@ -16,7 +16,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._validation import finite_float
+from .._validation import check_signature, finite_float
 from ..errors import CallbackError, IntegrationError, InvalidTypeError, InvalidValueError, NonFiniteError
 from . import _limits, _options
 from .control import (
@@ -184,9 +184,7 @@ class Integrator:
         max_steps: int = DEFAULT_MAX_STEPS,
         begin_step: Callable[[np.ndarray, np.ndarray, bool], bool] | None = None,
     ) -> None:
-        if not callable(fun):
-            raise InvalidTypeError(f"fun must be callable as fun(t, y), got {fun!r}")
-        self._fun = fun
+        self._fun = check_signature(fun, "fun", "t, y")
         self._tableau = tableau = get_tableau(method)
         y = _options.initial_state(y0)
         self._n = n = y.size

@@ -218,6 +218,8 @@ def solve(
     >>> round(float(sol.t_events[0][0]), 10) == round(2 * 10.0 / 9.81, 10), sol.status
     (True, 1)
     """
+    if isinstance(t_span, str) or not hasattr(t_span, "__len__") or len(t_span) != 2:
+        raise InvalidValueError(f"t_span must be a pair (t0, t_end), got {t_span!r}")
     t0 = finite_float(t_span[0], "t_span[0]")
     t_end = finite_float(t_span[1], "t_span[1]")
     if not callable(fun):

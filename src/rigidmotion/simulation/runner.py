@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import finite_float
+from .._validation import check_signature, finite_float
 from ..errors import InvalidTypeError, InvalidValueError, ModelFaultError
 from ..integrate.driver import DriveOptions, LazyDense, Stepping, drive
 from ..integrate.events import EventDetector, EventOccurrence, EventSpec
@@ -176,11 +176,13 @@ class Simulation:
         self.t_end = finite_float(t_end, "t_end")
         if self.t_end == body.time:
             raise InvalidValueError(f"t_end must differ from the body's start time {body.time!r}")
+        if isinstance(events, Event) or callable(events) or not hasattr(events, "__iter__"):
+            raise InvalidTypeError(f"events must be a sequence of Event objects (or g(t, state) callables), "
+                                   f"got {events!r}")  # fmt: skip
         self.events = [_as_event(e) for e in events]
         self.probes = dict(probes or {})
         for name, probe in self.probes.items():
-            if not callable(probe):
-                raise InvalidTypeError(f"probe {name!r} must be callable as probe(t, state), got {probe!r}")
+            check_signature(probe, f"probe {name!r}", "t, state")
         self.output_times = self._check_output_times(output_times)
         self.record_steps = bool(record_steps)
         self.dt = None if dt is None else finite_float(dt, "dt")
@@ -284,6 +286,7 @@ def _as_event(event: Any) -> Event:
 
 
 def _spec(event: Event) -> EventSpec:
+    check_signature(event.function, f"event {event.name!r}", "t, state")
     return EventSpec(event.function, terminal=event.terminal, direction=event.direction)
 
 

@@ -1,0 +1,57 @@
+"""Bad arguments to solve(), bodies and Simulation raise library errors naming the argument."""
+
+from __future__ import annotations
+
+import pytest
+
+from rigidmotion import (
+    ForceMomentSystem,
+    Inertia,
+    RigidBody,
+    RigidBody3DoF,
+    RigidBodyState,
+    RigidBodyState3DoF,
+    Simulation,
+    Vector,
+)
+from rigidmotion.errors import InvalidTypeError, InvalidValueError
+from rigidmotion.integrate import Integrator, solve
+
+
+def _ball(forces=lambda t, s: Vector(0, 0, 0)):
+    return RigidBody3DoF(RigidBodyState3DoF(), forces, 1.0, method="RK4")
+
+
+@pytest.mark.parametrize(
+    ("call", "error", "message"),
+    [
+        (lambda: RigidBody(RigidBodyState(), lambda t, s: ForceMomentSystem(Vector(0, 0, 0)),
+                           Inertia(1.0, Vector(0, 0, 0), (1, 1, 1)), rtol="tight"),
+         InvalidTypeError, r"rtol must be a number or an array of 12 numbers, got 'tight'"),
+        (lambda: solve(lambda t, y: -y, (0,), [1.0]), InvalidValueError, r"t_span must be a pair"),
+        (lambda: solve(lambda t, y: -y, (0, 1), [1.0], events=5), InvalidTypeError, "events must be"),
+        (lambda: solve(lambda t: -1, (0, 1), [1.0]), InvalidTypeError, r"fun\(t, y\); <lambda> takes \(t\)"),
+        (lambda: Integrator(lambda: 0, 0.0, [1.0]), InvalidTypeError, r"fun must be callable as fun\(t, y\)"),
+        (lambda: Simulation(_ball(), 1.0, events=5), InvalidTypeError, "events must be a sequence"),
+        (lambda: _ball(lambda t: Vector(0, 0, 0)), InvalidTypeError,
+         r"forces\(t, state\); <lambda> takes \(t\)"),
+        (lambda: Simulation(_ball(), 1.0, probes={"p": lambda t: 0.0}), InvalidTypeError, "probe 'p' must"),
+        (lambda: Simulation(_ball(), 1.0, events=[lambda t: 0.0]).run(), InvalidTypeError, "event"),
+        (lambda: solve(lambda t, y: -y, (0, 1), [1.0], events=[lambda t: 0.0]), InvalidTypeError,
+         r"an event g must be callable as an event g\(t, y\)"),
+    ],
+)  # fmt: skip
+def test_bad_arguments_raise_library_errors(call, error, message):
+    with pytest.raises(error, match=message):
+        call()
+
+
+def test_partials_and_callable_objects_pass():
+    import functools
+
+    class Decay:
+        def __call__(self, t, y, rate=1.0):
+            return -rate * y
+
+    for fun in (Decay(), functools.partial(lambda t, y, k: -k * y, k=1.0)):
+        assert solve(fun, (0.0, 1.0), [1.0], method="RK4", step=0.5).status == 0
