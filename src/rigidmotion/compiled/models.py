@@ -158,11 +158,12 @@ def standard_model(t: float, s: Any, p: Any, out: Any) -> None:
         else:
             fx, fy, fz = 0.0, 0.0, 0.0
         mx = my = mz = 0.0
-        v = np.sqrt(s[3] * s[3] + s[4] * s[4] + s[5] * s[5])
-        if thrust != 0.0 and v > 0.0:
-            fx += thrust * s[3] / v
-            fy += thrust * s[4] / v
-            fz += thrust * s[5] / v
+        if thrust != 0.0:  # the speed (a square root) only when it is used
+            v = np.sqrt(s[3] * s[3] + s[4] * s[4] + s[5] * s[5])
+            if v > 0.0:
+                fx += thrust * s[3] / v
+                fy += thrust * s[4] / v
+                fz += thrust * s[5] / v
     out[0], out[1], out[2] = fx, fy, fz
     out[3], out[4], out[5] = mx, my, mz
     out[6], out[7], out[8] = gx, gy, gz
