@@ -1,14 +1,20 @@
-"""The compiled engine: ns per 6-DoF RK4 step, Python-callback path ratio, cold and warm start.
+"""The compiled engine: ns per step against minimal numba loops, fixed cost, cold compile, start.
 
 1. One 6-DoF body (uniform gravity, constant-Cd drag in body axes, damping
    moments), fixed-step RK4, through ``simulate_compiled`` with the standard
    model, against a hand-written minimal numba RK4 loop of the same equations (the
-   same attitude chart, no generality, no recording) compiled in this run.
-2. The same body through the Python path (``RigidBody`` with a Python force
+   same attitude chart, no generality, no recording) compiled in this run; the
+   same body with adaptive RK45 (ns per derivative evaluation against the minimal
+   loop's, a proxy: the minimal loop has no step control).
+2. The same for a 3-DoF point mass (uniform gravity, constant-Cd drag).
+3. The same 6-DoF body through the Python path (``RigidBody`` with a Python force
    callback written with the same formulas), per step, as a ratio.
-3. Cold start (empty numba and engine caches, in a fresh process) and warm start
-   (the caches of the cold run) of ``import + first simulate_compiled``.
+4. The fixed cost of a warm 1-step ``simulate_compiled`` run.
+5. Cold compile: each of the standard model's two engines (6-DoF, 3-DoF) and the
+   two minimal loops, each in a fresh process with fresh, empty cache folders; then
+   the warm start of a fresh process (``import + first runs``) on the filled caches.
 
+Timings are medians of interleaved repeats (the machines are shared and loaded).
 Run: ``python benchmarks/bench_compiled.py [--steps N] [--repeats R] [--no-start]``.
 """
 
@@ -17,10 +23,12 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -97,10 +105,38 @@ def minimal_rk4(state, dt, steps):
     return out
 
 
+@njit(cache=True)
+def _minimal_rhs3(y, dy):
+    fx, fy, fz = drag_force(RHO, -y[3], -y[4], -y[5], CD * AREA)
+    dy[0], dy[1], dy[2] = y[3], y[4], y[5]
+    dy[3], dy[4], dy[5] = fx / MASS + G[0], fy / MASS + G[1], fz / MASS + G[2]
+
+
+@njit(cache=True)
+def minimal_rk4_3dof(state, dt, steps):
+    """A minimal fixed-step RK4 loop of the 3-DoF point mass, returning the final 6-state."""
+    y = state.copy()
+    k = np.zeros((4, 6))
+    tmp = np.zeros(6)
+    for _ in range(steps):
+        _minimal_rhs3(y, k[0])
+        for i in range(6):
+            tmp[i] = y[i] + 0.5 * dt * k[0, i]
+        _minimal_rhs3(tmp, k[1])
+        for i in range(6):
+            tmp[i] = y[i] + 0.5 * dt * k[1, i]
+        _minimal_rhs3(tmp, k[2])
+        for i in range(6):
+            tmp[i] = y[i] + dt * k[2, i]
+        _minimal_rhs3(tmp, k[3])
+        for i in range(6):
+            y[i] += dt / 6.0 * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
+    return y
+
+
 def _params() -> np.ndarray:
     return StandardModel(mass=MASS, inertia=J6, gravity_values=G, density=RHO, cd=CD, area=AREA,
-                         length=LENGTH,
-                         damping=DAMPING).vector()  # fmt: skip
+                         length=LENGTH, damping=DAMPING).vector()  # fmt: skip
 
 
 def _python_forces(t: float, s: tuple) -> ForceMomentSystem:
@@ -111,62 +147,58 @@ def _python_forces(t: float, s: tuple) -> ForceMomentSystem:
     return ForceMomentSystem(Vector(fx, fy, fz), moment=Vector(*m))
 
 
-def _best(function, repeats: int) -> float:
-    times = []
+def interleaved(variants: dict, repeats: int) -> dict:
+    """Median wall time (s) of each variant, the variants timed in turn ``repeats`` times."""
+    times: dict = {name: [] for name in variants}
     for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
+        for name, function in variants.items():
+            start = time.perf_counter()
+            function()
+            times[name].append(time.perf_counter() - start)
+    return {name: statistics.median(values) for name, values in times.items()}
+
+
+def _relative(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1.0)))
 
 
 def single_body(steps: int, repeats: int) -> None:
     dt = 1e-4
     p, s0 = _params(), np.array(list(STATE))
-    run = lambda: simulate_compiled(standard_model, s0, p, steps * dt, method="RK4", dt=dt,  # noqa: E731
-                                    record_steps=False, max_steps=steps + 1)  # fmt: skip
-    res = run()  # compile or load from the cache
-    minimal = minimal_rk4(s0, dt, steps)
-    diff = float(np.max(np.abs(res.states[-1] - minimal) / np.maximum(np.abs(minimal), 1.0)))
-    engine = _best(run, repeats) / steps * 1e9
-    hand = _best(lambda: minimal_rk4(s0, dt, steps), repeats) / steps * 1e9
-    print(f"single 6-DoF body, RK4, {steps} steps (best of {repeats}):")
-    print(f"  compiled engine (standard model): {engine:8.1f} ns/step")
-    print(f"  minimal hand-written numba loop:  {hand:8.1f} ns/step")
-    print(
-        f"  ratio engine / minimal:           {engine / hand:8.2f}  "
-        f"(target <= 2; final states differ by {diff:.1e})"
-    )
+    s3 = s0[0:6].copy()
+    opts = {"record_steps": False, "max_steps": steps + 1, "progress": False}
+    rk4 = lambda: simulate_compiled(standard_model, s0, p, steps * dt, method="RK4", dt=dt, **opts)  # noqa: E731
+    rk45 = lambda: simulate_compiled(standard_model, s0, p, steps * dt, method="RK45", rtol=1e-10,  # noqa: E731
+                                     atol=1e-10, max_step=10 * dt, **opts)  # fmt: skip
+    rk4_3 = lambda: simulate_compiled(standard_model, s3, p, steps * dt, six_dof=False, method="RK4",  # noqa: E731
+                                      dt=dt, **opts)  # fmt: skip
+    res, res45, res3 = rk4(), rk45(), rk4_3()  # compile or load from the cache
+    diff6 = _relative(res.states[-1], minimal_rk4(s0, dt, steps))
+    diff3 = _relative(res3.states[-1], minimal_rk4_3dof(s3, dt, steps))
+    t = interleaved({"rk4": rk4, "min6": lambda: minimal_rk4(s0, dt, steps), "rk45": rk45,
+                     "rk4_3": rk4_3, "min3": lambda: minimal_rk4_3dof(s3, dt, steps)}, repeats)  # fmt: skip
+    ns = {name: value / steps * 1e9 for name, value in t.items()}
+    per_fev = t["rk45"] / res45.nfev * 1e9
+    print(f"single body, {steps} steps of {dt} s (medians of {repeats} interleaved repeats):")
+    print(f"  6-DoF RK4, compiled engine (standard model): {ns['rk4']:8.1f} ns/step")
+    print(f"  6-DoF RK4, minimal hand-written numba loop:  {ns['min6']:8.1f} ns/step")
+    print(f"  6-DoF RK4, engine / minimal:                 {ns['rk4'] / ns['min6']:8.2f}  (target <= 2; "
+          f"final states differ by {diff6:.1e})")  # fmt: skip
+    per_step = t["rk45"] / res45.n_accepted * 1e9
+    print(f"  6-DoF RK45 (max_step 10 dt, {res45.n_accepted} steps): {per_step:8.1f} ns/step, "
+          f"{per_fev:.1f} ns per evaluation = {per_fev / (ns['min6'] / 4):.2f}x the minimal RK4 loop's")
+    print(f"  3-DoF RK4, compiled engine (standard model): {ns['rk4_3']:8.1f} ns/step")
+    print(f"  3-DoF RK4, minimal hand-written numba loop:  {ns['min3']:8.1f} ns/step")
+    print(f"  3-DoF RK4, engine / minimal:                 {ns['rk4_3'] / ns['min3']:8.2f}  (target <= 2; "
+          f"final states differ by {diff3:.1e})")  # fmt: skip
     inertia = Inertia(MASS, Vector(0, 0, 0), ((J6[0], 0, 0), (0, J6[3], 0), (0, 0, J6[5])))
-    n_py = max(steps // 50, 200)
+    n_py = max(steps // 100, 200)
     body = RigidBody(STATE, _python_forces, inertia, method="RK4", gravity=Vector(*G), first_step=dt)
     start = time.perf_counter()
     body.advance_to(n_py * dt)
     python = (time.perf_counter() - start) / n_py * 1e9
-    print(
-        f"  Python-callback path (RigidBody): {python:8.1f} ns/step"
-        f"  -> compiled is {python / engine:.0f}x faster"
-    )
-
-
-_START = (
-    "import time; t = time.perf_counter(); import numpy as np;"
-    "from rigidmotion.compiled import StandardModel, simulate_compiled, standard_model;"
-    "p = StandardModel(mass=1.0, cd=0.5, area=0.01).vector();"
-    "simulate_compiled(standard_model, [0,0,0,10,0,50,1,0,0,0,0.1,0,0], p, 1.0, method='RK45');"
-    "simulate_compiled(standard_model, [0,0,0,10,0,50], p, 1.0, six_dof=False, method='RK4', dt=0.01);"
-    "print(time.perf_counter() - t)"
-)
-
-
-def start_times() -> None:
-    with tempfile.TemporaryDirectory() as folder:
-        env = dict(os.environ, NUMBA_CACHE_DIR=folder, RIGIDMOTION_CACHE_DIR=folder)
-        times = [float(subprocess.run([sys.executable, "-c", _START], env=env, capture_output=True, text=True,
-                                      check=True).stdout) for _ in range(2)]  # fmt: skip
-    print("start of a fresh process (import + first 6-DoF RK45 and 3-DoF RK4 runs):")
-    print(f"  cold (empty caches): {times[0]:6.2f} s")
-    print(f"  warm (cached):       {times[1]:6.2f} s   (cold / warm = {times[0] / times[1]:.0f})")
+    print(f"  6-DoF RK4, Python-callback path (RigidBody): {python:8.1f} ns/step  -> compiled is "
+          f"{python / ns['rk4']:.0f}x faster")  # fmt: skip
 
 
 def fixed_cost(repeats: int) -> None:
@@ -182,10 +214,54 @@ def fixed_cost(repeats: int) -> None:
           "target <= 50 us)")  # fmt: skip
 
 
+_IMPORTS = ("import sys, time; sys.path.insert(0, {here!r}); import numpy as np;"
+            "from rigidmotion.compiled import StandardModel, simulate_compiled, standard_model;"
+            "import bench_compiled as b; p = b._params(); s = np.array(list(b.STATE));"
+            "t = time.perf_counter();")  # fmt: skip
+_COMPILE = {
+    "engine, 6-DoF": "simulate_compiled(standard_model, s, p, 1e-3, method='RK4', dt=1e-4, progress=False)",
+    "engine, 3-DoF": "simulate_compiled(standard_model, s[:6], p, 1e-3, six_dof=False, method='RK4', dt=1e-4,"
+                     " progress=False)",
+    "minimal loop, 6-DoF": "b.minimal_rk4(s, 1e-4, 10)",
+    "minimal loop, 3-DoF": "b.minimal_rk4_3dof(s[:6].copy(), 1e-4, 10)",
+}
+_START = ("simulate_compiled(standard_model, s, p, 1.0, method='RK45');"
+          "simulate_compiled(standard_model, s[:6], p, 1.0, six_dof=False, method='RK4',"
+          " dt=0.01)")  # fmt: skip
+
+
+def _in_fresh_process(code: str, folder: str) -> float:
+    env = dict(os.environ, NUMBA_CACHE_DIR=folder, RIGIDMOTION_CACHE_DIR=folder)
+    here = str(Path(__file__).resolve().parent)
+    script = _IMPORTS.format(here=here) + code + "; print(time.perf_counter() - t)"
+    done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
+    return float(done.stdout.split()[-1])
+
+
+def start_times() -> None:
+    """Cold compile of each engine and minimal loop in its own fresh cache; then a warm start."""
+    cold = {}
+    for name, code in _COMPILE.items():
+        with tempfile.TemporaryDirectory() as folder:
+            cold[name] = _in_fresh_process(code, folder)
+    print("cold compile, each in a fresh process with empty caches (first call after the imports):")
+    for name, seconds in cold.items():
+        print(f"  {name:20s} {seconds:7.2f} s")
+    for kind in ("6-DoF", "3-DoF"):
+        ratio = cold[f"engine, {kind}"] / cold[f"minimal loop, {kind}"]
+        print(f"  {kind} engine / minimal loop: {ratio:6.1f}  (target <= 2)")
+    with tempfile.TemporaryDirectory() as folder:
+        first = _in_fresh_process(_START, folder)
+        warm = _in_fresh_process(_START, folder)
+    print("start of a fresh process (first 6-DoF RK45 and 3-DoF RK4 runs, after the imports):")
+    print(f"  cold (empty caches): {first:6.2f} s")
+    print(f"  warm (cached):       {warm:6.2f} s   (target < 1 s)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--steps", type=int, default=200_000)
-    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--steps", type=int, default=50_000)
+    parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--no-start", action="store_true", help="skip the cold/warm start measurement")
     args = parser.parse_args()
     single_body(args.steps, args.repeats)
