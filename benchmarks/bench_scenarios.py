@@ -1,0 +1,133 @@
+"""Scenario-level speed: ``rigidmotion run`` and ``rigidmotion montecarlo`` of the built-in sounding rocket.
+
+1. ``run``: the integration of the built-in example (``ScenarioRun.run()``, the engine
+   already loaded, as the CLI's printed run time measures it) on the compiled engine
+   and on the Python path, medians of interleaved repeats; target (issue 12): the
+   compiled integration at most 20 ms warm.
+2. ``montecarlo``: the whole command (``python -m rigidmotion montecarlo``: draws,
+   validation of every dispersed scenario, the runs, rows, Parquet parts, merge) with
+   a few dispersions, warm (engines compiled), on the default process executor, against
+   the same dispersed runs through the batch engine directly (one
+   ``simulate_batch`` call on every core, the scenarios built beforehand);
+   targets: 1000 runs in at most 10 s on 2 cores and at most 1.5x the batch engine.
+
+Run: ``python benchmarks/bench_scenarios.py [--runs N] [--repeats R]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from rigidmotion.compiled import pad_parameters, simulate_batch
+from rigidmotion.examples import load_example, write_example
+from rigidmotion.montecarlo.chunks import validated_scenario
+from rigidmotion.montecarlo.dispersions import apply_dispersions
+from rigidmotion.simulation.engines import compiled_arguments, load_engine
+
+DISPERSIONS = """
+["body.mass"]
+kind = "normal"
+std = 0.2
+
+["initial.euler_deg.1"]
+kind = "uniform"
+low = 3.0
+high = 5.0
+
+["environment.wind.velocities.2.0"]
+kind = "normal"
+std = 2.0
+"""
+
+
+def bench_run(repeats: int) -> None:
+    scenario = load_example("sounding-rocket")
+    times: dict[str, list[float]] = {"compiled": [], "python": []}
+    for _ in range(repeats):
+        for engine in times:
+            run = scenario.build()
+            run.simulation.engine = engine
+            _choice, plan = run.simulation.choose_engine()
+            if plan is not None:
+                load_engine(plan)
+            start = time.perf_counter()
+            result = run.run()
+            times[engine].append(time.perf_counter() - start)
+            assert result.engine == engine
+    compiled, python = (statistics.median(times[k]) for k in ("compiled", "python"))
+    print(f"run, built-in sounding rocket ({result.steps} steps), medians of {repeats}:")
+    print(f"  compiled engine  {compiled * 1e3:8.2f} ms   (target <= 20 ms)")
+    print(f"  Python path      {python * 1e3:8.2f} ms   python / compiled = {python / compiled:.1f}")
+
+
+def _direct(folder: Path, runs: int, dispersions: dict) -> float:
+    """The same dispersed runs through one simulate_batch call (scenarios built before the clock)."""
+    scenario = load_example("sounding-rocket")
+    plans, simulation = [], None
+    for index in range(runs):
+        rng = np.random.default_rng(np.random.SeedSequence(0, spawn_key=(index,)))
+        data, _ = apply_dispersions(scenario.data, dispersions, rng)
+        run = validated_scenario(data, scenario.source, list(dispersions)).build()
+        simulation = run.simulation
+        plans.append(simulation.choose_engine()[1])
+    arguments = compiled_arguments(simulation, plans[0])
+    states = np.array([p.state for p in plans])
+    params = pad_parameters([p.params for p in plans])
+    simulate_batch(plans[0].model, states[:2], params[:2], simulation.t_end, **arguments)  # warm
+    start = time.perf_counter()
+    simulate_batch(plans[0].model, states, params, simulation.t_end, **arguments)
+    return time.perf_counter() - start
+
+
+def bench_montecarlo(runs: int, repeats: int) -> None:
+    from rigidmotion.montecarlo.cli import load_dispersions
+
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        write_example("sounding-rocket", folder)
+        scenario_file = next(folder.glob("*.toml"))
+        (folder / "dispersions.toml").write_text(DISPERSIONS)
+        dispersions = load_dispersions(str(folder / "dispersions.toml"))
+
+        def command(n: int, name: str) -> float:
+            out = folder / f"{name}.parquet"
+            start = time.perf_counter()
+            words = ["montecarlo", str(scenario_file), "--runs", str(n), "--dispersions",
+                     str(folder / "dispersions.toml"), "-o", str(out), "--quiet"]  # fmt: skip
+            subprocess.run([sys.executable, "-m", "rigidmotion", *words], check=True, capture_output=True,
+                           env=os.environ)  # fmt: skip
+            return time.perf_counter() - start
+
+        command(8, "warm")  # compiles or loads the engines
+        cli_times, direct_times = [], []
+        for k in range(repeats):
+            cli_times.append(command(runs, f"ensemble{k}"))
+            direct_times.append(_direct(folder, runs, dispersions))
+    cli, direct = statistics.median(cli_times), statistics.median(direct_times)
+    cores = os.cpu_count()
+    print(f"montecarlo, sounding rocket, {runs} runs, 3 dispersions, {cores} cores, medians of {repeats}:")
+    print(f"  rigidmotion montecarlo (whole command)  {cli:7.2f} s   (target <= 10 s for 1000 runs)")
+    print(f"  batch engine directly (simulate_batch)  {direct:7.2f} s")
+    print(f"  ratio command / batch engine            {cli / direct:7.2f}    (target <= 1.5)")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=1000)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    bench_run(max(5, args.repeats))
+    bench_montecarlo(args.runs, args.repeats)
+
+
+if __name__ == "__main__":
+    main()
