@@ -109,3 +109,21 @@ def test_load_refuses_other_extensions_and_missing_files(tmp_path):
     binary.write_bytes(b"\xff\xfe\x00\x81")
     with pytest.raises(MotorFileError, match="not a UTF-8 text file"):
         load_motors(binary)
+
+
+def test_a_scenario_thrust_curve_from_a_motor_file(tmp_path):
+    from rigidmotion.errors import ScenarioError
+    from rigidmotion.scenario import load_scenario
+
+    (tmp_path / "A1.eng").write_text("A1 29 124 6 0.05 0.12 Maker\n0.0 0.0\n1.0 100.0\n2.0 0.0\n")
+    (tmp_path / "rocket.toml").write_text(
+        '[body]\nkind = "3dof"\nmass = 1.0\n[end]\nt_end = 1.0\nground_impact = false\n'
+        '[[forces]]\ntype = "thrust"\ncurve = "A1.eng"\n'
+    )
+    run = load_scenario(tmp_path / "rocket.toml").build()
+    (thrust,) = run.thrusts
+    assert thrust.magnitude(0.5) == 50.0  # halfway up the linear ramp to 100 N, exact
+    (tmp_path / "bad.eng").write_text("A1 29 124 6 0.05 0.12 Maker\n0.0 x\n")
+    (tmp_path / "bad.toml").write_text((tmp_path / "rocket.toml").read_text().replace("A1.eng", "bad.eng"))
+    with pytest.raises(ScenarioError, match=r"forces\[0\]\.curve: cannot read 'bad.eng'.*thrust must be"):
+        load_scenario(tmp_path / "bad.toml")

@@ -173,13 +173,22 @@ def check_forces(data: dict, add: Callable[[str, str], None], source: Source, re
             _check_thrust(force, key, kind, body_cg, add, source, resources)
 
 
+def _motor_curve(path: Any) -> ThrustCurve:
+    """The thrust curve of a RASP ``.eng`` or RockSim ``.rse`` file's only motor."""
+    from ..motors import load_motor
+
+    return load_motor(path).curve
+
+
 def _check_thrust(force: dict, key: str, kind: str | None, body_cg: list[float],
                   add: Callable[[str, str], None], source: Source, resources: dict) -> None:  # fmt: skip
     inline = force["time"] is not None or force["thrust"] is not None
     if force["curve"] is not None and inline:
         add(f"{key}.curve", "give the thrust curve once: curve (a file) or time and thrust arrays, not both")
     elif force["curve"] is not None:
-        curve = _read(source, force["curve"], f"{key}.curve", add, ThrustCurve.from_csv)
+        motor = str(force["curve"]).lower().endswith((".eng", ".rse"))
+        reader = _motor_curve if motor else ThrustCurve.from_csv
+        curve = _read(source, force["curve"], f"{key}.curve", add, reader)
         resources["curves"][key] = curve
     elif force["time"] is None or force["thrust"] is None:
         if not _rejected(resources, f"{key}.time") and not _rejected(resources, f"{key}.thrust"):

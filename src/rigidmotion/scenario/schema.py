@@ -242,7 +242,8 @@ FORCES = ArrayOf(Union("type", {
                    minimum=-1e6),
     }),
     "thrust": Table({
-        "curve": Key("path", "CSV file of (time since ignition s, thrust N) rows"),
+        "curve": Key("path", "CSV file of (time since ignition s, thrust N) rows, or a RASP .eng or "
+                     "RockSim .rse motor file (its only motor's curve; give propellant_mass as well)"),
         "time": Key("numbers", "thrust curve times since ignition (instead of curve)", "s", minimum=0.0,
                     maximum=MAX_TIME),
         "thrust": Key("numbers", "thrust at each time (instead of curve)", "N", minimum=0.0,
