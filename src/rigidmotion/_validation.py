@@ -6,6 +6,7 @@ value and what was expected, and they are cheap enough for constructors.
 
 from __future__ import annotations
 
+import difflib
 import inspect
 import math
 from numbers import Real
@@ -94,3 +95,13 @@ def check_signature(function: Any, name: str, arguments: str) -> Any:
         ) from None
     return function
 
+
+def did_you_mean(name: Any, allowed: list[str] | tuple[str, ...]) -> str:
+    """``" did you mean 'x'?"`` for the closest allowed name, or ``""`` (difflib)."""
+    if not isinstance(name, str):
+        return ""
+    lowered = {a.lower(): a for a in allowed}
+    if name.lower() in lowered:
+        return f" did you mean {lowered[name.lower()]!r}?"
+    close = difflib.get_close_matches(name.lower(), list(lowered), n=1, cutoff=0.6)
+    return f" did you mean {lowered[close[0]]!r}?" if close else ""

@@ -55,3 +55,11 @@ def test_partials_and_callable_objects_pass():
 
     for fun in (Decay(), functools.partial(lambda t, y, k: -k * y, k=1.0)):
         assert solve(fun, (0.0, 1.0), [1.0], method="RK4", step=0.5).status == 0
+
+
+def test_a_method_name_in_the_wrong_case_gets_a_suggestion():
+    from rigidmotion.errors import UnknownNameError
+    from rigidmotion.integrate import get_tableau
+
+    with pytest.raises(UnknownNameError, match=r"unknown integration method 'rk4'; did you mean 'RK4'\?"):
+        get_tableau("rk4")

@@ -173,7 +173,8 @@ def test_unknown_method_lists_the_valid_ones():
     data["integrator"]["method"] = "RK5"
     line = only_problem(data)
     assert line.startswith(
-        "rocket.toml: integrator.method: unknown integration method 'RK5'; valid names are "
+        "rocket.toml: integrator.method: unknown integration method 'RK5'; did you mean 'RK45'? "
+        "valid names are "
     )
     for info in methods():
         assert info.name in line

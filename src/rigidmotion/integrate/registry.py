@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+from .._validation import did_you_mean
 from ..errors import InvalidTypeError, InvalidValueError, UnknownNameError
 from .tableau import ButcherTableau
 
@@ -90,7 +91,9 @@ def get_tableau(method: str | ButcherTableau) -> ButcherTableau:
     tableau = _TABLEAUS.get(_ALIASES.get(method, method))
     if tableau is None:
         valid = sorted([*_TABLEAUS, *_ALIASES])
-        raise UnknownNameError(f"unknown integration method {method!r}; valid names are {', '.join(valid)}")
+        hint = did_you_mean(method, valid)
+        names = ", ".join(valid)
+        raise UnknownNameError(f"unknown integration method {method!r};{hint} valid names are {names}")
     return tableau
 
 

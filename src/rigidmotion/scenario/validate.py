@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import copy
 import datetime
-import difflib
 import itertools
 import math
 import reprlib
@@ -24,6 +23,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from .._validation import did_you_mean
 from .schema import KINDS, SCHEMA, ArrayOf, Key, Table, Union
 
 __all__ = ["EXCERPT_LENGTH", "Problem", "check_schema", "did_you_mean", "excerpt", "toml_type"]
@@ -54,17 +54,6 @@ def toml_type(value: Any) -> str:
     if isinstance(value, datetime.date | datetime.time):
         return "date-time"
     return type(value).__name__
-
-
-def did_you_mean(name: Any, allowed: list[str] | tuple[str, ...]) -> str:
-    """``" did you mean 'x'?"`` for the closest allowed name, or ``""`` (difflib)."""
-    if not isinstance(name, str):
-        return ""
-    lowered = {a.lower(): a for a in allowed}
-    if name.lower() in lowered:
-        return f" did you mean {lowered[name.lower()]!r}?"
-    close = difflib.get_close_matches(name.lower(), list(lowered), n=1, cutoff=0.6)
-    return f" did you mean {lowered[close[0]]!r}?" if close else ""
 
 
 #: Longest excerpt of a value (or of a file's content) that a message quotes.
