@@ -45,7 +45,8 @@ def test_wgs84_and_check_case_constants():
     assert c.WGS84_AUTHALIC_RADIUS == 6371007.1809  # TR8350.2 Table 3.3, R2
     # NASA/TM-2015-218675 Table 73 and the initial-conditions workbook
     assert c.NESC_J2 == 0.00108262982
-    assert c.NESC_SPHERE_RADIUS == 20902255.199 * 0.3048
+    # The published simulators start cases 4-5 at 20,932,254.5305 ft from the centre, 30,000 ft up.
+    assert c.NESC_SPHERE_RADIUS == 20902254.5305 * 0.3048
     # the study's a in feet (Table 73 prints 20925646.32546 ft): 6378137 / 0.3048 to 7e-7 ft
     assert abs(c.WGS84_SEMI_MAJOR_AXIS / c.FT - 20925646.32546) < 1e-6
 

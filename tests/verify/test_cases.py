@@ -35,7 +35,7 @@ def test_there_are_ten_cases_and_only_1_to_3_have_reference_values():
 def test_earth_models():
     assert check_case(4).earth is NESC_SPHERICAL_EARTH and NESC_SPHERICAL_EARTH.rotation_rate == 0.0
     assert check_case(5).earth is NESC_ROTATING_SPHERICAL_EARTH
-    assert NESC_SPHERICAL_EARTH.radius == NESC_SPHERE_RADIUS == 20902255.199 * FT
+    assert NESC_SPHERICAL_EARTH.radius == NESC_SPHERE_RADIUS == 20902254.5305 * FT
     assert all(check_case(n).earth is NESC_WGS84_EARTH for n in (1, 2, 3, 6, 7, 8, 9, 10))
 
 

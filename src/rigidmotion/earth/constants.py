@@ -17,9 +17,11 @@ Sources
   6-Degree-of-Freedom Flight Vehicle Simulations* (NESC-RP-12-00770, 2015), Vol. II,
   Table 73 "Atmospheric check-cases": the same a, 1/f, GM and omega as WGS-84, but
   J2 = 0.00108262982 (truncated; :data:`NESC_J2`). The spherical Earth of
-  check-cases 4 and 5 has R = 20,902,255.199 ft (:data:`NESC_SPHERE_RADIUS`, the value
-  of the study's initial-conditions workbook); Table 73 lists the WGS-84 equal-area
-  radius R2 = 6 371 007.1809 m = 20,902,254.5305 ft for it (see ``docs/earth.md``).
+  check-cases 4 and 5 has R = 20,902,254.5305 ft (:data:`NESC_SPHERE_RADIUS`): the WGS-84
+  equal-area radius R2 = 6 371 007.1809 m of Table 73, and where every published
+  simulator starts (20,932,254.5305 ft from the centre at 30,000 ft). The workbook's
+  20,902,255.199 ft is the same metric radius converted with 3.28084 ft/m instead of
+  the exact 0.3048 m/ft (see ``docs/earth.md``).
 * **Units**: the international foot is exactly 0.3048 m (1959 agreement; NIST SP 811,
   Appendix B). The slug is 1 lbf s^2/ft = 0.45359237 kg x 9.80665 / 0.3048
   = 14.593902937... kg; :data:`SLUG` is 14.59390294 kg, the factor given with the
@@ -87,5 +89,5 @@ WGS84_AUTHALIC_RADIUS = 6371007.1809
 # ---------------------------------------------------------------- NASA check-cases
 NESC_J2 = 0.00108262982
 """J2 of the check-cases' WGS-84 Earth (NASA/TM-2015-218675 Vol. II, Table 73)."""
-NESC_SPHERE_RADIUS = 20902255.199 * FT
-"""Radius of the check-cases' spherical Earth (cases 4 and 5), 20,902,255.199 ft, in m."""
+NESC_SPHERE_RADIUS = 20902254.5305 * FT
+"""Radius of the check-cases' spherical Earth (cases 4 and 5), 20,902,254.5305 ft = 6,371,007.1809 m."""

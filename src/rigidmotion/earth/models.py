@@ -312,7 +312,7 @@ WGS84_EARTH = EllipsoidalEarth()
 """The rotating WGS-84 ellipsoid with EGM96 J2 gravity."""
 
 NESC_SPHERICAL_EARTH = SphericalEarth(radius=NESC_SPHERE_RADIUS, mu=WGS84_GM, rotation_rate=0.0)
-"""NASA check-case 4: non-rotating sphere, R = 20,902,255.199 ft, inverse-square gravity."""
+"""NASA check-case 4: non-rotating sphere, R = 20,902,254.5305 ft, inverse-square gravity."""
 NESC_ROTATING_SPHERICAL_EARTH = SphericalEarth(
     radius=NESC_SPHERE_RADIUS, mu=WGS84_GM, rotation_rate=WGS84_ROTATION_RATE
 )

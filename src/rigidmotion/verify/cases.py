@@ -38,10 +38,10 @@ Winds (NED components, relative to the Earth):
   t = 0 with the sphere at rest on the Earth). See ``docs/verification.md``.
 
 Earth radius of cases 4 and 5: :data:`~rigidmotion.earth.NESC_SPHERE_RADIUS`,
-20,902,255.199 ft (the study's initial-conditions workbook, as in the issue); the
-published ``sim_06`` files of cases 4 and 5 start at ECI x = 20,932,254.5305 ft, i.e.
-they used the WGS-84 equal-area radius R2 = 20,902,254.5305 ft (Table 73 in a colleague's
-transcription). Altitudes are measured from the same sphere either way.
+20,902,254.5305 ft = 6,371,007.1809 m, the WGS-84 equal-area radius R2 of Table 73, where
+every published simulator starts (ECI x = 20,932,254.5305 ft at 30,000 ft); the
+initial-conditions workbook's 20,902,255.199 ft is the same metric radius converted with
+3.28084 ft/m.
 """
 
 from __future__ import annotations
