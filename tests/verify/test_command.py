@@ -28,11 +28,14 @@ def test_verify_1_2_3_passes_and_writes_the_trajectories(tmp_path, capsys):
     assert "FAIL" not in out
 
 
-def test_cases_without_reference_are_run_and_reported_but_not_judged(tmp_path, capsys):
-    status = main(["9", "-o", str(tmp_path)])
+def test_asking_to_judge_a_case_without_reference_fails_unless_no_compare(tmp_path, capsys):
+    assert main(["9", "--no-output"]) == 1
+    captured = capsys.readouterr()
+    assert "check-case 9 has no reference data to judge it against; add --no-compare" in captured.err
+    status = main(["9", "--no-compare", "-o", str(tmp_path)])
     out = capsys.readouterr().out
     assert status == 0
-    assert "verify: 0 of 0 compared check-cases pass" in out
+    assert "verify: flew 1 check-cases (not judged: --no-compare)" in out
     assert "no reference" in out and "check-case 9:" not in out
     columns = read_study_csv(tmp_path / "Atmos_09_rigidmotion.csv")
     # sea level, 1000 ft/s east and 1000 ft/s up at t = 0 (the published initial state)

@@ -124,6 +124,9 @@ def configure_parser(parser: argparse.ArgumentParser) -> argparse.ArgumentParser
         help=f"folder for the trajectories, created if needed (default: {DEFAULT_OUTPUT_DIR})",
     )
     parser.add_argument("--no-output", action="store_true", help="do not write trajectory files")
+    parser.add_argument("--no-compare", action="store_true",
+                        help="fly the cases and print their states without judging them (needed to name a "
+                             "case that has no reference data)")  # fmt: skip
     parser.add_argument("--damping-rates", choices=DAMPING_RATES, default="air",
                         help="body rates of the damping moments (case 3): relative to the air mass, as the "
                              "study's brick model defines them (default), or inertial")  # fmt: skip
@@ -182,10 +185,19 @@ def run_from_args(args: argparse.Namespace, out: TextIO | None = None, err: Text
           file=out)  # fmt: skip
     if folder is not None:
         print(f"\ntrajectories (study columns, every {SAMPLE_INTERVAL:g} s) written to {folder}", file=out)
+    if getattr(args, "no_compare", False):
+        print(f"verify: flew {len(runs)} check-cases (not judged: --no-compare)", file=out)
+        return 0
     compared = [r for r in runs if r.comparison is not None]
     failed = [r.case.number for r in compared if not r.comparison.passed]
     summary = f"{len(compared) - len(failed)} of {len(compared)} compared check-cases pass"
     print(f"verify: {summary}" + (f"; failed: {', '.join(map(str, failed))}" if failed else ""), file=out)
+    unjudged = [r.case.number for r in runs if r.comparison is None] if args.cases else []
+    if unjudged:
+        names = ", ".join(map(str, unjudged))
+        print(f"rigidmotion verify: check-case {names} has no reference data to judge it against; add "
+              "--no-compare to fly it without a verdict", file=err)  # fmt: skip
+        return 1
     return 1 if failed else 0
 
 
