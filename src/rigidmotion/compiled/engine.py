@@ -54,8 +54,9 @@ _MARKERS = {
 }
 _KEY_LINE = "# rigidmotion engine key: "
 _ENGINES: dict[tuple[Any, Any, bool], ModuleType] = {}
-# Seconds a cold compile of one engine takes on the reference machine (benchmarks/bench_compiled.py).
-_COMPILE_SECONDS = 20
+# Seconds a cold compile of one engine takes on the reference machine (benchmarks/bench_compiled.py:
+# 74-89 s on 2 shared cores at load 3, about 40 s unloaded).
+_COMPILE_SECONDS = 60
 
 
 def cache_folder() -> Path:
