@@ -185,8 +185,9 @@ def single_body(steps: int, repeats: int) -> None:
     print(f"  6-DoF RK4, engine / minimal:                 {ns['rk4'] / ns['min6']:8.2f}  (target <= 2; "
           f"final states differ by {diff6:.1e})")  # fmt: skip
     per_step = t["rk45"] / res45.n_accepted * 1e9
+    ratio = per_fev / (ns["min6"] / 4)
     print(f"  6-DoF RK45 (max_step 10 dt, {res45.n_accepted} steps): {per_step:8.1f} ns/step, "
-          f"{per_fev:.1f} ns per evaluation = {per_fev / (ns['min6'] / 4):.2f}x the minimal RK4 loop's")
+          f"{per_fev:.1f} ns per evaluation = {ratio:.2f}x the minimal RK4 loop's")  # fmt: skip
     print(f"  3-DoF RK4, compiled engine (standard model): {ns['rk4_3']:8.1f} ns/step")
     print(f"  3-DoF RK4, minimal hand-written numba loop:  {ns['min3']:8.1f} ns/step")
     print(f"  3-DoF RK4, engine / minimal:                 {ns['rk4_3'] / ns['min3']:8.2f}  (target <= 2; "
@@ -220,8 +221,10 @@ _IMPORTS = ("import sys, time; sys.path.insert(0, {here!r}); import numpy as np;
             "t = time.perf_counter();")  # fmt: skip
 _COMPILE = {
     "engine, 6-DoF": "simulate_compiled(standard_model, s, p, 1e-3, method='RK4', dt=1e-4, progress=False)",
-    "engine, 3-DoF": "simulate_compiled(standard_model, s[:6], p, 1e-3, six_dof=False, method='RK4', dt=1e-4,"
-                     " progress=False)",
+    "engine, 3-DoF": (
+        "simulate_compiled(standard_model, s[:6], p, 1e-3, six_dof=False, method='RK4', dt=1e-4, "
+        "progress=False)"
+    ),
     "minimal loop, 6-DoF": "b.minimal_rk4(s, 1e-4, 10)",
     "minimal loop, 3-DoF": "b.minimal_rk4_3dof(s[:6].copy(), 1e-4, 10)",
 }
