@@ -6,7 +6,8 @@ unknown names) into one :class:`~rigidmotion.errors.ScenarioError`; a valid
 :class:`Scenario` builds and runs the simulation it describes. The keys are listed
 in ``docs/scenarios.md``.
 
->>> scenario = parse_scenario('[body]\\nkind = "3dof"\\nmass = 2.0\\n[end]\\nt_end = 5.0', "drop.toml")
+>>> text = '[body]\\nkind = "3dof"\\nmass = 2.0\\n[initial]\\nposition = [0, 0, 100]\\n[end]\\nt_end = 5.0'
+>>> scenario = parse_scenario(text, "drop.toml")
 >>> scenario.kind, scenario.data["integrator"]["method"]
 ('3dof', 'RK45')
 """
