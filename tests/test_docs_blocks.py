@@ -20,10 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 #: Blocks that need context their page does not give yet (issue 13): strict xfail, so
 #: that fixing one fails this list until it is removed from it.
-KNOWN_FAILING = {
-    "daveml.md:9", "environment.md:104", "integrators.md:8", "migrating-from-mapleaf.md:148",
-    "montecarlo.md:6", "montecarlo.md:148", "scenarios.md:9", "scenarios.md:183", "simulation.md:7",
-}  # fmt: skip
+KNOWN_FAILING: set[str] = set()
 FENCE = re.compile(r"(?:<!-- no-run: (?P<reason>[^>]*?) -->\n)?```python\n(?P<code>.*?)```", re.DOTALL)
 
 
