@@ -16,6 +16,7 @@ import importlib.util
 import multiprocessing
 import os
 import signal
+import sys
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any
@@ -54,6 +55,22 @@ def _ignore_interrupts() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def _start_method() -> str:
+    """``"fork"`` (workers inherit the parent: a script needs no ``__main__`` guard), unless this
+    process already started numba's worker threads (it ran a compiled batch itself): forking a
+    process that holds OpenMP threads is unsafe (GNU OpenMP terminates the child), so then
+    ``"forkserver"``, whose workers re-import ``__main__`` (a script needs the guard)."""
+    methods = multiprocessing.get_all_start_methods()
+    numba = sys.modules.get("numba")
+    if numba is not None and "forkserver" in methods:
+        try:
+            numba.threading_layer()  # raises ValueError while no parallel code has run
+            return "forkserver"
+        except ValueError:
+            pass
+    return "fork" if "fork" in methods else "spawn"
+
+
 def _init_worker() -> None:
     """Process-worker initializer: ignore Ctrl-C, and one compiled-engine thread per process.
 
@@ -84,9 +101,7 @@ class ProcessExecutor(Executor):
 
     def imap_unordered(self, function: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
         if self._pool is None:
-            # forkserver, not fork: a parent that ran the compiled batch engine holds OpenMP
-            # threads, and forking such a process is unsafe (GNU OpenMP terminates the child).
-            context = multiprocessing.get_context("forkserver")
+            context = multiprocessing.get_context(_start_method())
             self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_init_worker)
         try:
             yield from _bounded(self._pool.submit, function, items, 2 * self.workers)
