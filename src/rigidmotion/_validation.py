@@ -9,7 +9,9 @@ from __future__ import annotations
 import difflib
 import inspect
 import math
+from functools import partial
 from numbers import Real
+from types import FunctionType, MethodType
 from typing import Any
 
 import numpy as np
@@ -65,6 +67,11 @@ def finite_array(value: Any, name: str, shape: tuple[int, ...] | None = None) ->
     return array
 
 
+_VARARGS = inspect.CO_VARARGS
+# (class, argument count) pairs whose instances' __call__ accepted the call (instances share it).
+_CHECKED_TYPES: set[tuple[type, int]] = set()
+
+
 def check_signature(function: Any, name: str, arguments: str) -> Any:
     """``function`` if it is callable with the comma-separated positional ``arguments``, else an error.
 
@@ -81,12 +88,22 @@ def check_signature(function: Any, name: str, arguments: str) -> Any:
     """
     if not callable(function):
         raise InvalidTypeError(f"{name} must be callable as {name}({arguments}), got {function!r}")
+    count = len(arguments.split(","))
+    code = getattr(function, "__code__", None) if type(function) is FunctionType else None
+    if code is not None and not code.co_kwonlyargcount:  # the common case, ~1 us instead of ~150 us
+        required = code.co_argcount - len(function.__defaults__ or ())
+        if required <= count <= code.co_argcount or (code.co_flags & _VARARGS and required <= count):
+            return function
+    elif (type(function), count) in _CHECKED_TYPES:  # callable objects of a class already checked
+        return function
     try:
         signature = inspect.signature(function)
     except (TypeError, ValueError):  # builtins and some extension types
         return function
     try:
-        signature.bind(*([None] * len(arguments.split(","))))
+        signature.bind(*([None] * count))
+        if code is None and not isinstance(function, type | MethodType | partial):
+            _CHECKED_TYPES.add((type(function), count))
     except TypeError:
         label = getattr(function, "__qualname__", None) or repr(function)
         parameters = ", ".join(signature.parameters)

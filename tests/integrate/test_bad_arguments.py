@@ -63,3 +63,20 @@ def test_a_method_name_in_the_wrong_case_gets_a_suggestion():
 
     with pytest.raises(UnknownNameError, match=r"unknown integration method 'rk4'; did you mean 'RK4'\?"):
         get_tableau("rk4")
+
+
+def test_signature_check_fast_path_matches_inspect():
+    from rigidmotion._validation import check_signature
+
+    def needs_keyword(t, y, *, k):
+        return 0.0
+
+    class Wrong:
+        def __call__(self, t):
+            return 0.0
+
+    for good in (lambda t, y: 0.0, lambda *a: 0.0, lambda t, y, z=1: 0.0, lambda t, *rest: 0.0):
+        assert check_signature(good, "fun", "t, y") is good
+    for bad in (needs_keyword, lambda t: 0.0, lambda t, y, z: 0.0, Wrong(), Wrong()):  # Wrong twice: no cache
+        with pytest.raises(InvalidTypeError, match="fun must be callable as fun"):
+            check_signature(bad, "fun", "t, y")

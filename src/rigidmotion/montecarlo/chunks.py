@@ -196,7 +196,7 @@ def _launch_site_altitude(scenario: Scenario, altitude: Callable[[Vector], float
 def result_columns(result: Any, scenario: Scenario) -> dict[str, Any]:
     """The statistics columns of one run's ``SimulationResult``, from its located events."""
     traj = result.trajectory
-    altitude = scenario.build().environment.altitude
+    altitude = scenario.environment().altitude
     out: dict[str, Any] = {
         "reason": result.reason,
         "t_final_s": float(traj.t[-1]),

@@ -46,7 +46,7 @@ from ..simulation.runner import Simulation
 from ..states import RigidBodyState, RigidBodyState3DoF
 from ..vector import AngularVelocity, Vector
 
-__all__ = ["PROBE_UNITS", "ScenarioRun", "build_run"]
+__all__ = ["PROBE_UNITS", "ScenarioRun", "build_environment", "build_run"]
 
 PROBE_UNITS = {
     "altitude": "m", "airspeed": "m/s", "mach": "-", "dynamic_pressure": "Pa", "density": "kg/m^3",
@@ -70,7 +70,7 @@ class ScenarioRun:
         return self.simulation.run_detailed()
 
 
-def _environment(env: dict, resources: dict) -> Environment:
+def build_environment(env: dict, resources: dict) -> Environment:
     atmosphere_spec, gravity_spec, wind_spec = env["atmosphere"], env["gravity"], env["wind"]
     model = atmosphere_spec["model"]
     if model == "USSA76":
@@ -195,7 +195,7 @@ def build_run(data: dict, resources: dict, metadata: dict[str, Any]) -> Scenario
     body_spec, integrator, end, output = data["body"], data["integrator"], data["end"], data["output"]
     six_dof = body_spec["kind"] == "6dof"
     axes = aero.AIRCRAFT_AXES if body_spec["axes"] == "aircraft" else aero.MAPLEAF_AXES
-    environment = _environment(data["environment"], resources)
+    environment = build_environment(data["environment"], resources)
     blocks, propellants, thrusts = _blocks(data, resources, axes)
     dry = resources.get("dry") or Inertia(body_spec["mass"], Vector(), (1.0, 1.0, 1.0))
     mass: Any = BurningMassModel(dry, propellants) if propellants else dry

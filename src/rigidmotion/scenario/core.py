@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ScenarioError
-from .build import ScenarioRun, build_run
+from .build import ScenarioRun, build_environment, build_run
 from .checks import Source, check_semantics
 from .validate import Problem, check_schema
 
@@ -86,6 +86,12 @@ class Scenario:
         """Build the environment, force models, body and simulation (a fresh set each call)."""
         metadata = {"scenario": self.name, "scenario_source": self._source.name, "body_kind": self.kind}
         return build_run(self._data, self._resources, metadata)
+
+    def environment(self) -> Any:
+        """The scenario's :class:`~rigidmotion.environment.Environment` alone (atmosphere,
+        gravity, wind and altitude model), without building the body: cheaper than
+        :meth:`build` when only altitudes or local conditions are needed."""
+        return build_environment(self._data["environment"], self._resources)
 
     def run(self) -> Any:
         """Build and run; returns the :class:`~rigidmotion.simulation.runner.SimulationResult`."""
