@@ -330,6 +330,8 @@ def _lerp(a: Any, b: Any, f: float, g: float) -> Any:
             result, "_values", tuple(_lerp(x, y, f, g) for x, y in zip(a._values, b._values, strict=True))
         )
         return result
+    if not callable(getattr(a, "fields", None)):
+        raise InvalidTypeError(f"interpolate_states needs states, floats, Vectors or Quaternions, got {a!r}")
     return type(a)(*(_lerp(x, y, f, g) for x, y in zip(a.fields(), b.fields(), strict=True)))
 
 

@@ -68,6 +68,8 @@ class CompositeForces:
 
     def __init__(self, models: Iterable[ForceModel], environment: Environment | None = None,
                  mass: Inertia | MassModel | None = None) -> None:  # fmt: skip
+        if isinstance(models, ForceModel) or not hasattr(models, "__iter__"):
+            raise InvalidTypeError(f"models must be a sequence of ForceModel objects, got {models!r}")
         blocks = tuple(models)
         for block in blocks:
             if not isinstance(block, ForceModel):

@@ -18,7 +18,7 @@ from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any
 
-from ..errors import ScenarioError
+from ..errors import InvalidTypeError, ScenarioError
 from .build import ScenarioRun, build_environment, build_run
 from .checks import Source, check_semantics
 from .validate import Problem, check_schema
@@ -138,6 +138,8 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
     Raises :class:`~rigidmotion.errors.ScenarioError` (listing every problem) for an
     unreadable, malformed or invalid file.
     """
+    if not isinstance(path, str | os.PathLike):
+        raise InvalidTypeError(f"path must be a scenario file path (str or os.PathLike), got {path!r}")
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
