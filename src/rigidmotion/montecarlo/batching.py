@@ -44,8 +44,12 @@ def _run_alone(run: Any) -> Any:
         return exc
 
 
-def run_batched(scenarios: Sequence[Any]) -> list[Any]:
+def run_batched(scenarios: Sequence[Any], record_steps: bool | None = None) -> list[Any]:
     """One ``SimulationResult`` (or the exception its run raised) per scenario, in order.
+
+    ``record_steps=False`` records only the start, the output times, the located events
+    and the end (what an ensemble's rows use); the integration is the same. ``None``
+    keeps each scenario's own setting.
 
     >>> from rigidmotion.examples import load_example
     >>> results = run_batched([load_example("ballistic")] * 2)
@@ -61,6 +65,8 @@ def run_batched(scenarios: Sequence[Any]) -> list[Any]:
     for i, scenario in enumerate(scenarios):
         try:
             run = scenario.build()
+            if record_steps is not None:
+                run.simulation.record_steps = bool(record_steps)
             choice, plan = run.simulation.choose_engine()
         except Exception as exc:
             results[i] = exc

@@ -67,7 +67,7 @@ def run_scenarios(scenarios: Sequence[Scenario]) -> list[Any]:
         One item per scenario, in order: its ``SimulationResult``, or the exception
         its run raised (one failing run does not stop the others).
     """
-    return run_batched(scenarios)
+    return run_batched(scenarios, record_steps=False)  # a row uses the located events and the end only
 
 
 @dataclass(frozen=True)
