@@ -78,6 +78,7 @@ def _direct(folder: Path, runs: int, dispersions: dict) -> float:
         data, _ = apply_dispersions(scenario.data, dispersions, rng)
         run = validated_scenario(data, scenario.source, list(dispersions)).build()
         simulation = run.simulation
+        simulation.record_steps = False  # as the ensemble's runs: start, events and end only
         plans.append(simulation.choose_engine()[1])
     arguments = compiled_arguments(simulation, plans[0])
     states = np.array([p.state for p in plans])
@@ -124,8 +125,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=1000)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--montecarlo-only", action="store_true")
     args = parser.parse_args()
-    bench_run(max(5, args.repeats))
+    if not args.montecarlo_only:
+        bench_run(max(5, args.repeats))
     bench_montecarlo(args.runs, args.repeats)
 
 
