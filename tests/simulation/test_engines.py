@@ -148,3 +148,26 @@ t_end = 200.0
     v, g, h = 2000.0, 9.80665, 86000.0
     crossing = (v - math.sqrt(v * v - 2 * g * h)) / g
     assert 0.0 < run.body.time <= crossing
+
+
+def test_without_numba_auto_runs_on_python_and_says_why(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    blocker = tmp_path / "numba"
+    blocker.mkdir()
+    (blocker / "__init__.py").write_text("raise ImportError('numba is hidden for this test')\n")
+    code = (
+        "from rigidmotion.examples import load_example\n"
+        "from rigidmotion.errors import RigidMotionError\n"
+        "result = load_example('ballistic').run()\n"
+        "print(result.engine, '|', result.engine_reason)\n"
+        "run = load_example('ballistic').build(); run.simulation.engine = 'compiled'\n"
+        "try:\n    run.run()\nexcept RigidMotionError as exc:\n    print('refused |', exc)\n"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")])}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300,
+                         check=True).stdout.splitlines()  # fmt: skip
+    assert out[0].startswith("python | numba is not available (numba is hidden for this test)")
+    assert out[1].startswith("refused | engine='compiled' cannot run: numba is not available")

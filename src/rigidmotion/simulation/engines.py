@@ -21,7 +21,7 @@ events and metadata (``metadata["engine"]`` says which ran).
 from __future__ import annotations
 
 import contextlib
-import importlib.util
+import importlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -76,8 +76,10 @@ def compiled_unavailable() -> str | None:
     real source files, so a package imported from a zip archive runs on the Python path.
     Nothing of :mod:`rigidmotion.compiled` is imported to find out.
     """
-    if importlib.util.find_spec("numba") is None:
-        return "numba is not installed: pip install 'rigidmotion[compiled]'"
+    try:
+        importlib.import_module("numba")
+    except ImportError as exc:  # not installed, or installed and broken
+        return f"numba is not available ({exc}): pip install 'rigidmotion[compiled]'"
     if not Path(__file__).is_file():
         return "rigidmotion is imported from an archive, where numba cannot cache compiled code"
     return None
