@@ -40,5 +40,10 @@ def test_python_block_runs(tmp_path, monkeypatch, page, line, code, reason):
     if reason:
         pytest.skip(reason)
     pytest.importorskip("matplotlib")
-    monkeypatch.chdir(tmp_path)
+    if "../shared/" in code:  # reads the reference data beside the repository, as the page says
+        if not (ROOT.parent / "shared").is_dir():
+            pytest.skip("the shared reference data is not beside the repository")
+        monkeypatch.chdir(ROOT)  # such blocks only read files
+    else:
+        monkeypatch.chdir(tmp_path)
     exec(compile("\n" * (line - 1) + code, str(page), "exec"), {"__name__": "__docs__"})

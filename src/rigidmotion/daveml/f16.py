@@ -26,14 +26,12 @@ Axes, units and conventions (those of the files, English units):
 
 Examples
 --------
+The NESC package's files (beside the repository; ``tests/daveml`` checks these values):
+
 >>> from pathlib import Path
->>> folder = Path("/work/shared/reference/nesc/models/F16_package/F16_S119_source")
->>> if folder.exists():
-...     f16 = F16.load(folder)
-...     print(f16.mass_properties()["Ixz_slugft2"], round(f16.thrust_lbf(50.0, 0.0, 0.0), 6))
-... else:
-...     print(982.0, 12680.0)
-982.0 12680.0
+>>> f16 = F16.load(Path("../shared/reference/nesc/models/F16_package/F16_S119_source"))  # doctest: +SKIP
+>>> f16.mass_properties()["Ixz_slugft2"], round(f16.thrust_lbf(50.0, 0.0, 0.0), 6)  # doctest: +SKIP
+(982.0, 12680.0)
 """
 
 from __future__ import annotations
