@@ -40,15 +40,12 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..forcemodels.formulas import arm_moment
 from .model import DaveModel, load_model
 
 __all__ = ["F16", "F16Loads"]
 
 Vector3 = tuple[float, float, float]
-
-
-def _cross(a: Vector3, b: Vector3) -> Vector3:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 @dataclass(frozen=True)
@@ -104,6 +101,7 @@ class F16:
 
     def aero_coefficients(
         self,
+        *,
         vt_ft_s: float,
         alpha_deg: float,
         beta_deg: float,
@@ -180,14 +178,15 @@ class F16:
     ) -> F16Loads:
         """Total body-axis force and moment about the CG (see the module docstring for the conventions)."""
         c = self.aero_coefficients(
-            vt_ft_s, alpha_deg, beta_deg, p_rad_s, q_rad_s, r_rad_s, elevator_deg, aileron_deg, rudder_deg
-        )
+            vt_ft_s=vt_ft_s, alpha_deg=alpha_deg, beta_deg=beta_deg, p_rad_s=p_rad_s, q_rad_s=q_rad_s,
+            r_rad_s=r_rad_s, elevator_deg=elevator_deg, aileron_deg=aileron_deg, rudder_deg=rudder_deg,
+        )  # fmt: skip
         qs = qbar_lbf_ft2 * self.wing_area_ft2
         force = (qs * c["cx"], qs * c["cy"], qs * c["cz"])
         moment_mrc = (qs * self.span_ft * c["cl"], qs * self.chord_ft * c["cm"], qs * self.span_ft * c["cn"])
         m = self.mass_properties(cg_pct_mac)
         mrc_from_cg = (-m["cg_forward_of_mrc_ft"], -m["cg_right_of_mrc_ft"], -m["cg_below_mrc_ft"])
-        transfer = _cross(mrc_from_cg, force)
+        transfer = arm_moment(*mrc_from_cg, *force)  # the moment r x F of the force at the MRC
         p = self.prop.evaluate({"PWR": power_pct, "ALT": altitude_ft, "RMACH": mach})
         thrust, thrust_moment = (p["FEX"], p["FEY"], p["FEZ"]), (p["TEL"], p["TEM"], p["TEN"])
         total_force = tuple(a + b for a, b in zip(force, thrust, strict=True))
