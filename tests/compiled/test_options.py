@@ -29,10 +29,10 @@ P = StandardModel(mass=1.0).vector()
 
 BAD = [
     ({"rtol": math.nan}, InvalidValueError, "rtol must be finite"),
-    ({"rtol": -1.0}, InvalidValueError, "rtol must be finite and >= 0"),
-    ({"atol": 0.0}, InvalidValueError, "atol must be finite and > 0"),
+    ({"rtol": -1.0}, InvalidValueError, "rtol must be >= 0"),
+    ({"atol": 0.0}, InvalidValueError, "atol must be > 0"),
     ({"atol": 5e-324}, InvalidValueError, "atol must be at least"),
-    ({"atol": [1e-9] * 5}, InvalidValueError, "atol must be a number or 6 numbers"),
+    ({"atol": [1e-9] * 5}, InvalidValueError, r"atol must be a scalar or have shape \(6,\)"),
     ({"rtol": {"spin": 1e-6}}, InvalidValueError, "unknown state group"),
     ({"norm": "l1"}, UnknownNameError, "unknown error norm"),
     ({"min_step": 1.0, "max_step": 0.5}, InvalidValueError, "min_step <= max_step"),

@@ -232,7 +232,7 @@ def test_non_finite_first_derivative_and_wrong_shape():
         ({"method": "RK4", "adaptive": True}, InvalidValueError, "has no error estimate"),
         ({"norm": "l2"}, UnknownNameError, "unknown error norm 'l2'; valid names are max, rms"),
         ({"controller": object()}, InvalidTypeError, "controller must provide accept"),
-        ({"max_step": -1.0}, InvalidValueError, "max_step must be > 0"),
+        ({"max_step": -1.0}, InvalidValueError, "min_step <= max_step and max_step > 0"),
         ({"first_step": 0.0}, InvalidValueError, "first_step must be nonzero"),
         ({"method": "RK99"}, UnknownNameError, "unknown integration method 'RK99'"),
     ],

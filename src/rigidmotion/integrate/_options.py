@@ -77,5 +77,7 @@ def step_limits(min_step: Any, max_step: Any) -> tuple[float, float]:
     low = non_negative_float(min_step, "min_step")
     high = math.inf if max_step == math.inf else finite_float(max_step, "max_step")
     if high <= 0.0 or high < low:
-        raise InvalidValueError(f"max_step must be > 0 and >= min_step, got max_step={max_step!r}")
+        raise InvalidValueError(
+            f"need 0 <= min_step <= max_step and max_step > 0, got min_step={low!r}, max_step={max_step!r}"
+        )
     return low, high

@@ -48,6 +48,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..errors import InvalidTypeError, InvalidValueError, UnknownNameError
+from . import _options
 from .controllers import ConstantController, Controller, IController, filter_factor
 
 __all__ = [
@@ -127,13 +128,9 @@ class StepConfig(NamedTuple):
 
 
 def _tolerance(value: Any, name: str, n: int, positive: bool) -> np.ndarray:
-    try:
-        array = np.array(np.broadcast_to(np.asarray(value, dtype=np.float64), (n,)))
-    except (TypeError, ValueError):
-        raise InvalidValueError(f"{name} must be a number or {n} numbers, got {value!r}") from None
-    bound = "> 0" if positive else ">= 0"
-    if not np.all(np.isfinite(array)) or np.any(array < 0.0) or (positive and np.any(array == 0.0)):
-        raise InvalidValueError(f"{name} must be finite and {bound}, got {value!r}")
+    """``value`` checked by the one tolerance rule (:func:`._options.tolerance`), as ``(n,)`` floats."""
+    checked = _options.tolerance(value, name, n, positive)
+    array = np.full(n, checked) if isinstance(checked, float) else np.array(checked)
     if positive and np.any(array < np.finfo(np.float64).tiny):
         raise InvalidValueError(
             f"{name} must be at least {np.finfo(np.float64).tiny:.3g} (a subnormal tolerance makes the "
@@ -157,16 +154,11 @@ def make_config(n: int, rtol: Any = 1e-6, atol: Any = 1e-9, *, norm: str = "rms"
     >>> make_config(3, rtol=float("nan"))
     Traceback (most recent call last):
     ...
-    rigidmotion.errors.InvalidValueError: rtol must be finite and >= 0, got nan
+    rigidmotion.errors.NonFiniteError: rtol must be finite, got nan
     """
     if norm not in _NORM_CODES:
         raise UnknownNameError(f"unknown error norm {norm!r}; valid names are {', '.join(_NORM_CODES)}")
-    low, high = float(min_step), float(max_step)
-    if not (math.isfinite(low) and low >= 0.0) or math.isnan(high) or high <= 0.0 or high < low:
-        raise InvalidValueError(
-            "need 0 <= min_step <= max_step and max_step > 0, "
-            f"got min_step={min_step!r}, max_step={max_step!r}"
-        )
+    low, high = _options.step_limits(min_step, max_step)
     if controller is None:
         controller = IController() if adaptive else ConstantController()
     if isinstance(controller, ConstantController):

@@ -191,9 +191,6 @@ class Integrator:
         self._shape = (n,)
         self._t = finite_float(t0, "t0")
         self._adaptive = adaptive = _options.mode(adaptive, tableau)
-        rtol = _options.tolerance(rtol, "rtol", n, positive=False)
-        atol = _options.tolerance(atol, "atol", n, positive=True)
-        min_step, max_step = _options.step_limits(min_step, max_step)
         self._first_step = None if first_step is None else self._check_h(first_step, "first_step")
         if controller is None:
             controller = IController() if adaptive else ConstantController()
