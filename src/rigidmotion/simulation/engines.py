@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidValueError, NotCompilable, RigidMotionError
+from ..errors import InvalidValueError, ModelFaultError, NotCompilable, RigidMotionError
 
 __all__ = [
     "ENGINES",
@@ -182,6 +182,11 @@ def compiled_result(simulation: Any, plan: Any, choice: EngineChoice, result: An
     from .runner import SimulationResult, event_record
     from .trajectory import Trajectory
 
+    if result.probes.size and not np.all(np.isfinite(result.probes)):
+        # The compiled probes write NaN where the Python path raises (a probe outside an
+        # atmosphere or wind table whose policy is "raise"): a fault, diagnosed as one.
+        raise ModelFaultError("a compiled probe is not finite at a recorded sample (outside a table whose "
+                              "policy is raise?)")  # fmt: skip
     body = simulation.body
     integrator = body.integrator
     found = []
