@@ -151,8 +151,8 @@ t_end = 200.0
     # Without drag only the probes read the atmosphere: the compiled probes cannot raise, so
     # their non-finite value is a fault too, and the Python path's error is reported.
     no_drag = 'type = "constant_force"\nforce = [0, 0, 0]\nframe = "global"'
-    run = parse_scenario(text.replace('type = "drag"', no_drag).replace("cd = 0.0\nreference_area = 0.01\n", ""))
-    run = run.build()
+    text = text.replace('type = "drag"', no_drag).replace("cd = 0.0\nreference_area = 0.01\n", "")
+    run = parse_scenario(text).build()
     assert run.simulation.choose_engine()[0].engine == "compiled"
     with pytest.raises(TableError, match=r"outside the range \[-5000.0, 86000.0\] m"):
         run.run()
