@@ -253,8 +253,16 @@ def test_the_builtin_scenarios_summaries_agree_on_both_engines(name):
             continue
         b_pos = _prefix_bound(traj, python, scenario, t, traj.position)
         b_vel = _prefix_bound(traj, python, scenario, t, traj.velocity)
-        rate = 9.0 if prefix == "apogee" else abs(float(traj.velocity[-1, 2]))  # ~g for the apogee's vz
-        dt = b_pos / rate + 1e-9 * abs(t)
+        # The apogee is where vz = 0, so its time moves by (error of vz) / |dvz/dt|, with
+        # |dvz/dt| >= 9.0 at the top (gravity 9.81 less at most a small vertical aerodynamic
+        # component while vz = 0); the landing is where z = 0, so by (error of z) / |vz|.
+        if prefix == "apogee":
+            i = int(np.searchsorted(traj.t, t))
+            rate = (traj.velocity[i - 1, 2] - traj.velocity[i, 2]) / (traj.t[i] - traj.t[i - 1])
+            assert rate >= 9.0  # the bound's premise, measured over the step holding the apogee
+            dt = b_vel / 9.0 + 1e-9 * abs(t)
+        else:
+            dt = b_pos / abs(float(traj.velocity[-1, 2])) + 1e-9 * abs(t)
         assert abs(getattr(b, f"{prefix}_time_s") - t) <= dt
         fields = ("apogee_altitude_agl_m", "apogee_altitude_asl_m") if prefix == "apogee" else (
             "landing_east_m", "landing_north_m")  # fmt: skip

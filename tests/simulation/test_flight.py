@@ -119,6 +119,32 @@ def test_inclined_rail_under_constant_thrust_is_the_closed_form(engine, friction
 
 
 @pytest.mark.parametrize("engine", ENGINES)
+def test_rail_friction_takes_the_cross_flow_force_into_the_normal_reaction(engine):
+    # A constant side force F_c across the rail (horizontal, normal to the rail's vertical
+    # plane: a steady cross-flow load) adds to the weight's normal component, at right angles
+    # to it, so the lugs press with m |a_n| = m sqrt((g cos el)^2 + (F_c / m)^2) and
+    # s(t) = a t^2 / 2 with a = F/m - g sin(el) - mu sqrt((g cos el)^2 + (F_c/m)^2).
+    # Friction computed from the weight alone (the old shortcut) would give a larger a.
+    el, az, mass, thrust, side, mu, length = 70.0, 120.0, 2.0, 100.0, 30.0, 0.4, 3.0
+    q = launch_orientation(el, az)
+    u = q.rotate(Vector(0.0, 0.0, 1.0))
+    across = u.cross(Vector(0.0, 0.0, 1.0)).normalized()
+    rail = LaunchRail(u, length, Vector(0.0, 0.0, 1.0), mu)
+    blocks = [ConstantForce(Vector(0.0, 0.0, thrust)), ConstantForce(across * side, frame="global")]
+    body = _rail_body(rail, q, blocks, mass, _env())
+    result = Simulation(body, 10.0, events=[RailExit(rail)], engine=engine).run_detailed()
+    assert (result.engine, result.reason) == (engine, "rail_exit")
+    sin_el, cos_el = math.sin(math.radians(el)), math.cos(math.radians(el))
+    a = thrust / mass - G * sin_el - mu * math.hypot(G * cos_el, side / mass)
+    t_exit = math.sqrt(2.0 * length / a)
+    # Polynomial motion: RK45 and its dense output are exact up to round-off (module docstring).
+    assert result.events[-1]["time"] == pytest.approx(t_exit, rel=1e-12, abs=0.0)
+    traj = result.trajectory
+    expected = np.array([0.0, 0.0, 1.0]) + np.outer(0.5 * a * traj.t**2, list(u))
+    np.testing.assert_allclose(traj.position, expected, rtol=0.0, atol=1e-12 * length)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
 def test_no_sinking_into_the_pad_before_thrust_exceeds_weight(engine):
     # Thrust ramps from 0 to 2 m g over 1 s on a vertical rail: the stop holds the body until
     # t* = 0.5 s (thrust = weight), then a = g (2t - 1), so s = g (t - 1/2)^3 / 3 until 1 s.
