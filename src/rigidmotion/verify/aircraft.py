@@ -46,7 +46,10 @@ from ..errors import InvalidTypeError, InvalidValueError
 from ..forces import ForceMomentSystem
 from ..inertia import Inertia
 from ..vector import Vector
-from .flight import EciFlight, EciVehicle, GeodeticInitialState
+from ..bodies import RigidBody
+from ..simulation.runner import Simulation
+from ..simulation.trajectory import Trajectory
+from .flight import EciFlight, EciVehicle, GeodeticInitialState, sample_times
 
 __all__ = [
     "SEA_LEVEL_DENSITY",
@@ -218,6 +221,10 @@ class F16Forces:
         _, _, loads = self.evaluate(t, state)
         return _system(loads.aero_force_lbf, loads.aero_moment_cg_ftlbf)
 
+    def with_controller(self, controller: F16Controller) -> F16Forces:
+        """The same forces flown by another controller (a segment's, :meth:`F16Flight.run`)."""
+        return F16Forces(self.f16, self.environment, self.earth, controller, self.cg_pct_mac)
+
     def __repr__(self) -> str:
         return f"F16Forces(cg_pct_mac={self.cg_pct_mac!r}, controller={self.controller!r})"
 
@@ -260,6 +267,56 @@ class F16Flight(EciFlight):
         super().__init__(earth, vehicle, initial, atmosphere=atmosphere, method=method, **options)
         self.f16 = f16
         self.forces = F16Forces(f16, self.environment, self.earth, controller, cg_pct_mac)  # type: ignore[assignment]
+
+    def segments(self, duration: float) -> tuple[tuple[float, float], ...]:
+        """The time intervals flown with constant commands: cut at the controller's ``switch_times``."""
+        switches = getattr(self.forces.controller, "switch_times", None)
+        cuts = [t for t in (switches() if switches is not None else ()) if 0.0 < t < duration]
+        bounds = [0.0, *cuts, duration]
+        return tuple(zip(bounds[:-1], bounds[1:], strict=True))
+
+    def run(self, duration: float, sample_interval: float = 0.1) -> Trajectory:
+        """Fly for ``duration`` s from t = 0, recording every ``sample_interval`` s (and at the end).
+
+        The flight is integrated in :meth:`segments`: each from the state where the previous
+        one ended, by the controller's commands inside it (``controller.during(start, end)``),
+        so a command step falls on a step boundary and no Runge-Kutta stage of the steps
+        before it sees the new command, nor any stage after it the old one (the recorded
+        samples use the controller itself, whose steps are right-continuous: at a command
+        time the loads are the new command's, as the published simulators print them).
+        """
+        duration, times = _run_times(duration, sample_interval)
+        segments = self.segments(duration)
+        if len(segments) == 1:
+            return super().run(duration, sample_interval)
+        controller = self.forces.controller
+        state, t_all, rows = self.initial_state(), [], []
+        for start, end in segments:
+            forces = self.forces.with_controller(controller.during(start, end))  # type: ignore[attr-defined]
+            body = RigidBody(state, forces, self.vehicle.inertia, method=self.method, t0=start,
+                             gravity=self.earth.gravity, **self.options)  # fmt: skip
+            inside = [t for t in times if start <= t <= end]
+            part = Simulation(body, end, output_times=inside, record_steps=False).run()
+            for i, t in enumerate(part.t.tolist()):
+                if (not t_all or t > t_all[-1]) and _sampled(t, times):
+                    t_all.append(t)
+                    rows.append(part.state_at(i))
+            if abs(body.time - end) > 1e-9 * max(1.0, end):
+                raise InvalidValueError(f"the segment to t = {end!r} s ended at t = {body.time!r} s")
+            state = body.state
+        return Trajectory.from_states(t_all, rows, metadata={"segments": [list(s) for s in segments]})
+
+
+def _sampled(t: float, times: list[float]) -> bool:
+    return any(abs(t - s) <= 1e-9 * max(1.0, abs(s)) for s in times)
+
+
+def _run_times(duration: float, sample_interval: float) -> tuple[float, list[float]]:
+    duration = finite_float(duration, "duration")
+    interval = finite_float(sample_interval, "sample_interval")
+    if duration <= 0.0 or interval <= 0.0:
+        raise InvalidValueError(f"duration and sample_interval must be > 0, got {duration!r} and {interval!r}")
+    return duration, sample_times(duration, interval)
 
 
 STUDY_STEP = 0.01

@@ -34,9 +34,10 @@ perpendicular to that. Only the comments are wrong; we evaluate the file as writ
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from .._validation import finite_float
 from ..daveml.codegen import scalar_function
@@ -48,23 +49,24 @@ from .aircraft import F16Condition, F16Controls
 
 __all__ = ["CourseLine", "F16ControlLaw", "Step"]
 
-_CLOCK_ROUNDING = 1e-9  # s, see Step
 _FEEDBACK = ("altMsl", "Vequiv", "alpha", "beta", "phi", "theta", "psi", "pb", "qb", "rb")
 _NAVIGATION = ("ownshipN_deg", "ownshipE_deg")
 
 
 @dataclass(frozen=True)
 class Step:
-    """A command that changes at ``at`` (s): ``before`` up to ``at`` included, ``after`` later.
+    """A command that changes at ``at`` (s): ``before`` until ``at``, ``after`` from ``at`` on.
 
-    Left-continuous, so that a fixed step ending exactly at ``at`` (the F-16 flights land
-    on every 0.01 s) is flown wholly with the old command, as the published simulators'
-    samples at ``at`` show (no response yet at 5.0 s in 13.1, 15.0 s in 13.3, 20.0 s in 13.4).
-    Times within 1e-9 s after ``at`` still count as ``at``: a fixed-step integration's clock
-    accumulates rounding (2000 steps of 0.01 s end at 20.000000000000327 s), and 1e-9 s is
-    far below any step.
+    Right-continuous, as the published simulators apply their commands: their samples at
+    ``at`` already hold the new command's surface deflections (check-case 13.1 at 5.0 s:
+    ``sim_04`` and ``sim_05`` print a pitching moment of 175,000 ft lbf, against 0 at
+    4.9 s), while the state, an integral, has not moved yet. A flight integrates the
+    commands piecewise: :meth:`F16ControlLaw.switch_times` are segment boundaries, and each
+    segment is flown with the commands it holds inside (:meth:`F16ControlLaw.during`), so
+    that no Runge-Kutta stage of a step ending at ``at`` sees the new command and every
+    stage of the step starting there does.
 
-    >>> Step(5.0, 10013.0, 10113.0).value(5.0 + 1e-12), Step(5.0, 10013.0, 10113.0).value(5.000001)
+    >>> Step(5.0, 10013.0, 10113.0).value(4.99), Step(5.0, 10013.0, 10113.0).value(5.0)
     (10013.0, 10113.0)
     """
 
@@ -78,7 +80,7 @@ class Step:
 
     def value(self, t: float) -> float:
         """The command at time ``t``."""
-        return self.before if t <= self.at + _CLOCK_ROUNDING else self.after
+        return self.before if t < self.at else self.after
 
 
 def _value(command: float | Step, t: float) -> float:
@@ -99,7 +101,7 @@ class CourseLine:
     (2 ft after the 20 s of check-case 13.4 before its step, which its -10 deg/deg bank gain
     would turn into a 0.2-deg bank that the published simulators do not show).
 
-    ``engaged_after`` (s), when given, feeds no deviation (0) up to that time: in check-case
+    ``engaged_at`` (s), when given, feeds no deviation (0) before that time: in check-case
     13.4 the published simulators fly the first 20 s exactly as in 13.3 (roll rates equal to
     1e-7 deg/s), so their deviation signal was zero before the step, where the distance from
     the line would already have banked the aircraft by a tenth of a degree (the trim's
@@ -111,7 +113,7 @@ class CourseLine:
     longitude_deg: float
     course_deg: float
     offset_ft: float | Step = 0.0
-    engaged_after: float | None = None
+    engaged_at: float | None = None
     _radii: tuple[float, float] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -123,7 +125,7 @@ class CourseLine:
 
     def deviation_ft(self, t: float, latitude_deg: float, longitude_deg: float) -> float:
         """``latOffset``: ft right of the (offset) desired track, at time ``t``."""
-        if self.engaged_after is not None and t <= self.engaged_after + _CLOCK_ROUNDING:
+        if self.engaged_at is not None and t < self.engaged_at:
             return 0.0
         m, n = self._radii
         d_lon = (longitude_deg - self.longitude_deg + 180.0) % 360.0 - 180.0
@@ -133,6 +135,17 @@ class CourseLine:
         chi = math.radians(self.course_deg)
         right = (-math.sin(chi) * north + math.cos(chi) * east) / FT
         return right - _value(self.offset_ft, t)
+
+    def switch_times(self) -> tuple[float, ...]:
+        """The times at which the line's offset or engagement changes (s)."""
+        steps = [self.offset_ft.at] if isinstance(self.offset_ft, Step) else []
+        return tuple(steps + ([] if self.engaged_at is None else [self.engaged_at]))
+
+    def during(self, start: float, end: float) -> CourseLine:
+        """This line with the offset and engagement it has inside ``(start, end)``, held constant."""
+        mid = 0.5 * (start + end)
+        engaged = self.engaged_at is None or mid >= self.engaged_at
+        return replace(self, offset_ft=_value(self.offset_ft, mid), engaged_at=None if engaged else math.inf)
 
 
 class F16ControlLaw:
@@ -179,6 +192,25 @@ class F16ControlLaw:
         self._law = scalar_function(model, self._order, ("el", "ail", "rdr", "PWR"))
         self.course_line = course_line
         self._navigates = all(name in inputs for name in _NAVIGATION)
+
+    def switch_times(self) -> tuple[float, ...]:
+        """Every time at which a command steps (s, sorted, each once): the segment boundaries of a flight."""
+        times = [c.at for c in self.commands.values() if isinstance(c, Step)]
+        if self.course_line is not None:
+            times += self.course_line.switch_times()
+        return tuple(sorted(set(times)))
+
+    def during(self, start: float, end: float) -> F16ControlLaw:
+        """This law with the commands it holds inside ``(start, end)`` as constants.
+
+        ``start`` and ``end`` are consecutive segment boundaries (:meth:`switch_times`), so
+        no command changes inside; the constant is the command's value at the midpoint.
+        """
+        mid = 0.5 * (start + end)
+        law = copy.copy(self)
+        law.commands = {name: _value(command, mid) for name, command in self.commands.items()}
+        law.course_line = None if self.course_line is None else self.course_line.during(start, end)
+        return law
 
     def inputs(self, t: float, k: F16Condition) -> dict[str, float]:
         """Every input given to the model at ``(t, condition)``."""

@@ -21,6 +21,20 @@ test is "our attitude lies in the smallest ball about the reference that holds e
 published simulator". Euler angles themselves are tabulated but not judged (they are the
 attitude again, and amplify small differences near a pole of the angles).
 
+The ECI and ECEF positions and the ECI velocity are compared as vectors
+(:data:`VECTOR_QUANTITIES`): the deviation is the distance ``|ours - median|`` from the
+component-wise median vector, and the "spread" is the diameter of the published
+simulators' vectors (the largest distance between two of them; the table's
+``*DistanceToFarthest_*`` rows). For a scalar that is exactly max - min, so the rule is the
+scalar rule, but it no longer depends on the axes the vector happens to be printed in:
+judged per component, a simulator pair that agrees along one ECI axis by chance (case 11:
+``sim_04`` and ``sim_05``, the only two that print ECI columns, are 4e-4 ft apart along z at
+155 s and 3.3 ft apart in all) leaves no room along that axis, for a position that
+rotates with the Earth through every axis of the inertial frame. NED velocities, body-axis
+loads and rates keep their per-component rules: their axes have a physical meaning (down,
+roll ...). The floor of a vector's distance is that of its components (a print resolution
+of r in each gives at most sqrt(3) r in the distance, below the floors given).
+
 Floors (:data:`FLOORS`) add the resolution of the published values to their spread,
 which matters where the spread is zero or set by print precision
 (latitude stays 0, within 1e-17 deg, in cases 1-8; the north velocity is 0 by symmetry; the
@@ -88,6 +102,7 @@ __all__ = [
     "FLOORS",
     "GAS_CONSTANT_SPREAD",
     "RELATIVE_FLOORS",
+    "VECTOR_QUANTITIES",
     "CaseComparison",
     "Deviation",
     "QuantityComparison",
@@ -107,9 +122,9 @@ _QUANTITIES: dict[str, tuple[str, float]] = {
     "longitude_deg": ("deg", 1e-9),
     **{f"bodyAngularRateWrtEi_deg_s_{a}": ("deg/s", 1e-8) for a in ("Roll", "Pitch", "Yaw")},
     ATTITUDE: ("deg", 1e-6),
-    **{f"eiPosition_ft_{a}": ("ft", 1e-4) for a in _XYZ},
-    **{f"gePosition_ft_{a}": ("ft", 1e-4) for a in _XYZ},
-    **{f"eiVelocity_ft_s_{a}": ("ft/s", 1e-7) for a in _XYZ},
+    "eiPosition_ft": ("ft", 1e-4),
+    "gePosition_ft": ("ft", 1e-4),
+    "eiVelocity_ft_s": ("ft/s", 1e-7),
     "localGravity_ft_s2": ("ft/s^2", 1e-8),
     "altitudeRateWrtMsl_ft_min": ("ft/min", 1e-5),
     "speedOfSound_ft_s": ("ft/s", 1e-7),
@@ -137,6 +152,15 @@ RELATIVE_FLOORS: dict[str, float] = {
 }
 """Floor added to the allowed deviation in proportion to ``|median|``, per quantity."""
 _QUATERNION = "attitudeQuaternionWrtNed_W"
+VECTOR_QUANTITIES: dict[str, tuple[str, str, str]] = {
+    name: tuple(f"{name}_{a}" for a in _XYZ) for name in ("eiPosition_ft", "gePosition_ft", "eiVelocity_ft_s")
+}  # type: ignore[misc]
+"""The vectors judged as vectors: name -> their three component columns (module notes)."""
+_DIAMETER = {
+    "eiPosition_ft": "eiPositionDistanceToFarthest_ft",
+    "gePosition_ft": "gePositionDistanceToFarthest_ft",
+    "eiVelocity_ft_s": "eiVelocityDistanceToFarthest_ft_s",
+}
 _EULER = ("eulerAngle_deg_Roll", "eulerAngle_deg_Pitch", "eulerAngle_deg_Yaw")
 # A sample is "at" a compared time when within 1e-6 s of it (output times are exact
 # decimals; published files print times such as 9.999999999999897).
@@ -249,9 +273,20 @@ def _attitude_point(reference: NescReferenceTable, columns: Mapping[str, Any], t
     return Deviation(t, angle, 0.0, angle, spread, spread + FLOORS[ATTITUDE])
 
 
+def _vector_point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str, t: float) -> Deviation:
+    components = VECTOR_QUANTITIES[name]
+    ours = [value_at(columns, c, t) for c in components]
+    median = [reference.value(c, t).median for c in components]
+    distance = math.dist(ours, median)
+    spread = reference.value(_DIAMETER[name], t).maximum
+    return Deviation(t, distance, 0.0, distance, spread, spread + FLOORS[name])
+
+
 def _point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str, t: float) -> Deviation:
     if name == ATTITUDE:
         return _attitude_point(reference, columns, t)
+    if name in VECTOR_QUANTITIES:
+        return _vector_point(reference, columns, name, t)
     ours = value_at(columns, name, t)
     ref = reference.value(name, t)
     allowed = ref.spread + FLOORS[name] + RELATIVE_FLOORS.get(name, 0.0) * abs(ref.median)
@@ -259,12 +294,12 @@ def _point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str,
 
 
 def _available(columns: Mapping[str, Any], name: str) -> bool:
-    needed = _EULER if name == ATTITUDE else (name,)
+    needed = _EULER if name == ATTITUDE else VECTOR_QUANTITIES.get(name, (name,))
     return all(column in columns for column in needed)
 
 
 def _tabulated(reference: NescReferenceTable, name: str) -> bool:
-    return (_QUATERNION if name == ATTITUDE else name) in reference.quantities
+    return (_QUATERNION if name == ATTITUDE else _DIAMETER.get(name, name)) in reference.quantities
 
 
 def compare_with_reference(
