@@ -14,6 +14,12 @@ model applies (NaN kept). Only the variables the outputs depend on are computed.
 as arrays). The generated code is the single source of both; a test checks both against
 :meth:`~rigidmotion.daveml.DaveModel.evaluate` on the files' check cases.
 
+With ``jit=True`` the source is written, with its tables as array literals, into a module
+in the compiled engine's cache folder (:func:`~rigidmotion.compiled.engine.cache_folder`,
+``$RIGIDMOTION_CACHE_DIR``), named by a digest of its text and of the kernel modules it
+calls, and compiled there with numba's on-disk cache: a process that needs the same model
+loads the machine code instead of compiling it again (:func:`cached_module`).
+
 Ungridded tables (SciPy's triangulation) have no scalar kernel: :func:`model_source`
 refuses them with :class:`~rigidmotion.errors.NotCompilable`.
 
@@ -31,7 +37,12 @@ refuses them with :class:`~rigidmotion.errors.NotCompilable`.
 
 from __future__ import annotations
 
+import hashlib
+import importlib.util
 import math
+import sys
+from pathlib import Path
+from types import ModuleType
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -42,7 +53,7 @@ from .mathml import SCALAR_HELPERS, float_literal, identifier, math_source
 from .model import DaveModel
 from .tables import GriddedTable, grid_lookup
 
-__all__ = ["model_source", "scalar_function"]
+__all__ = ["cached_module", "model_source", "scalar_function"]
 
 
 def _needed(model: DaveModel, outputs: Sequence[str]) -> set[str]:
@@ -124,18 +135,70 @@ def _namespace(tables: dict[str, GriddedTable], jit: bool) -> dict[str, Any]:
     return {"math": math, "grid_lookup": grid_lookup, **helpers, **data}
 
 
+def _array_literal(array: Any) -> str:
+    values = ", ".join(float_literal(v) if array.dtype.kind == "f" else str(int(v)) for v in array.tolist())
+    return f"np.array([{values}], dtype=np.{'float64' if array.dtype.kind == 'f' else 'int64'})"
+
+
+def _module_text(functions: Sequence[tuple[str, dict[str, GriddedTable]]]) -> str:
+    helpers = ", ".join(SCALAR_HELPERS)
+    lines = [
+        '"""Generated from DAVE-ML models by rigidmotion.daveml.codegen.cached_module: do not edit."""',
+        "import math",
+        "",
+        "import numpy as np",
+        "",
+        "from rigidmotion.compiled._jit import njit",
+        "from rigidmotion.daveml.tables import grid_lookup",
+        f"from rigidmotion.daveml.scalar import {helpers}" if helpers else "",
+        "",
+    ]
+    for k, (source, tables) in enumerate(functions):
+        for name, table in tables.items():
+            arrays = ", ".join(_array_literal(a) for a in table.kernel_arrays())
+            lines.append(f"{name}_{k} = ({arrays})")
+        renamed = source
+        for name in sorted(tables, key=len, reverse=True):
+            renamed = renamed.replace(f"{name}[", f"{name}_{k}[")
+        lines += ["", "", "@njit", renamed.replace("def evaluate(", f"def f_{k}(", 1)]
+    return "\n".join(lines) + "\n"
+
+
+def cached_module(functions: Sequence[tuple[DaveModel, Sequence[str], Sequence[str]]]) -> ModuleType:
+    """One generated module holding ``f_0, f_1, ...``: each ``(model, inputs, outputs)`` compiled by numba.
+
+    The module lives in the compiled engine's cache folder, named by the digest of its text
+    and of the kernel sources it calls (:mod:`~rigidmotion.daveml.tables`,
+    :mod:`~rigidmotion.daveml.scalar`), which numba's own cache does not see; numba caches
+    its machine code beside it, so only the first process compiles.
+    """
+    from ..compiled.engine import cache_folder, write_checked  # the compiled engine's cache folder
+
+    text = _module_text([model_source(m, i, o) for m, i, o in functions])
+    digest = hashlib.sha256(text.encode())
+    for module in (scalar, sys.modules[grid_lookup.__module__]):
+        digest.update(Path(module.__file__).read_bytes())  # type: ignore[arg-type]
+    stem = f"rm_daveml_{digest.hexdigest()[:20]}"
+    loaded = sys.modules.get(stem)
+    if loaded is not None:
+        return loaded
+    path = write_checked(cache_folder(), stem, text)
+    spec = importlib.util.spec_from_file_location(stem, path)
+    module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
+    sys.modules[stem] = module
+    spec.loader.exec_module(module)  # type: ignore[union-attr]
+    return module
+
+
 def scalar_function(model: DaveModel, inputs: Sequence[str], outputs: Sequence[str], *,
                     jit: bool = False) -> Callable[..., tuple[float, ...]]:  # fmt: skip
     """The generated function, as plain Python or (``jit=True``) compiled by numba (see the notes)."""
+    if jit:
+        return cached_module([(model, inputs, outputs)]).f_0  # type: ignore[no-any-return]
     source, tables = model_source(model, inputs, outputs)
     namespace = _namespace(tables, jit)
     code = compile(source, f"<daveml {model.name or model.source}>", "exec")
     # Safe to execute: the text holds only our identifiers (identifier()), float literals (repr)
     # and the operators and helpers of math_source; nothing from the file is pasted in verbatim.
     exec(code, namespace)
-    function = namespace["evaluate"]
-    if jit:
-        from ..compiled._jit import njit  # the one module that touches numba
-
-        return njit(function, cache=False)  # type: ignore[no-any-return]  # exec'd source: no file to cache
-    return function  # type: ignore[no-any-return]
+    return namespace["evaluate"]  # type: ignore[no-any-return]
