@@ -46,14 +46,14 @@ from types import ModuleType
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from ..errors import NotCompilable
+from ..errors import InvalidTypeError, NotCompilable
 from . import scalar
 from .errors import DaveMLError
 from .mathml import SCALAR_HELPERS, float_literal, identifier, math_source
 from .model import DaveModel
 from .tables import GriddedTable, grid_lookup
 
-__all__ = ["cached_module", "model_source", "scalar_function"]
+__all__ = ["cached_module", "model_source", "scalar_function", "use_jit"]
 
 
 def _needed(model: DaveModel, outputs: Sequence[str]) -> set[str]:
@@ -188,6 +188,15 @@ def cached_module(functions: Sequence[tuple[DaveModel, Sequence[str], Sequence[s
     sys.modules[stem] = module
     spec.loader.exec_module(module)  # type: ignore[union-attr]
     return module
+
+
+def use_jit(jit: bool | None) -> bool:
+    """``jit`` as given, or (None) whether numba is installed: the default of the F-16's models."""
+    if jit is None:
+        return importlib.util.find_spec("numba") is not None
+    if not isinstance(jit, bool):
+        raise InvalidTypeError(f"jit must be True, False or None, got {jit!r}")
+    return jit
 
 
 def scalar_function(model: DaveModel, inputs: Sequence[str], outputs: Sequence[str], *,

@@ -41,7 +41,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..forcemodels.formulas import arm_moment
-from .codegen import scalar_function
+from .codegen import cached_module, scalar_function, use_jit
 from .model import DaveModel, load_model
 
 __all__ = ["F16", "PACKAGE_DIR", "F16Loads"]
@@ -81,9 +81,12 @@ class F16:
     ----------
     aero, prop, inertia : DaveModel
         ``F16_aero.dml``, ``F16_prop.dml`` and ``F16_inertia.dml``.
+    jit : bool, optional
+        Evaluate the generated code compiled by numba (True), as Python (False) or, by
+        default, compiled when numba is installed (:func:`~rigidmotion.daveml.codegen.use_jit`).
     """
 
-    def __init__(self, aero: DaveModel, prop: DaveModel, inertia: DaveModel) -> None:
+    def __init__(self, aero: DaveModel, prop: DaveModel, inertia: DaveModel, *, jit: bool | None = None) -> None:
         self.aero, self.prop, self.inertia = aero, prop, inertia
         constants = aero.evaluate(
             {
@@ -103,20 +106,27 @@ class F16:
         self.chord_ft = constants["cbar"]
         self._mass_properties: dict[float, dict[str, float]] = {}
         # the generated straight-line code of the two models (daveml.codegen): the same values
-        # as evaluate(), several times faster (tests/daveml/test_codegen.py)
-        self._aero = scalar_function(aero, _AERO_INPUTS, _COEFFICIENTS)
-        self._prop = scalar_function(prop, _PROP_INPUTS, _PROP_OUTPUTS)
+        # as evaluate(), several times faster (tests/daveml/test_codegen.py); compiled by numba
+        # (cached on disk) when it is installed, unless jit=False: 6 us per aero evaluation
+        # against 240 us, the same bits (tests/daveml/test_codegen.py)
+        self.jit = use_jit(jit)
+        if self.jit:
+            module = cached_module([(aero, _AERO_INPUTS, _COEFFICIENTS), (prop, _PROP_INPUTS, _PROP_OUTPUTS)])
+            self._aero, self._prop = module.f_0, module.f_1
+        else:
+            self._aero = scalar_function(aero, _AERO_INPUTS, _COEFFICIENTS)
+            self._prop = scalar_function(prop, _PROP_INPUTS, _PROP_OUTPUTS)
 
     @classmethod
-    def packaged(cls) -> F16:
+    def packaged(cls, *, jit: bool | None = None) -> F16:
         """The F-16 package shipped with rigidmotion (``daveml/data/F16``, see its README)."""
-        return cls.load(PACKAGE_DIR)
+        return cls.load(PACKAGE_DIR, jit=jit)
 
     @classmethod
-    def load(cls, directory: str | os.PathLike[str]) -> F16:
+    def load(cls, directory: str | os.PathLike[str], *, jit: bool | None = None) -> F16:
         """Load the three models from the folder holding ``F16_{aero,prop,inertia}.dml``."""
         folder = Path(directory)
-        return cls(*(load_model(folder / f"F16_{part}.dml") for part in ("aero", "prop", "inertia")))
+        return cls(*(load_model(folder / f"F16_{part}.dml") for part in ("aero", "prop", "inertia")), jit=jit)
 
     def aero_coefficients(
         self,

@@ -40,7 +40,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 
 from .._validation import finite_float
-from ..daveml.codegen import scalar_function
+from ..daveml.codegen import scalar_function, use_jit
 from ..daveml.model import DaveModel
 from ..earth.constants import FT
 from ..earth.models import EarthModel
@@ -160,10 +160,13 @@ class F16ControlLaw:
         feedback. Inputs left out keep the file's value (its ``initialValue``).
     course_line : CourseLine, optional
         Source of ``latOffset`` (``F16_control.dml`` only).
+    jit : bool, optional
+        Run the law's generated code compiled by numba (default: when numba is installed;
+        :func:`~rigidmotion.daveml.codegen.use_jit`).
     """
 
     def __init__(self, model: DaveModel, commands: Mapping[str, float | Step],
-                 course_line: CourseLine | None = None) -> None:  # fmt: skip
+                 course_line: CourseLine | None = None, *, jit: bool | None = None) -> None:  # fmt: skip
         if not isinstance(model, DaveModel):
             raise InvalidTypeError(f"model must be a DaveModel, got {model!r}")
         inputs = set(model.inputs)
@@ -189,7 +192,7 @@ class F16ControlLaw:
         self._defaults = {n: model.variables[n].initial_value for n in model.inputs if n not in given}
         self._order = model.inputs
         # the generated code of the control law (daveml.codegen): evaluate()'s values, faster
-        self._law = scalar_function(model, self._order, ("el", "ail", "rdr", "PWR"))
+        self._law = scalar_function(model, self._order, ("el", "ail", "rdr", "PWR"), jit=use_jit(jit))
         self.course_line = course_line
         self._navigates = all(name in inputs for name in _NAVIGATION)
 
