@@ -38,9 +38,8 @@ from typing import Any, Protocol
 from .._validation import finite_float
 from ..daveml.f16 import F16, F16Loads
 from ..earth.constants import FT, LBF, SLUG, SLUG_FT2
-from ..earth.frames import eci_to_ecef
+from ..earth.frames import ecef_to_eci_quaternion, eci_to_ecef
 from ..earth.models import EarthModel
-from ..earth.navigation import euler_angles_ned
 from ..environment.atmosphere import Atmosphere
 from ..errors import InvalidTypeError, InvalidValueError
 from ..forces import ForceMomentSystem
@@ -175,7 +174,10 @@ class F16Forces:
         p, qr, r = state.angular_velocity
         r_ecef = eci_to_ecef(state.position, t, self._omega)
         latitude, longitude, _ = self.earth.geodetic(r_ecef)
-        roll, pitch, yaw = euler_angles_ned(self.earth, t, state.position, q)
+        # euler_angles_ned's rotation, from the latitude and longitude just found (one geodetic
+        # conversion instead of two; the same operations, so the same bits)
+        ned_to_eci = ecef_to_eci_quaternion(t, self._omega) * self.earth.ned_to_ecef(latitude, longitude)
+        roll, pitch, yaw = (ned_to_eci.conjugate() * q).to_euler()
         return F16Condition(
             t=t,
             vt_ft_s=speed / FT,
