@@ -4,6 +4,7 @@ as plain Python and compiled by numba."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -159,3 +160,24 @@ def test_non_finite_limits_and_constants_are_valid_source() -> None:
     function = scalar_function(model, ["x"], ["y"])
     for x in (-5.0, 0.5, 1e300):
         assert function(x) == (model.evaluate({"x": x})["y"],)
+
+
+def test_compiled_code_lives_in_a_cache_file_named_by_its_content() -> None:
+    pytest.importorskip("numba")
+    from rigidmotion.compiled.engine import cache_folder
+    from rigidmotion.daveml.codegen import cached_module
+
+    def square(limit: str):  # type: ignore[no-untyped-def]
+        return parse_model(
+            f'<DAVEfunc><variableDef name="x" varID="x" units="ft" maxValue="{limit}"><isInput/></variableDef>'
+            '<variableDef name="y" varID="y" units="ft2"><calculation><math><apply><times/><ci>x</ci>'
+            "<ci>x</ci></apply></math></calculation></variableDef></DAVEfunc>"
+        )
+
+    first = cached_module([(square("10"), ["x"], ["y"])])
+    assert cached_module([(square("10"), ["x"], ["y"])]) is first  # the same text: the same module
+    assert first.f_0(3.0) == (9.0,) and first.f_0(12.0) == (100.0,)  # maxValue held
+    path = Path(first.__file__)
+    assert path.parent == cache_folder() and path.read_text().startswith('"""Generated from DAVE-ML')
+    other = cached_module([(square("20"), ["x"], ["y"])])  # another limit: another file
+    assert Path(other.__file__) != path and other.f_0(12.0) == (144.0,)

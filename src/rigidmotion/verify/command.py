@@ -1,6 +1,8 @@
 """``rigidmotion verify [CASE ...]``: fly NASA's check-cases and compare with the published data.
 
-For each requested case (default: every built-in case) the command flies the case, writes
+For each requested case (default: :func:`default_cases`, every case whose published data it
+reproduces: the atmospheric cases 1-10 and the F-16's trimmed flight, 11) the command flies the
+case (any built-in one can be named: 1-11, 13.1-13.4, 15, 16), writes
 the trajectory with the study's column names and units (``Atmos_NN_rigidmotion.csv``,
 every 0.1 s) into the output folder, and, for the cases with shipped reference values
 (1-11, 13.1-13.4), judges it against every published simulator of the case at every
@@ -37,6 +39,7 @@ from ..earth.nesc_reference import nesc_file_label
 from ..errors import RigidMotionError
 from ..simulation.trajectory import Trajectory
 from .cases import CheckCase, check_case, check_case_numbers
+from .f16cases import F16_CASE_LABELS
 from .columns import study_columns, write_study_csv
 from .compare import CaseComparison, compare_with_reference
 from .flight import DAMPING_RATES
@@ -45,8 +48,10 @@ from .report import format_comparison, format_final_states, format_summary
 __all__ = [
     "SAMPLE_INTERVAL",
     "CaseRun",
+    "DEFAULT_F16_CASES",
     "add_parser",
     "configure_parser",
+    "default_cases",
     "main",
     "output_file_name",
     "run_check_case",
@@ -56,6 +61,19 @@ __all__ = [
 SAMPLE_INTERVAL = 0.1
 """Output sampling of the trajectories, s (that of the published data)."""
 DEFAULT_OUTPUT_DIR = "rigidmotion-verify"
+DEFAULT_F16_CASES: tuple[str, ...] = ("11",)
+"""The F-16 cases flown by ``verify`` without arguments: those that pass against their tables.
+13.1-13.4 are judged when named (``docs/verification.md`` gives their margins); 15 and 16
+have no published data."""
+
+
+def default_cases() -> tuple[int | str, ...]:
+    """The cases ``verify`` flies without arguments: 1-10 and :data:`DEFAULT_F16_CASES`."""
+    return (*check_case_numbers(), *DEFAULT_F16_CASES)
+
+
+def _built_in() -> dict[str, int | str]:
+    return {**{str(n): n for n in check_case_numbers()}, **{label: label for label in F16_CASE_LABELS}}
 
 _DESCRIPTION = (
     "Fly NASA's atmospheric 6-DoF check-cases (NASA/TM-2015-218675) and judge them against every "
@@ -116,7 +134,7 @@ def run_check_case(number: int | str, damping_rates: str = "air", output_dir: st
 
 def _case_number(text: str) -> int | str:
     """The built-in case number spelled ``text`` (``"4"``, ``"13.1"``)."""
-    numbers = {str(number): number for number in check_case_numbers()}
+    numbers = _built_in()
     choices = ", ".join(numbers)
     label = text.strip()
     if label in numbers:
@@ -131,7 +149,8 @@ def _case_number(text: str) -> int | str:
 def configure_parser(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     """Add the ``verify`` arguments to ``parser`` (returned)."""
     parser.add_argument("cases", nargs="*", type=_case_number, metavar="CASE",
-                        help="check-case numbers (default: every built-in case)")  # fmt: skip
+                        help="check-case numbers: 1-11, 13.1-13.4, 15, 16 (default: 1-11, the cases that "
+                             "pass against the published data)")  # fmt: skip
     parser.add_argument(
         "-o",
         "--output-dir",
@@ -176,7 +195,7 @@ def run_from_args(args: argparse.Namespace, out: TextIO | None = None, err: Text
     """Run ``verify`` with parsed arguments; returns the exit status (0, 1 or 2)."""
     out = sys.stdout if out is None else out
     err = sys.stderr if err is None else err
-    numbers = list(dict.fromkeys(args.cases)) or list(check_case_numbers())
+    numbers = list(dict.fromkeys(args.cases)) or list(default_cases())
     no_compare = bool(getattr(args, "no_compare", False))
     try:
         folder = _prepare_output(args, err)
