@@ -96,6 +96,10 @@ def test_every_case_of_the_study_has_a_table():
     assert not has_nesc_reference(12) and not has_nesc_reference("15") and not has_nesc_reference(13.5)
 
 
+# each simulator's distance to the farthest other one, per vector (the diameter is their max)
+VECTORS = ("eiPositionDistanceToFarthest_ft", "gePositionDistanceToFarthest_ft", "eiVelocityDistanceToFarthest_ft_s")
+
+
 @pytest.mark.parametrize("case", CASES)
 def test_tables_load_with_consistent_rows(case):
     table = load_nesc_reference(case)
@@ -103,7 +107,7 @@ def test_tables_load_with_consistent_rows(case):
     # every 1 s from 0: cases 1-10 last 30 s; the F-16 cases end where their second simulator does
     end = {"11": 180.0, "13.1": 20.0, "13.2": 20.0, "13.3": 30.0, "13.4": 60.0}.get(case, 30.0)
     assert table.times == tuple(float(t) for t in range(int(end) + 1))
-    assert set(table.quantities) <= set(STUDY_COLUMNS) | {*ATTITUDE, "attitudeAngleFromReference_deg"}
+    assert set(table.quantities) <= set(STUDY_COLUMNS) | {*ATTITUDE, "attitudeAngleFromReference_deg", *VECTORS}
     for quantity in table.quantities:
         for t in table.times:
             ref = table.value(quantity, t)
@@ -119,9 +123,11 @@ def test_tables_hold_every_quantity_two_simulators_share_with_us():
     assert set(load_nesc_reference(1).quantities) == set(STUDY_COLUMNS[1:]) | {
         *ATTITUDE,
         "attitudeAngleFromReference_deg",
+        *VECTORS,
     }
     # F-16: sim_02 and sim_04 give no ECEF positions, so sim_05 alone does: not tabulated.
     assert "gePosition_ft_X" not in load_nesc_reference("11").quantities
+    assert "gePositionDistanceToFarthest_ft" not in load_nesc_reference("11").quantities
     assert load_nesc_reference("13.3").value("altitudeMsl_ft", 30.0).simulators == ("02", "04", "05")
 
 

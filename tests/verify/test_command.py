@@ -15,6 +15,7 @@ from rigidmotion.verify import (
     add_parser,
     check_case,
     check_case_numbers,
+    default_cases,
     main,
     read_study_csv,
     run_from_args,
@@ -29,7 +30,7 @@ def test_verify_1_2_3_passes_and_writes_the_trajectories(tmp_path, capsys):
     assert status == 0
     assert "verify: 3 of 3 compared check-cases pass" in out
     for number in (1, 2, 3):
-        assert f"check-case {number}: PASS (34 of 34 quantities within the published spread)" in out
+        assert f"check-case {number}: PASS (28 of 28 quantities within the published spread)" in out
         columns = read_study_csv(tmp_path / f"Atmos_{number:02d}_rigidmotion.csv")
         assert tuple(columns) == STUDY_COLUMNS
         assert len(columns["time"]) == 301 and columns["time"][-1] == 30.0  # 0.1 s over 30 s
@@ -37,13 +38,15 @@ def test_verify_1_2_3_passes_and_writes_the_trajectories(tmp_path, capsys):
     assert "FAIL" not in out
 
 
-def test_verify_with_no_arguments_judges_every_case_with_reference_data(capsys):
+def test_verify_with_no_arguments_judges_every_case_it_reproduces(capsys):
+    # 1-10 and the F-16's trimmed flight, 11 (13.1-13.4 are judged when named: docs/verification.md)
+    assert default_cases() == (*check_case_numbers(), "11") and check_case_numbers() == tuple(range(1, 11))
     assert main(["--no-output"]) == 0
     out = capsys.readouterr().out
-    count = len(check_case_numbers())
+    count = len(default_cases())
     assert f"verify: {count} of {count} compared check-cases pass" in out
     summary = out[out.index("judged against the published simulators") :]
-    for number in check_case_numbers():
+    for number in default_cases():
         assert f"check-case {number}: PASS" in out
         assert f"\n  {number} " in summary  # one summary line per case
 

@@ -14,8 +14,10 @@ from rigidmotion.errors import InvalidValueError, TableError
 from rigidmotion.verify import (
     ATTITUDE,
     COMPARED_QUANTITIES,
+    FLOORS,
     GAS_CONSTANT_SPREAD,
     STUDY_COLUMNS,
+    VECTOR_QUANTITIES,
     compare_with_reference,
     format_comparison,
     read_study_csv,
@@ -37,8 +39,9 @@ def _reference_columns(case: int, time: float, **overrides: float) -> dict[str, 
     table = load_nesc_reference(case)
     columns = {"time": [time]}
     for name in COMPARED_QUANTITIES:
-        if name != ATTITUDE:
-            columns[name] = [table.value(name, time).median]
+        for column in VECTOR_QUANTITIES.get(name, (name,)):
+            if column != ATTITUDE:
+                columns[column] = [table.value(column, time).median]
     for name in ("Roll", "Pitch", "Yaw"):
         columns[f"eulerAngle_deg_{name}"] = [table.value(f"eulerAngle_deg_{name}", time).median]
     for name, value in overrides.items():
@@ -65,7 +68,8 @@ def test_every_published_simulator_passes_its_own_comparison(case):
         result = compare_with_reference(case, columns, require_all=False)
         for q in result.quantities:
             for p in q.points:
-                if q.quantity != ATTITUDE and sim not in table.value(q.quantity, p.time).simulators:
+                column = VECTOR_QUANTITIES.get(q.quantity, (q.quantity,))[0]
+                if q.quantity != ATTITUDE and sim not in table.value(column, p.time).simulators:
                     continue  # an excluded value (sim_06's zero airspeed at t = 0, sim_02's moments)
                 # The simulator that sets a maximum sits on the boundary; its attitude angle is
                 # computed here and in the reference tables along different arithmetic paths
@@ -131,6 +135,55 @@ def test_the_attitude_deviation_is_an_angle_between_rotations():
     (attitude,) = [q for q in result.quantities if q.quantity == "attitude"]
     assert attitude.points[0].deviation == pytest.approx(0.5, abs=1e-6)
     assert not attitude.passed
+
+
+def _shifted(case: str, time: float, name: str, shift: tuple[float, float, float]) -> dict[str, list[float]]:
+    table = load_nesc_reference(case)
+    columns = {"time": [time]}
+    for component, d in zip(VECTOR_QUANTITIES[name], shift, strict=True):
+        columns[component] = [table.value(component, time).median + d]
+    return columns
+
+
+def test_vectors_are_judged_by_their_distance_whatever_the_axes():
+    # Case 11 at 155 s: sim_04 and sim_05 (the two that print ECI positions) are 3.34 ft apart,
+    # but 4.2e-4 ft apart along ECI z. A point 0.9 x their distance from the median along z is
+    # inside the ball (per component it would be 7000 spreads off); 1.1 x (distance + floor)
+    # along x, inside the x spread by itself, is not.
+    table = load_nesc_reference("11")
+    diameter = table.value("eiPositionDistanceToFarthest_ft", 155.0).maximum
+    assert table.value("eiPosition_ft_Z", 155.0).spread < 1e-3 < 3.0 < diameter
+    along_z = compare_with_reference("11", _shifted("11", 155.0, "eiPosition_ft", (0, 0, 0.9 * diameter)),
+                                     [155.0], require_all=False)  # fmt: skip
+    assert along_z.passed and along_z.quantities[0].points[0].deviation == pytest.approx(0.9 * diameter)
+    far = 1.1 * (diameter + FLOORS["eiPosition_ft"])
+    along_x = compare_with_reference("11", _shifted("11", 155.0, "eiPosition_ft", (far, 0, 0)), [155.0],
+                                     require_all=False)  # fmt: skip
+    assert along_x.failures == ("eiPosition_ft",)
+    # the same rotated into any other axes: the same deviation
+    rotated = compare_with_reference("11", _shifted("11", 155.0, "eiPosition_ft", (0.6 * far, 0.8 * far, 0)),
+                                     [155.0], require_all=False)  # fmt: skip
+    assert rotated.quantities[0].points[0].deviation == pytest.approx(far, rel=1e-9)
+
+
+@needs_source
+@pytest.mark.parametrize("case", ["1", "11", "13.3"])
+def test_the_vector_spread_is_the_diameter_of_the_published_vectors(case):
+    # *DistanceToFarthest_*: each simulator's largest distance to another, from the files themselves
+    table = load_nesc_reference(case)
+    files = {p.stem.rsplit("_", 1)[1]: read_study_csv(p) for p in SOURCE.glob(f"Atmos_{nesc_file_label(case)}_sim_*.csv")}
+    for name, row in (("eiPosition_ft", "eiPositionDistanceToFarthest_ft"),
+                      ("eiVelocity_ft_s", "eiVelocityDistanceToFarthest_ft_s")):  # fmt: skip
+        for t in (0.0, 10.0, 20.0):
+            ref = table.value(row, t)
+            vectors = []
+            for sim in ref.simulators:
+                data = files[sim]
+                i = int(np.argmin(abs(data["time"] - t)))
+                vectors.append(np.array([data[c][i] for c in VECTOR_QUANTITIES[name]]))
+            diameter = max(float(np.linalg.norm(a - b)) for a in vectors for b in vectors)
+            # the table's math.dist and this norm round differently: a few ulp of the distance
+            assert ref.maximum == pytest.approx(diameter, rel=1e-12, abs=1e-12), (case, name, t)
 
 
 def test_missing_columns_and_times_are_errors(case1):
