@@ -169,7 +169,8 @@ def test_compiled_code_lives_in_a_cache_file_named_by_its_content() -> None:
 
     def square(limit: str):  # type: ignore[no-untyped-def]
         return parse_model(
-            f'<DAVEfunc><variableDef name="x" varID="x" units="ft" maxValue="{limit}"><isInput/></variableDef>'
+            f'<DAVEfunc><variableDef name="x" varID="x" units="ft" maxValue="{limit}">'
+            "<isInput/></variableDef>"
             '<variableDef name="y" varID="y" units="ft2"><calculation><math><apply><times/><ci>x</ci>'
             "<ci>x</ci></apply></math></calculation></variableDef></DAVEfunc>"
         )

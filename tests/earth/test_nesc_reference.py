@@ -97,7 +97,9 @@ def test_every_case_of_the_study_has_a_table():
 
 
 # each simulator's distance to the farthest other one, per vector (the diameter is their max)
-VECTORS = ("eiPositionDistanceToFarthest_ft", "gePositionDistanceToFarthest_ft", "eiVelocityDistanceToFarthest_ft_s")
+VECTORS = (
+    "eiPositionDistanceToFarthest_ft", "gePositionDistanceToFarthest_ft", "eiVelocityDistanceToFarthest_ft_s",
+)  # fmt: skip
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -107,7 +109,8 @@ def test_tables_load_with_consistent_rows(case):
     # every 1 s from 0: cases 1-10 last 30 s; the F-16 cases end where their second simulator does
     end = {"11": 180.0, "13.1": 20.0, "13.2": 20.0, "13.3": 30.0, "13.4": 60.0}.get(case, 30.0)
     assert table.times == tuple(float(t) for t in range(int(end) + 1))
-    assert set(table.quantities) <= set(STUDY_COLUMNS) | {*ATTITUDE, "attitudeAngleFromReference_deg", *VECTORS}
+    known = set(STUDY_COLUMNS) | {*ATTITUDE, "attitudeAngleFromReference_deg", *VECTORS}
+    assert set(table.quantities) <= known
     for quantity in table.quantities:
         for t in table.times:
             ref = table.value(quantity, t)

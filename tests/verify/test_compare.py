@@ -171,7 +171,8 @@ def test_vectors_are_judged_by_their_distance_whatever_the_axes():
 def test_the_vector_spread_is_the_diameter_of_the_published_vectors(case):
     # *DistanceToFarthest_*: each simulator's largest distance to another, from the files themselves
     table = load_nesc_reference(case)
-    files = {p.stem.rsplit("_", 1)[1]: read_study_csv(p) for p in SOURCE.glob(f"Atmos_{nesc_file_label(case)}_sim_*.csv")}
+    paths = SOURCE.glob(f"Atmos_{nesc_file_label(case)}_sim_*.csv")
+    files = {p.stem.rsplit("_", 1)[1]: read_study_csv(p) for p in paths}
     for name, row in (("eiPosition_ft", "eiPositionDistanceToFarthest_ft"),
                       ("eiVelocity_ft_s", "eiVelocityDistanceToFarthest_ft_s")):  # fmt: skip
         for t in (0.0, 10.0, 20.0):

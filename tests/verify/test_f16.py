@@ -12,7 +12,7 @@ import pytest
 
 from rigidmotion.daveml import F16
 from rigidmotion.daveml.f16 import PACKAGE_DIR
-from rigidmotion.earth import FT, NESC_WGS84_EARTH
+from rigidmotion.earth import FT, NESC_WGS84_EARTH, SLUG
 from rigidmotion.earth.navigation import ned_to_eci_quaternion
 from rigidmotion.environment import StandardAtmosphere1976
 from rigidmotion.errors import InvalidValueError, UnknownNameError
@@ -20,8 +20,9 @@ from rigidmotion.vector import Vector
 from rigidmotion.verify.aircraft import KNOT, SEA_LEVEL_DENSITY
 from rigidmotion.verify.autopilot import F16ControlLaw, Step
 from rigidmotion.verify.columns import read_study_csv, study_columns
+from rigidmotion.verify.compare import compare_with_reference
 from rigidmotion.verify.f16cases import f16_check_case, packaged_f16, packaged_f16_control_law
-from rigidmotion.verify.trim import flat_earth_trim, transport_rate_ned
+from rigidmotion.verify.trim import flat_earth_trim, transport_rate_ned, trim_level_flight
 
 NESC = Path(__file__).resolve().parents[3] / "shared" / "reference" / "nesc"
 needs_data = pytest.mark.skipif(not NESC.is_dir(), reason="the NESC reference data are not present")
@@ -132,8 +133,12 @@ _COMPARED = ("altitudeMsl_ft", "latitude_deg", "longitude_deg", "eulerAngle_deg_
 @pytest.mark.xfail(
     strict=True,
     reason="pitch (3.7 s) and north velocity (2.2 s) sit just outside the three simulators' envelope "
-    "(worst |ours - median| / spread 1.046 and 1.019): we follow sim_05 to 3e-5 deg, and sim_05 is the "
-    "envelope's edge there",
+    "(worst |ours - median| / spread 1.046 and 1.019), 2.5e-5 deg and 0.002 ft/s beyond sim_05, which is "
+    "the envelope's edge there (sim_02 and sim_04 cross at 3.7 s). Not the command timing (no step before "
+    "5 s) nor the integration step (0.005 s gives the same), nor the start of the control loop (a first "
+    "step flown with the trim's controls, as sim_05's t = 0 sample suggests, gives the same): the trim "
+    "starts 1.2e-5 deg above sim_05's pitch, which its denser air explains (next test), and the pitch "
+    "then drifts 1e-5 deg/s relative to sim_05 (unexplained; it remains in sim_05's air)",
 )
 def test_autopilot_holds_the_trim_within_the_published_spread() -> None:
     # 13.1 up to the step (5 s), autopilot engaged: within the spread of the three published
@@ -145,6 +150,25 @@ def test_autopilot_holds_the_trim_within_the_published_spread() -> None:
     ours = {k: v[1:] for k, v in ours.items()}  # t = 0 is the common trim: zero spread in some columns
     worst = _worst_ratios(ours, _published("13.1"), _COMPARED)
     assert max(worst.values()) <= 1.0, worst
+
+
+@needs_data
+def test_the_trim_pitch_differs_from_sim_05_by_its_air_density() -> None:
+    # sim_05's density at t = 0 (10,013 ft) is 3.0e-6 above USSA76's (its gas constant: within the
+    # GAS_CONSTANT_SPREAD of the published simulators). Trimmed in air that dense, our pitch is
+    # sim_05's: the density accounts for at least 90 % of the 1.2e-5 deg between the two trims.
+    case = f16_check_case("13.1")
+    published = _published("13.1")["05"]
+    rho = StandardAtmosphere1976().properties(case.altitude_ft * FT)[2] / (SLUG / FT**3)
+    factor = published["airDensity_slug_ft3"][0] / rho
+    assert 1e-6 < factor - 1.0 < 9.5e-6
+    trim = trim_level_flight(packaged_f16(), case.earth, latitude=math.radians(case.latitude_deg),
+                             longitude=math.radians(case.longitude_deg), altitude=case.altitude_ft * FT,
+                             speed=case.speed_ft_s * FT, course=math.radians(case.course_deg),
+                             atmosphere=_ScaledDensity(factor))  # fmt: skip
+    sim_05 = published["eulerAngle_deg_Pitch"][0]
+    standard = abs(case.trim().alpha_deg - sim_05)
+    assert standard > 1e-5 and abs(trim.alpha_deg - sim_05) <= 0.1 * standard
 
 
 def _continuous(positions: np.ndarray, speed_ft_s: float, dt: float) -> bool:
@@ -189,10 +213,62 @@ def test_control_law_inputs_are_checked() -> None:
         packaged_f16_control_law("sas")
     with pytest.raises(UnknownNameError, match="no F-16 check-case"):
         f16_check_case("13.9")
-    assert Step(1.0, 2.0, 3.0).value(1.0) == 2.0 and Step(1.0, 2.0, 3.0).value(1.0 + 1e-6) == 3.0
+    assert Step(1.0, 2.0, 3.0).value(1.0 - 1e-12) == 2.0 and Step(1.0, 2.0, 3.0).value(1.0) == 3.0
 
 
 def test_loads_from_the_folder_and_the_package_agree() -> None:
     a = F16.packaged().mass_properties()
     b = F16.load(PACKAGE_DIR).mass_properties()
     assert a == b and a["Ixz_slugft2"] == 982.0
+
+
+class _Recorder:
+    """A control law that logs, at every force evaluation, the time, its segment and its altitude command."""
+
+    def __init__(self, law, log, segment=None):  # type: ignore[no-untyped-def]
+        self.law, self.log, self.segment = law, log, segment
+
+    def switch_times(self):  # type: ignore[no-untyped-def]
+        return self.law.switch_times()
+
+    def during(self, start, end):  # type: ignore[no-untyped-def]
+        return _Recorder(self.law.during(start, end), self.log, (start, end))
+
+    def controls(self, t, condition):  # type: ignore[no-untyped-def]
+        self.log.append((t, self.segment, self.law.commands["altCmd"]))
+        return self.law.controls(t, condition)
+
+
+def test_command_steps_cut_the_flight_into_segments() -> None:
+    # 13.1's altitude step at 5 s: the steps before it fly 10,013 ft in every Runge-Kutta stage
+    # (the last one at t = 5.0 included), the steps after it 10,113 ft in every stage (the first
+    # at t = 5.0 included); both segments evaluate the forces at 5.0 exactly (a step boundary).
+    case = f16_check_case("13.1")
+    law = case.controller()
+    assert law.switch_times() == (5.0,)
+    assert law.during(0.0, 5.0).commands["altCmd"] == 10013.0
+    assert law.during(5.0, 20.0).commands["altCmd"] == 10113.0
+    log: list = []
+    flight = case.flight()
+    flight.forces = flight.forces.with_controller(_Recorder(law, log))
+    assert flight.segments(5.3) == ((0.0, 5.0), (5.0, 5.3))
+    trajectory = flight.run(5.3)
+    before = [(t, cmd) for t, segment, cmd in log if segment == (0.0, 5.0)]
+    after = [(t, cmd) for t, segment, cmd in log if segment == (5.0, 5.3)]
+    assert len(before) + len(after) == len(log)  # every evaluation inside a segment's law
+    assert all(t <= 5.0 and cmd == 10013.0 for t, cmd in before) and max(t for t, _ in before) == 5.0
+    assert all(t >= 5.0 and cmd == 10113.0 for t, cmd in after) and min(t for t, _ in after) == 5.0
+    assert trajectory.t.tolist() == [i / 10 for i in range(54)]  # one sample per 0.1 s, none twice
+
+
+@needs_data
+def test_the_sample_at_a_command_time_holds_the_new_command() -> None:
+    # The published samples at 5.0 s of 13.1 already show the new command's elevator (sim_04 and
+    # sim_05: pitching moments of 175,000 ft lbf, against 0 at 4.9 s); ours too, within their spread.
+    case = f16_check_case("13.1")
+    flight = case.flight()
+    columns = study_columns(flight, flight.run(5.0))
+    assert columns["aero_bodyMoment_ftlbf_M"][-1] > 1e5 > abs(columns["aero_bodyMoment_ftlbf_M"][-2])
+    moment = compare_with_reference("13.1", columns, [4.0, 5.0], require_all=False)
+    (m,) = [q for q in moment.quantities if q.quantity == "aero_bodyMoment_ftlbf_M"]
+    assert m.passed, m.worst

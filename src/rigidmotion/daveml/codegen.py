@@ -41,9 +41,9 @@ import hashlib
 import importlib.util
 import math
 import sys
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from types import ModuleType
-from collections.abc import Callable, Sequence
 from typing import Any
 
 from ..errors import InvalidTypeError, NotCompilable

@@ -86,7 +86,8 @@ class F16:
         default, compiled when numba is installed (:func:`~rigidmotion.daveml.codegen.use_jit`).
     """
 
-    def __init__(self, aero: DaveModel, prop: DaveModel, inertia: DaveModel, *, jit: bool | None = None) -> None:
+    def __init__(self, aero: DaveModel, prop: DaveModel, inertia: DaveModel, *,
+                 jit: bool | None = None) -> None:  # fmt: skip
         self.aero, self.prop, self.inertia = aero, prop, inertia
         constants = aero.evaluate(
             {

@@ -31,11 +31,13 @@ the CG.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from typing import Any, Protocol
 
 from .._validation import finite_float
+from ..bodies import RigidBody
 from ..daveml.f16 import F16, F16Loads
 from ..earth.constants import FT, LBF, SLUG, SLUG_FT2
 from ..earth.frames import ecef_to_eci_quaternion, eci_to_ecef
@@ -44,10 +46,9 @@ from ..environment.atmosphere import Atmosphere
 from ..errors import InvalidTypeError, InvalidValueError
 from ..forces import ForceMomentSystem
 from ..inertia import Inertia
-from ..vector import Vector
-from ..bodies import RigidBody
 from ..simulation.runner import Simulation
 from ..simulation.trajectory import Trajectory
+from ..vector import Vector
 from .flight import EciFlight, EciVehicle, GeodeticInitialState, sample_times
 
 __all__ = [
@@ -275,7 +276,7 @@ class F16Flight(EciFlight):
         switches = getattr(self.forces.controller, "switch_times", None)
         cuts = [t for t in (switches() if switches is not None else ()) if 0.0 < t < duration]
         bounds = [0.0, *cuts, duration]
-        return tuple(zip(bounds[:-1], bounds[1:], strict=True))
+        return tuple(itertools.pairwise(bounds))
 
     def run(self, duration: float, sample_interval: float = 0.1) -> Trajectory:
         """Fly for ``duration`` s from t = 0, recording every ``sample_interval`` s (and at the end).
@@ -317,7 +318,9 @@ def _run_times(duration: float, sample_interval: float) -> tuple[float, list[flo
     duration = finite_float(duration, "duration")
     interval = finite_float(sample_interval, "sample_interval")
     if duration <= 0.0 or interval <= 0.0:
-        raise InvalidValueError(f"duration and sample_interval must be > 0, got {duration!r} and {interval!r}")
+        raise InvalidValueError(
+            f"duration and sample_interval must be > 0, got {duration!r} and {interval!r}"
+        )
     return duration, sample_times(duration, interval)
 
 

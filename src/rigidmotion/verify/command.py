@@ -39,16 +39,16 @@ from ..earth.nesc_reference import nesc_file_label
 from ..errors import RigidMotionError
 from ..simulation.trajectory import Trajectory
 from .cases import CheckCase, check_case, check_case_numbers
-from .f16cases import F16_CASE_LABELS
 from .columns import study_columns, write_study_csv
 from .compare import CaseComparison, compare_with_reference
+from .f16cases import F16_CASE_LABELS
 from .flight import DAMPING_RATES
 from .report import format_comparison, format_final_states, format_summary
 
 __all__ = [
+    "DEFAULT_F16_CASES",
     "SAMPLE_INTERVAL",
     "CaseRun",
-    "DEFAULT_F16_CASES",
     "add_parser",
     "configure_parser",
     "default_cases",

@@ -273,7 +273,8 @@ def _attitude_point(reference: NescReferenceTable, columns: Mapping[str, Any], t
     return Deviation(t, angle, 0.0, angle, spread, spread + FLOORS[ATTITUDE])
 
 
-def _vector_point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str, t: float) -> Deviation:
+def _vector_point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str,
+                  t: float) -> Deviation:  # fmt: skip
     components = VECTOR_QUANTITIES[name]
     ours = [value_at(columns, c, t) for c in components]
     median = [reference.value(c, t).median for c in components]
