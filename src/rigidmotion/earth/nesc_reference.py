@@ -16,7 +16,10 @@ Cases are named by their study labels: ``1`` ... ``11`` (ints or strings) and ``
 (``altitudeMsl_ft``, ``feVelocity_ft_s_X/Y/Z``, ``bodyAngularRateWrtEi_deg_s_Roll``, ...;
 :data:`rigidmotion.verify.STUDY_COLUMNS`), plus ``attitudeQuaternionWrtNed_W/X/Y/Z``
 (body-to-NED; the median is the normalized component-wise median, the reference
-attitude) and ``attitudeAngleFromReference_deg`` (each simulator's angle from it).
+attitude) and ``attitudeAngleFromReference_deg`` (each simulator's angle from it), and
+``eiPositionDistanceToFarthest_ft``, ``gePositionDistanceToFarthest_ft`` and
+``eiVelocityDistanceToFarthest_ft_s`` (each simulator's distance to the farthest other one's
+vector: their maximum is the diameter of the simulators' vectors).
 
 Examples
 --------
