@@ -17,7 +17,7 @@ from rigidmotion.earth.navigation import ned_to_eci_quaternion
 from rigidmotion.environment import StandardAtmosphere1976
 from rigidmotion.errors import InvalidValueError, UnknownNameError
 from rigidmotion.vector import Vector
-from rigidmotion.verify.aircraft import KNOT, SEA_LEVEL_DENSITY
+from rigidmotion.verify.aircraft import KNOT, SEA_LEVEL_DENSITY, F16Flight
 from rigidmotion.verify.autopilot import F16ControlLaw, Step
 from rigidmotion.verify.columns import read_study_csv, study_columns
 from rigidmotion.verify.compare import compare_with_reference
@@ -272,3 +272,19 @@ def test_the_sample_at_a_command_time_holds_the_new_command() -> None:
     moment = compare_with_reference("13.1", columns, [4.0, 5.0], require_all=False)
     (m,) = [q for q in moment.quantities if q.quantity == "aero_bodyMoment_ftlbf_M"]
     assert m.passed, m.worst
+
+
+def test_the_compiled_and_the_plain_generated_code_fly_the_same_bits() -> None:
+    # jit=True (numba, cached) and jit=False (plain Python) run one generated source: same flight
+    pytest.importorskip("numba")
+    case = f16_check_case("13.1")
+    trim = case.trim()
+    ends = []
+    for jit in (False, True):
+        template = case.controller(trim)
+        law = F16ControlLaw(template.model, template.commands, template.course_line, jit=jit)
+        flight = F16Flight(case.earth, F16.packaged(jit=jit), trim.initial, law)
+        trajectory = flight.run(5.5)  # across the altitude step
+        ends.append(np.concatenate([trajectory.position[-1], trajectory.velocity[-1],
+                                    trajectory.quaternion[-1], trajectory.angular_velocity[-1]]))  # fmt: skip
+    np.testing.assert_array_equal(ends[0], ends[1])
