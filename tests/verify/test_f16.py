@@ -20,7 +20,7 @@ from rigidmotion.vector import Vector
 from rigidmotion.verify.aircraft import KNOT, SEA_LEVEL_DENSITY, F16Flight
 from rigidmotion.verify.autopilot import F16ControlLaw, Step
 from rigidmotion.verify.columns import read_study_csv, study_columns
-from rigidmotion.verify.compare import compare_with_reference
+from rigidmotion.verify.compare import FLOORS, compare_with_reference
 from rigidmotion.verify.f16cases import f16_check_case, packaged_f16, packaged_f16_control_law
 from rigidmotion.verify.trim import flat_earth_trim, transport_rate_ned, trim_level_flight
 
@@ -252,7 +252,7 @@ def test_command_steps_cut_the_flight_into_segments() -> None:
     flight = case.flight()
     flight.forces = flight.forces.with_controller(_Recorder(law, log))
     assert flight.segments(5.3) == ((0.0, 5.0), (5.0, 5.3))
-    trajectory = flight.run(5.3)
+    trajectory = flight.run(5.3, engine="python")  # the recorder is Python: it has no compiled twin
     before = [(t, cmd) for t, segment, cmd in log if segment == (0.0, 5.0)]
     after = [(t, cmd) for t, segment, cmd in log if segment == (5.0, 5.3)]
     assert len(before) + len(after) == len(log)  # every evaluation inside a segment's law
@@ -284,7 +284,53 @@ def test_the_compiled_and_the_plain_generated_code_fly_the_same_bits() -> None:
         template = case.controller(trim)
         law = F16ControlLaw(template.model, template.commands, template.course_line, jit=jit)
         flight = F16Flight(case.earth, F16.packaged(jit=jit), trim.initial, law)
-        trajectory = flight.run(5.5)  # across the altitude step
+        trajectory = flight.run(5.5, engine="python")  # across the altitude step
         ends.append(np.concatenate([trajectory.position[-1], trajectory.velocity[-1],
                                     trajectory.quaternion[-1], trajectory.angular_velocity[-1]]))  # fmt: skip
     np.testing.assert_array_equal(ends[0], ends[1])
+
+
+def test_the_compiled_model_is_the_python_forces_bit_for_bit() -> None:
+    # verify.compiled_f16's model against F16Forces (with the segment's law) at states of a 13.4
+    # flight: before, at and after its lateral step, so the course line's deviation is in play
+    pytest.importorskip("numba")
+    from rigidmotion.verify.compiled_f16 import compiled_model, parameters
+
+    case = f16_check_case("13.4")
+    flight = case.flight()
+    trajectory = flight.run(24.0, 1.0, engine="python")
+    model = compiled_model(flight)
+    for i in (0, 5, 19, 20, 21, 24):
+        t, state = float(trajectory.t[i]), trajectory.state_at(i)
+        start, end = next(g for g in flight.segments(24.0) if g[0] <= t < g[1] or t == g[1] == 24.0)
+        s = np.array([*state.position, *state.velocity, *state.orientation, *state.angular_velocity])
+        out = np.zeros(24)
+        model(t, s, parameters(flight, start, end), out)
+        forces = flight.forces.with_controller(flight.forces.controller.during(start, end))
+        loads = forces(t, state)
+        assert out[0:3].tolist() == list(loads.force) and out[3:6].tolist() == list(loads.moment), t
+        assert out[6:9].tolist() == list(case.earth.gravity.acceleration(state.position))
+        assert out[9] == flight.vehicle.inertia.mass and out[22] == 0.0
+
+
+@pytest.mark.parametrize(("label", "duration"), [("13.1", 20.0), ("13.4", 25.0)])
+def test_the_compiled_engine_flies_the_python_paths_f16(label: str, duration: float) -> None:
+    # The model is the same bits (above); the two engines' RK4 loops round differently. Their
+    # states differ by less than the print resolution of the published data, the comparison's
+    # floors (FLOORS: 1e-4 ft, 1e-7 ft/s, 1e-6 deg, 1e-8 deg/s): no published value can tell
+    # the engines apart. (Loads are not compared: the trimmed pitching moment is a 1e-3 ft lbf
+    # difference of 1e5 ft lbf terms, where any rounding moves it by 1e-4.)
+    pytest.importorskip("numba")
+    flight = f16_check_case(label).flight()
+    compiled = flight.run(duration, engine="compiled")
+    python = flight.run(duration, engine="python")
+    assert compiled.metadata["engine"] == "compiled" and python.metadata["engine"] == "python"
+    assert compiled.t.tolist() == python.t.tolist()
+    assert np.max(abs(compiled.position - python.position)) / FT < FLOORS["eiPosition_ft"]
+    assert np.max(abs(compiled.velocity - python.velocity)) / FT < FLOORS["eiVelocity_ft_s"]
+    rates = np.degrees(np.max(abs(compiled.angular_velocity - python.angular_velocity)))
+    assert rates < FLOORS["bodyAngularRateWrtEi_deg_s_Roll"]
+    # the rotation angle between two unit quaternions q, q' close together is 2 |q - q'| to third order
+    signs = np.sign(np.sum(compiled.quaternion * python.quaternion, axis=1))[:, None]
+    angle = 2.0 * np.max(np.linalg.norm(compiled.quaternion - signs * python.quaternion, axis=1))
+    assert np.degrees(angle) < FLOORS["attitude"]

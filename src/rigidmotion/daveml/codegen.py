@@ -140,7 +140,7 @@ def _array_literal(array: Any) -> str:
     return f"np.array([{values}], dtype=np.{'float64' if array.dtype.kind == 'f' else 'int64'})"
 
 
-def _module_text(functions: Sequence[tuple[str, dict[str, GriddedTable]]]) -> str:
+def _module_text(functions: Sequence[tuple[str, dict[str, GriddedTable]]], extra: str = "") -> str:
     helpers = ", ".join(SCALAR_HELPERS)
     lines = [
         '"""Generated from DAVE-ML models by rigidmotion.daveml.codegen.cached_module: do not edit."""',
@@ -161,11 +161,15 @@ def _module_text(functions: Sequence[tuple[str, dict[str, GriddedTable]]]) -> st
         for name in sorted(tables, key=len, reverse=True):
             renamed = renamed.replace(f"{name}[", f"{name}_{k}[")
         lines += ["", "", "@njit", renamed.replace("def evaluate(", f"def f_{k}(", 1)]
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines) + "\n" + extra
 
 
-def cached_module(functions: Sequence[tuple[DaveModel, Sequence[str], Sequence[str]]]) -> ModuleType:
+def cached_module(functions: Sequence[tuple[DaveModel, Sequence[str], Sequence[str]]], *,
+                  extra: str = "") -> ModuleType:  # fmt: skip
     """One generated module holding ``f_0, f_1, ...``: each ``(model, inputs, outputs)`` compiled by numba.
+
+    ``extra`` is source appended to the module (for code that calls the functions: the
+    compiled F-16 model of :mod:`rigidmotion.verify.compiled_f16`).
 
     The module lives in the compiled engine's cache folder, named by the digest of its text
     and of the kernel sources it calls (:mod:`~rigidmotion.daveml.tables`,
@@ -174,7 +178,7 @@ def cached_module(functions: Sequence[tuple[DaveModel, Sequence[str], Sequence[s
     """
     from ..compiled.engine import cache_folder, write_checked  # the compiled engine's cache folder
 
-    text = _module_text([model_source(m, i, o) for m, i, o in functions])
+    text = _module_text([model_source(m, i, o) for m, i, o in functions], extra)
     digest = hashlib.sha256(text.encode())
     for module in (scalar, sys.modules[grid_lookup.__module__]):
         digest.update(Path(module.__file__).read_bytes())  # type: ignore[arg-type]

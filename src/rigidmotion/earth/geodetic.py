@@ -52,7 +52,7 @@ from ..errors import InvalidValueError
 from ..vector import Vector, as_vector
 from .constants import WGS84_FLATTENING, WGS84_SEMI_MAJOR_AXIS
 
-__all__ = ["WGS84_ELLIPSOID", "Ellipsoid", "Geodetic", "ecef_to_geodetic", "geodetic_to_ecef"]
+__all__ = ["WGS84_ELLIPSOID", "Ellipsoid", "Geodetic", "ecef_to_geodetic", "geodetic_to_ecef", "vermeille"]
 
 _new = tuple.__new__
 _sqrt = math.sqrt
@@ -74,7 +74,7 @@ class Geodetic(NamedTuple):
     """Height above the ellipsoid along its normal, m."""
 
 
-def _vermeille(rho2: Any, z: Any, a: float, e2: float, sqrt: Any, cbrt: Any, atan2: Any) -> tuple[Any, Any]:
+def vermeille(rho2: Any, z: Any, a: float, e2: float, sqrt: Any, cbrt: Any, atan2: Any) -> tuple[Any, Any]:
     """(latitude, altitude) from ``rho^2 = x^2 + y^2`` and ``z`` (floats or arrays).
 
     The one implementation of Vermeille's formulas, for both the scalar (``math``)
@@ -177,7 +177,7 @@ class Ellipsoid:
                 f"position ({x!r}, {y!r}, {z!r}) m is within a e^2 = {a * e2:.6g} m of the centre of "
                 f"{self!r}, where the closed-form geodetic conversion is not defined"
             )
-        return _vermeille(rho2, z, a, e2, _sqrt, _cbrt, _atan2)
+        return vermeille(rho2, z, a, e2, _sqrt, _cbrt, _atan2)
 
     # ------------------------------------------------------------------ arrays
     def to_ecef_array(self, latitude: Any, longitude: Any, altitude: Any) -> np.ndarray:
@@ -225,7 +225,7 @@ class Ellipsoid:
                 f"positions{list(first)} = {r[first].tolist()} m is within a e^2 = {a * e2:.6g} m of the "
                 f"centre of {self!r}, where the closed-form geodetic conversion is not defined"
             )
-        latitude, altitude = _vermeille(rho2, z, a, e2, np.sqrt, np.cbrt, np.arctan2)
+        latitude, altitude = vermeille(rho2, z, a, e2, np.sqrt, np.cbrt, np.arctan2)
         # The polar axis and the equatorial plane exactly, as in the scalar path.
         polar = rho2 == 0.0
         equatorial = z == 0.0

@@ -43,9 +43,10 @@ from ..earth.constants import FT, LBF, SLUG, SLUG_FT2
 from ..earth.frames import ecef_to_eci_quaternion, eci_to_ecef
 from ..earth.models import EarthModel
 from ..environment.atmosphere import Atmosphere
-from ..errors import InvalidTypeError, InvalidValueError
+from ..errors import InvalidTypeError, InvalidValueError, NotCompilable
 from ..forces import ForceMomentSystem
 from ..inertia import Inertia
+from ..simulation.engines import check_engine, compiled_unavailable
 from ..simulation.runner import Simulation
 from ..simulation.trajectory import Trajectory
 from ..vector import Vector
@@ -278,8 +279,14 @@ class F16Flight(EciFlight):
         bounds = [0.0, *cuts, duration]
         return tuple(itertools.pairwise(bounds))
 
-    def run(self, duration: float, sample_interval: float = 0.1) -> Trajectory:
+    def run(self, duration: float, sample_interval: float = 0.1, *, engine: str = "auto") -> Trajectory:
         """Fly for ``duration`` s from t = 0, recording every ``sample_interval`` s (and at the end).
+
+        ``engine``: ``"compiled"`` (:func:`~rigidmotion.verify.compiled_f16.run_compiled`: the
+        generated model on the compiled engine; 0.4 s for 180 s once compiled, a cold compile
+        takes minutes), ``"python"`` (this method's own loop below), or ``"auto"`` (the default:
+        compiled when numba is installed, else Python); ``metadata["engine"]`` says which ran.
+        The two agree to round-off (a test: to 1e-3 of the published spreads).
 
         The flight is integrated in :meth:`segments`: each from the state where the previous
         one ended, by the controller's commands inside it (``controller.during(start, end)``),
@@ -288,7 +295,19 @@ class F16Flight(EciFlight):
         samples use the controller itself, whose steps are right-continuous: at a command
         time the loads are the new command's, as the published simulators print them).
         """
-        duration, times = _run_times(duration, sample_interval)
+        if check_engine(engine) != "python":
+            reason = compiled_unavailable()
+            if reason is None:
+                from .compiled_f16 import run_compiled  # imports numba
+
+                try:
+                    return run_compiled(self, duration, sample_interval)
+                except NotCompilable:
+                    if engine == "compiled":
+                        raise
+            elif engine == "compiled":
+                raise NotCompilable(f"the compiled engine cannot run here: {reason}")
+        duration, times = run_times(duration, sample_interval)
         segments = self.segments(duration)
         if len(segments) == 1:
             return super().run(duration, sample_interval)
@@ -307,14 +326,16 @@ class F16Flight(EciFlight):
             if abs(body.time - end) > 1e-9 * max(1.0, end):
                 raise InvalidValueError(f"the segment to t = {end!r} s ended at t = {body.time!r} s")
             state = body.state
-        return Trajectory.from_states(t_all, rows, metadata={"segments": [list(s) for s in segments]})
+        return Trajectory.from_states(t_all, rows, metadata={"engine": "python",
+                                                             "segments": [list(s) for s in segments]})
 
 
 def _sampled(t: float, times: list[float]) -> bool:
     return any(abs(t - s) <= 1e-9 * max(1.0, abs(s)) for s in times)
 
 
-def _run_times(duration: float, sample_interval: float) -> tuple[float, list[float]]:
+def run_times(duration: float, sample_interval: float) -> tuple[float, list[float]]:
+    """``duration`` checked, and the sample times of a run (:func:`~.flight.sample_times`)."""
     duration = finite_float(duration, "duration")
     interval = finite_float(sample_interval, "sample_interval")
     if duration <= 0.0 or interval <= 0.0:

@@ -47,10 +47,12 @@ from ..earth.models import EarthModel
 from ..errors import InvalidTypeError, UnknownNameError
 from .aircraft import F16Condition, F16Controls
 
-__all__ = ["CourseLine", "F16ControlLaw", "Step"]
+__all__ = ["FEEDBACK_INPUTS", "NAVIGATION_INPUTS", "CourseLine", "F16ControlLaw", "Step"]
 
-_FEEDBACK = ("altMsl", "Vequiv", "alpha", "beta", "phi", "theta", "psi", "pb", "qb", "rb")
-_NAVIGATION = ("ownshipN_deg", "ownshipE_deg")
+FEEDBACK_INPUTS = ("altMsl", "Vequiv", "alpha", "beta", "phi", "theta", "psi", "pb", "qb", "rb")
+"""The control laws' inputs fed back from the flight condition (module notes)."""
+NAVIGATION_INPUTS = ("ownshipN_deg", "ownshipE_deg")
+"""``F16_gnc.dml``'s navigation inputs: geodetic latitude and longitude, deg."""
 
 
 @dataclass(frozen=True)
@@ -136,6 +138,11 @@ class CourseLine:
         right = (-math.sin(chi) * north + math.cos(chi) * east) / FT
         return right - _value(self.offset_ft, t)
 
+    @property
+    def radii(self) -> tuple[float, float]:
+        """The meridian and prime-vertical radii of curvature at the reference point, m."""
+        return self._radii
+
     def switch_times(self) -> tuple[float, ...]:
         """The times at which the line's offset or engagement changes (s)."""
         steps = [self.offset_ft.at] if isinstance(self.offset_ft, Step) else []
@@ -170,10 +177,11 @@ class F16ControlLaw:
         if not isinstance(model, DaveModel):
             raise InvalidTypeError(f"model must be a DaveModel, got {model!r}")
         inputs = set(model.inputs)
-        missing = [name for name in _FEEDBACK if name not in inputs]
+        missing = [name for name in FEEDBACK_INPUTS if name not in inputs]
         if missing:
             raise UnknownNameError(f"{model.name!r} is not an F-16 control law: it has no inputs {missing}")
-        fed = set(_FEEDBACK) | set(_NAVIGATION) | ({"latOffset"} if course_line is not None else set())
+        fed = set(FEEDBACK_INPUTS) | set(NAVIGATION_INPUTS)
+        fed |= {"latOffset"} if course_line is not None else set()
         for name, command in commands.items():
             if name not in inputs:
                 raise UnknownNameError(f"{model.name!r} has no input {name!r}; its inputs: {sorted(inputs)}")
@@ -194,7 +202,21 @@ class F16ControlLaw:
         # the generated code of the control law (daveml.codegen): evaluate()'s values, faster
         self._law = scalar_function(model, self._order, ("el", "ail", "rdr", "PWR"), jit=use_jit(jit))
         self.course_line = course_line
-        self._navigates = all(name in inputs for name in _NAVIGATION)
+        self._navigates = all(name in inputs for name in NAVIGATION_INPUTS)
+
+    @property
+    def argument_names(self) -> tuple[str, ...]:
+        """The law's inputs in the order its generated function takes them (the model's inputs)."""
+        return tuple(self._order)
+
+    def fed_back(self) -> frozenset[str]:
+        """The inputs this law takes from the flight condition (feedback, navigation, ``latOffset``)."""
+        fed = set(FEEDBACK_INPUTS) | (set(NAVIGATION_INPUTS) if self._navigates else set())
+        return frozenset(fed | ({"latOffset"} if self.course_line is not None else set()))
+
+    def held_inputs(self) -> dict[str, float | Step]:
+        """The inputs that are not fed back: the commands and the file's initial values."""
+        return {**self._defaults, **self.commands}
 
     def switch_times(self) -> tuple[float, ...]:
         """Every time at which a command steps (s, sorted, each once): the segment boundaries of a flight."""
