@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rigidmotion.daveml import load_model, parse_model, scalar
+from rigidmotion.daveml import DaveMLError, load_model, parse_model, scalar
 from rigidmotion.daveml.codegen import model_source, scalar_function
 from rigidmotion.daveml.f16 import PACKAGE_DIR
 from rigidmotion.daveml.mathml import identifier
@@ -135,7 +135,6 @@ def test_only_what_the_outputs_need_is_computed() -> None:
 
 
 def test_with_constants_changes_only_constants() -> None:
-    from rigidmotion.daveml import DaveMLError
 
     model = load_model(PACKAGE_DIR / "F16_control.dml")
     changed = model.with_constants({"trimmedTheta": 2.6389})
@@ -182,3 +181,18 @@ def test_compiled_code_lives_in_a_cache_file_named_by_its_content() -> None:
     assert path.parent == cache_folder() and path.read_text().startswith('"""Generated from DAVE-ML')
     other = cached_module([(square("20"), ["x"], ["y"])])  # another limit: another file
     assert Path(other.__file__) != path and other.f_0(12.0) == (144.0,)
+
+
+def test_a_constant_named_as_an_input_is_an_argument() -> None:
+    # A design point that changes between runs without changing the generated text
+    model = parse_model(
+        '<DAVEfunc><variableDef name="x" varID="x" units="nd"><isInput/></variableDef>'
+        '<variableDef name="k" varID="k" units="nd" initialValue="2" maxValue="10"/>'
+        '<variableDef name="y" varID="y" units="nd"><calculation><math><apply><times/><ci>k</ci>'
+        "<ci>x</ci></apply></math></calculation></variableDef></DAVEfunc>"
+    )
+    f = scalar_function(model, ["x", "k"], ["y"])
+    assert f(3.0, 5.0) == (15.0,) and f(3.0, 20.0) == (30.0,)  # the file's maxValue still applies
+    assert scalar_function(model, ["x"], ["y"])(3.0) == (6.0,)  # not named: the literal
+    with pytest.raises(DaveMLError, match="'y' is a calculation, not an input or a constant"):
+        model_source(model, ["x", "y"], ["y"])

@@ -81,12 +81,15 @@ def model_source(model: DaveModel, inputs: Sequence[str], outputs: Sequence[str]
     """The source of the function and the tables it reads (global name -> table).
 
     ``inputs`` are the arguments, in order (varIDs or unique names); model inputs left out
-    take their ``initialValue`` (an error if they have none).
+    take their ``initialValue`` (an error if they have none). A constant named in ``inputs``
+    is an argument too, instead of its literal (a design point that changes from run to run
+    without changing the text, so that compiled code is reused; the file's limits still apply).
     """
     input_ids = [model.var_id(i) for i in inputs]
     for var_id in input_ids:
-        if model.kind(var_id) != "input":
-            raise DaveMLError(f"{model.source}: {var_id!r} is a {model.kind(var_id)}, not an input")
+        if model.kind(var_id) not in ("input", "constant"):
+            kind = model.kind(var_id)
+            raise DaveMLError(f"{model.source}: {var_id!r} is a {kind}, not an input or a constant")
     output_ids = [model.var_id(o) for o in outputs]
     needed = _needed(model, output_ids)
     lines = [f"def {name}({', '.join(identifier(i) for i in input_ids)}):"]
@@ -100,7 +103,7 @@ def model_source(model: DaveModel, inputs: Sequence[str], outputs: Sequence[str]
             if v.initial_value is None:
                 raise DaveMLError(f"{where}: an input that is not an argument needs an initialValue")
             lines.append(f"    {target} = {float_literal(v.initial_value)}")
-        elif kind == "constant":
+        elif kind == "constant" and var_id not in input_ids:
             lines.append(f"    {target} = {float_literal(v.initial_value)}")  # type: ignore[arg-type]
         elif kind == "calculation":
             lines.append(f"    {target} = float({math_source(v.calculation, where)})")  # type: ignore[arg-type]

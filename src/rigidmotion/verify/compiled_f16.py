@@ -48,7 +48,8 @@ from .autopilot import F16ControlLaw
 __all__ = ["compiled_model", "parameters", "run_compiled"]
 
 # Parameter vector: the Earth, mass properties and F-16 geometry, the course line, then the
-# control law's inputs in its argument order (commands of the segment; feedback slots unused).
+# control law's inputs in its argument order (commands of the segment; feedback slots unused),
+# then the law's constants (the trim's design point among them).
 P_OMEGA, P_A, P_E2, P_B, P_MU, P_RG, P_J2 = 0, 1, 2, 3, 4, 5, 6
 P_MASS, P_TENSOR, P_MRC, P_SREF, P_SPAN, P_CHORD = 7, 8, 14, 17, 18, 19
 P_LINE = 20  # engaged, lat0 (deg), lon0 (deg), M, N (m), course (rad), offset (ft)
@@ -214,6 +215,13 @@ def _law(flight: F16Flight) -> F16ControlLaw:
     return law
 
 
+def _constants(law: F16ControlLaw) -> tuple[str, ...]:
+    """The law's constants: parameters of the model, not literals, so that one engine serves every
+    design point (the trim's ``trimmedAlpha``, ``trimmedTheta``, ``trimmedKEAS``) and gain."""
+    model = law.model
+    return tuple(v for v in model.order if model.kind(v) == "constant")
+
+
 def compiled_model(flight: F16Flight) -> Any:
     """The jitted ``f16_model(t, s, p, out)`` of ``flight`` (its F-16 and its control law)."""
     law = _law(flight)
@@ -221,11 +229,13 @@ def compiled_model(flight: F16Flight) -> Any:
     fed = law.fed_back()
     names = law.argument_names
     arguments = [_FEED[name] if name in fed else f"p[{P_INPUTS + i}]" for i, name in enumerate(names)]
+    constants = _constants(law)
+    arguments += [f"p[{P_INPUTS + len(names) + j}]" for j in range(len(constants))]
     model = _MODEL.replace("VERMEILLE", _vermeille_source()).replace("LAW_ARGUMENTS", ", ".join(arguments))
     functions = [(f16.aero, ("vt", "alpha", "beta", "p", "q", "r", "el", "ail", "rdr"),
                   ("cx", "cy", "cz", "cl", "cm", "cn")),
                  (f16.prop, ("PWR", "ALT", "RMACH"), ("FEX", "FEY", "FEZ", "TEL", "TEM", "TEN")),
-                 (law.model, law.argument_names, ("el", "ail", "rdr", "PWR"))]  # fmt: skip
+                 (law.model, (*names, *constants), ("el", "ail", "rdr", "PWR"))]  # fmt: skip
     return cached_module(functions, extra=_header() + model).f16_model
 
 
@@ -241,7 +251,8 @@ def parameters(flight: F16Flight, start: float, end: float) -> np.ndarray:
     law = _law(flight).during(start, end)
     m = flight.f16.mass_properties(flight.forces.cg_pct_mac)
     t = flight.vehicle.inertia.tensor_tuple
-    p = np.zeros(P_INPUTS + len(law.argument_names))
+    constants = _constants(law)
+    p = np.zeros(P_INPUTS + len(law.argument_names) + len(constants))
     p[P_OMEGA] = earth.rotation_rate
     p[P_A], p[P_E2] = ellipsoid.semi_major_axis, ellipsoid.eccentricity_squared
     p[P_B] = ellipsoid.semi_minor_axis
@@ -258,6 +269,8 @@ def parameters(flight: F16Flight, start: float, end: float) -> np.ndarray:
     for i, name in enumerate(law.argument_names):
         if name not in fed:
             p[P_INPUTS + i] = values[name]
+    start = P_INPUTS + len(law.argument_names)
+    p[start : start + len(constants)] = [law.model.variables[c].initial_value for c in constants]
     return p
 
 
