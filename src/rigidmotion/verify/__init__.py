@@ -7,6 +7,10 @@
   :class:`EciVehicle`, :class:`EciFlight`;
 * :mod:`~rigidmotion.verify.cases` -- check-cases 1 to 10 of NASA/TM-2015-218675
   (:func:`check_case`);
+* :mod:`~rigidmotion.verify.f16cases`, :mod:`~rigidmotion.verify.aircraft`,
+  :mod:`~rigidmotion.verify.trim`, :mod:`~rigidmotion.verify.autopilot` -- NASA's F-16 check-cases
+  11, 13.1-13.4, 15 and 16: the aircraft, its trim and its control laws;
+  :mod:`~rigidmotion.verify.compiled_f16` flies them on the compiled engine;
 * :mod:`~rigidmotion.verify.columns` -- trajectories in the study's column names and
   English units, read and written as CSV;
 * :mod:`~rigidmotion.verify.compare` -- deviations from the published simulators'
