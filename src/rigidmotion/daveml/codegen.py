@@ -14,6 +14,12 @@ model applies (NaN kept). Only the variables the outputs depend on are computed.
 as arrays). The generated code is the single source of both; a test checks both against
 :meth:`~rigidmotion.daveml.DaveModel.evaluate` on the files' check cases.
 
+With ``jit=True`` the source is written, with its tables as array literals, into a module
+in the compiled engine's cache folder (:func:`~rigidmotion.compiled.engine.cache_folder`,
+``$RIGIDMOTION_CACHE_DIR``), named by a digest of its text and of the kernel modules it
+calls, and compiled there with numba's on-disk cache: a process that needs the same model
+loads the machine code instead of compiling it again (:func:`cached_module`).
+
 Ungridded tables (SciPy's triangulation) have no scalar kernel: :func:`model_source`
 refuses them with :class:`~rigidmotion.errors.NotCompilable`.
 
@@ -31,18 +37,23 @@ refuses them with :class:`~rigidmotion.errors.NotCompilable`.
 
 from __future__ import annotations
 
+import hashlib
+import importlib.util
 import math
+import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
+from types import ModuleType
 from typing import Any
 
-from ..errors import NotCompilable
+from ..errors import InvalidTypeError, NotCompilable
 from . import scalar
 from .errors import DaveMLError
 from .mathml import SCALAR_HELPERS, float_literal, identifier, math_source
 from .model import DaveModel
 from .tables import GriddedTable, grid_lookup
 
-__all__ = ["model_source", "scalar_function"]
+__all__ = ["cached_module", "model_source", "scalar_function", "use_jit"]
 
 
 def _needed(model: DaveModel, outputs: Sequence[str]) -> set[str]:
@@ -70,12 +81,15 @@ def model_source(model: DaveModel, inputs: Sequence[str], outputs: Sequence[str]
     """The source of the function and the tables it reads (global name -> table).
 
     ``inputs`` are the arguments, in order (varIDs or unique names); model inputs left out
-    take their ``initialValue`` (an error if they have none).
+    take their ``initialValue`` (an error if they have none). A constant named in ``inputs``
+    is an argument too, instead of its literal (a design point that changes from run to run
+    without changing the text, so that compiled code is reused; the file's limits still apply).
     """
     input_ids = [model.var_id(i) for i in inputs]
     for var_id in input_ids:
-        if model.kind(var_id) != "input":
-            raise DaveMLError(f"{model.source}: {var_id!r} is a {model.kind(var_id)}, not an input")
+        if model.kind(var_id) not in ("input", "constant"):
+            kind = model.kind(var_id)
+            raise DaveMLError(f"{model.source}: {var_id!r} is a {kind}, not an input or a constant")
     output_ids = [model.var_id(o) for o in outputs]
     needed = _needed(model, output_ids)
     lines = [f"def {name}({', '.join(identifier(i) for i in input_ids)}):"]
@@ -89,7 +103,7 @@ def model_source(model: DaveModel, inputs: Sequence[str], outputs: Sequence[str]
             if v.initial_value is None:
                 raise DaveMLError(f"{where}: an input that is not an argument needs an initialValue")
             lines.append(f"    {target} = {float_literal(v.initial_value)}")
-        elif kind == "constant":
+        elif kind == "constant" and var_id not in input_ids:
             lines.append(f"    {target} = {float_literal(v.initial_value)}")  # type: ignore[arg-type]
         elif kind == "calculation":
             lines.append(f"    {target} = float({math_source(v.calculation, where)})")  # type: ignore[arg-type]
@@ -124,18 +138,83 @@ def _namespace(tables: dict[str, GriddedTable], jit: bool) -> dict[str, Any]:
     return {"math": math, "grid_lookup": grid_lookup, **helpers, **data}
 
 
+def _array_literal(array: Any) -> str:
+    values = ", ".join(float_literal(v) if array.dtype.kind == "f" else str(int(v)) for v in array.tolist())
+    return f"np.array([{values}], dtype=np.{'float64' if array.dtype.kind == 'f' else 'int64'})"
+
+
+def _module_text(functions: Sequence[tuple[str, dict[str, GriddedTable]]], extra: str = "") -> str:
+    helpers = ", ".join(SCALAR_HELPERS)
+    lines = [
+        '"""Generated from DAVE-ML models by rigidmotion.daveml.codegen.cached_module: do not edit."""',
+        "import math",
+        "",
+        "import numpy as np",
+        "",
+        "from rigidmotion.compiled._jit import njit",
+        "from rigidmotion.daveml.tables import grid_lookup",
+        f"from rigidmotion.daveml.scalar import {helpers}" if helpers else "",
+        "",
+    ]
+    for k, (source, tables) in enumerate(functions):
+        for name, table in tables.items():
+            arrays = ", ".join(_array_literal(a) for a in table.kernel_arrays())
+            lines.append(f"{name}_{k} = ({arrays})")
+        renamed = source
+        for name in sorted(tables, key=len, reverse=True):
+            renamed = renamed.replace(f"{name}[", f"{name}_{k}[")
+        lines += ["", "", "@njit", renamed.replace("def evaluate(", f"def f_{k}(", 1)]
+    return "\n".join(lines) + "\n" + extra
+
+
+def cached_module(functions: Sequence[tuple[DaveModel, Sequence[str], Sequence[str]]], *,
+                  extra: str = "") -> ModuleType:  # fmt: skip
+    """One generated module holding ``f_0, f_1, ...``: each ``(model, inputs, outputs)`` compiled by numba.
+
+    ``extra`` is source appended to the module (for code that calls the functions: the
+    compiled F-16 model of :mod:`rigidmotion.verify.compiled_f16`).
+
+    The module lives in the compiled engine's cache folder, named by the digest of its text
+    and of the kernel sources it calls (:mod:`~rigidmotion.daveml.tables`,
+    :mod:`~rigidmotion.daveml.scalar`), which numba's own cache does not see; numba caches
+    its machine code beside it, so only the first process compiles.
+    """
+    from ..compiled.engine import cache_folder, write_checked  # the compiled engine's cache folder
+
+    text = _module_text([model_source(m, i, o) for m, i, o in functions], extra)
+    digest = hashlib.sha256(text.encode())
+    for module in (scalar, sys.modules[grid_lookup.__module__]):
+        digest.update(Path(module.__file__).read_bytes())  # type: ignore[arg-type]
+    stem = f"rm_daveml_{digest.hexdigest()[:20]}"
+    loaded = sys.modules.get(stem)
+    if loaded is not None:
+        return loaded
+    path = write_checked(cache_folder(), stem, text)
+    spec = importlib.util.spec_from_file_location(stem, path)
+    module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
+    sys.modules[stem] = module
+    spec.loader.exec_module(module)  # type: ignore[union-attr]
+    return module
+
+
+def use_jit(jit: bool | None) -> bool:
+    """``jit`` as given, or (None) whether numba is installed: the default of the F-16's models."""
+    if jit is None:
+        return importlib.util.find_spec("numba") is not None
+    if not isinstance(jit, bool):
+        raise InvalidTypeError(f"jit must be True, False or None, got {jit!r}")
+    return jit
+
+
 def scalar_function(model: DaveModel, inputs: Sequence[str], outputs: Sequence[str], *,
                     jit: bool = False) -> Callable[..., tuple[float, ...]]:  # fmt: skip
     """The generated function, as plain Python or (``jit=True``) compiled by numba (see the notes)."""
+    if jit:
+        return cached_module([(model, inputs, outputs)]).f_0  # type: ignore[no-any-return]
     source, tables = model_source(model, inputs, outputs)
     namespace = _namespace(tables, jit)
     code = compile(source, f"<daveml {model.name or model.source}>", "exec")
     # Safe to execute: the text holds only our identifiers (identifier()), float literals (repr)
     # and the operators and helpers of math_source; nothing from the file is pasted in verbatim.
     exec(code, namespace)
-    function = namespace["evaluate"]
-    if jit:
-        from ..compiled._jit import njit  # the one module that touches numba
-
-        return njit(function, cache=False)  # type: ignore[no-any-return]  # exec'd source: no file to cache
-    return function  # type: ignore[no-any-return]
+    return namespace["evaluate"]  # type: ignore[no-any-return]

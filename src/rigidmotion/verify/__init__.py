@@ -7,6 +7,10 @@
   :class:`EciVehicle`, :class:`EciFlight`;
 * :mod:`~rigidmotion.verify.cases` -- check-cases 1 to 10 of NASA/TM-2015-218675
   (:func:`check_case`);
+* :mod:`~rigidmotion.verify.f16cases`, :mod:`~rigidmotion.verify.aircraft`,
+  :mod:`~rigidmotion.verify.trim`, :mod:`~rigidmotion.verify.autopilot` -- NASA's F-16 check-cases
+  11, 13.1-13.4, 15 and 16: the aircraft, its trim and its control laws;
+  :mod:`~rigidmotion.verify.compiled_f16` flies them on the compiled engine;
 * :mod:`~rigidmotion.verify.columns` -- trajectories in the study's column names and
   English units, read and written as CSV;
 * :mod:`~rigidmotion.verify.compare` -- deviations from the published simulators'
@@ -34,10 +38,12 @@ from .cases import (
 )
 from .columns import STUDY_COLUMNS, read_study_csv, study_columns, write_study_csv
 from .command import (
+    DEFAULT_F16_CASES,
     SAMPLE_INTERVAL,
     CaseRun,
     add_parser,
     configure_parser,
+    default_cases,
     main,
     output_file_name,
     run_check_case,
@@ -49,6 +55,7 @@ from .compare import (
     FLOORS,
     GAS_CONSTANT_SPREAD,
     RELATIVE_FLOORS,
+    VECTOR_QUANTITIES,
     CaseComparison,
     Deviation,
     QuantityComparison,
@@ -72,6 +79,7 @@ __all__ = [
     "COMPARED_QUANTITIES",
     "DAMPED_BRICK",
     "DAMPING_RATES",
+    "DEFAULT_F16_CASES",
     "DRAG_SPHERE",
     "FLOORS",
     "GAS_CONSTANT_SPREAD",
@@ -79,6 +87,7 @@ __all__ = [
     "SAMPLE_INTERVAL",
     "SPHERE",
     "STUDY_COLUMNS",
+    "VECTOR_QUANTITIES",
     "AirMassVelocity",
     "CaseComparison",
     "CaseRun",
@@ -94,6 +103,7 @@ __all__ = [
     "check_case_numbers",
     "compare_with_reference",
     "configure_parser",
+    "default_cases",
     "format_comparison",
     "format_final_states",
     "format_summary",

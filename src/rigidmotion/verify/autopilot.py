@@ -34,37 +34,41 @@ perpendicular to that. Only the comments are wrong; we evaluate the file as writ
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from .._validation import finite_float
-from ..daveml.codegen import scalar_function
+from ..daveml.codegen import scalar_function, use_jit
 from ..daveml.model import DaveModel
 from ..earth.constants import FT
 from ..earth.models import EarthModel
 from ..errors import InvalidTypeError, UnknownNameError
 from .aircraft import F16Condition, F16Controls
 
-__all__ = ["CourseLine", "F16ControlLaw", "Step"]
+__all__ = ["FEEDBACK_INPUTS", "NAVIGATION_INPUTS", "CourseLine", "F16ControlLaw", "Step"]
 
-_CLOCK_ROUNDING = 1e-9  # s, see Step
-_FEEDBACK = ("altMsl", "Vequiv", "alpha", "beta", "phi", "theta", "psi", "pb", "qb", "rb")
-_NAVIGATION = ("ownshipN_deg", "ownshipE_deg")
+FEEDBACK_INPUTS = ("altMsl", "Vequiv", "alpha", "beta", "phi", "theta", "psi", "pb", "qb", "rb")
+"""The control laws' inputs fed back from the flight condition (module notes)."""
+NAVIGATION_INPUTS = ("ownshipN_deg", "ownshipE_deg")
+"""``F16_gnc.dml``'s navigation inputs: geodetic latitude and longitude, deg."""
 
 
 @dataclass(frozen=True)
 class Step:
-    """A command that changes at ``at`` (s): ``before`` up to ``at`` included, ``after`` later.
+    """A command that changes at ``at`` (s): ``before`` until ``at``, ``after`` from ``at`` on.
 
-    Left-continuous, so that a fixed step ending exactly at ``at`` (the F-16 flights land
-    on every 0.01 s) is flown wholly with the old command, as the published simulators'
-    samples at ``at`` show (no response yet at 5.0 s in 13.1, 15.0 s in 13.3, 20.0 s in 13.4).
-    Times within 1e-9 s after ``at`` still count as ``at``: a fixed-step integration's clock
-    accumulates rounding (2000 steps of 0.01 s end at 20.000000000000327 s), and 1e-9 s is
-    far below any step.
+    Right-continuous, as the published simulators apply their commands: their samples at
+    ``at`` already hold the new command's surface deflections (check-case 13.1 at 5.0 s:
+    ``sim_04`` and ``sim_05`` print a pitching moment of 175,000 ft lbf, against 0 at
+    4.9 s), while the state, an integral, has not moved yet. A flight integrates the
+    commands piecewise: :meth:`F16ControlLaw.switch_times` are segment boundaries, and each
+    segment is flown with the commands it holds inside (:meth:`F16ControlLaw.during`), so
+    that no Runge-Kutta stage of a step ending at ``at`` sees the new command and every
+    stage of the step starting there does.
 
-    >>> Step(5.0, 10013.0, 10113.0).value(5.0 + 1e-12), Step(5.0, 10013.0, 10113.0).value(5.000001)
+    >>> Step(5.0, 10013.0, 10113.0).value(4.99), Step(5.0, 10013.0, 10113.0).value(5.0)
     (10013.0, 10113.0)
     """
 
@@ -78,7 +82,7 @@ class Step:
 
     def value(self, t: float) -> float:
         """The command at time ``t``."""
-        return self.before if t <= self.at + _CLOCK_ROUNDING else self.after
+        return self.before if t < self.at else self.after
 
 
 def _value(command: float | Step, t: float) -> float:
@@ -99,7 +103,7 @@ class CourseLine:
     (2 ft after the 20 s of check-case 13.4 before its step, which its -10 deg/deg bank gain
     would turn into a 0.2-deg bank that the published simulators do not show).
 
-    ``engaged_after`` (s), when given, feeds no deviation (0) up to that time: in check-case
+    ``engaged_at`` (s), when given, feeds no deviation (0) before that time: in check-case
     13.4 the published simulators fly the first 20 s exactly as in 13.3 (roll rates equal to
     1e-7 deg/s), so their deviation signal was zero before the step, where the distance from
     the line would already have banked the aircraft by a tenth of a degree (the trim's
@@ -111,7 +115,7 @@ class CourseLine:
     longitude_deg: float
     course_deg: float
     offset_ft: float | Step = 0.0
-    engaged_after: float | None = None
+    engaged_at: float | None = None
     _radii: tuple[float, float] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -123,7 +127,7 @@ class CourseLine:
 
     def deviation_ft(self, t: float, latitude_deg: float, longitude_deg: float) -> float:
         """``latOffset``: ft right of the (offset) desired track, at time ``t``."""
-        if self.engaged_after is not None and t <= self.engaged_after + _CLOCK_ROUNDING:
+        if self.engaged_at is not None and t < self.engaged_at:
             return 0.0
         m, n = self._radii
         d_lon = (longitude_deg - self.longitude_deg + 180.0) % 360.0 - 180.0
@@ -133,6 +137,22 @@ class CourseLine:
         chi = math.radians(self.course_deg)
         right = (-math.sin(chi) * north + math.cos(chi) * east) / FT
         return right - _value(self.offset_ft, t)
+
+    @property
+    def radii(self) -> tuple[float, float]:
+        """The meridian and prime-vertical radii of curvature at the reference point, m."""
+        return self._radii
+
+    def switch_times(self) -> tuple[float, ...]:
+        """The times at which the line's offset or engagement changes (s)."""
+        steps = [self.offset_ft.at] if isinstance(self.offset_ft, Step) else []
+        return tuple(steps + ([] if self.engaged_at is None else [self.engaged_at]))
+
+    def during(self, start: float, end: float) -> CourseLine:
+        """This line with the offset and engagement it has inside ``(start, end)``, held constant."""
+        mid = 0.5 * (start + end)
+        engaged = self.engaged_at is None or mid >= self.engaged_at
+        return replace(self, offset_ft=_value(self.offset_ft, mid), engaged_at=None if engaged else math.inf)
 
 
 class F16ControlLaw:
@@ -147,17 +167,21 @@ class F16ControlLaw:
         feedback. Inputs left out keep the file's value (its ``initialValue``).
     course_line : CourseLine, optional
         Source of ``latOffset`` (``F16_control.dml`` only).
+    jit : bool, optional
+        Run the law's generated code compiled by numba (default: when numba is installed;
+        :func:`~rigidmotion.daveml.codegen.use_jit`).
     """
 
     def __init__(self, model: DaveModel, commands: Mapping[str, float | Step],
-                 course_line: CourseLine | None = None) -> None:  # fmt: skip
+                 course_line: CourseLine | None = None, *, jit: bool | None = None) -> None:  # fmt: skip
         if not isinstance(model, DaveModel):
             raise InvalidTypeError(f"model must be a DaveModel, got {model!r}")
         inputs = set(model.inputs)
-        missing = [name for name in _FEEDBACK if name not in inputs]
+        missing = [name for name in FEEDBACK_INPUTS if name not in inputs]
         if missing:
             raise UnknownNameError(f"{model.name!r} is not an F-16 control law: it has no inputs {missing}")
-        fed = set(_FEEDBACK) | set(_NAVIGATION) | ({"latOffset"} if course_line is not None else set())
+        fed = set(FEEDBACK_INPUTS) | set(NAVIGATION_INPUTS)
+        fed |= {"latOffset"} if course_line is not None else set()
         for name, command in commands.items():
             if name not in inputs:
                 raise UnknownNameError(f"{model.name!r} has no input {name!r}; its inputs: {sorted(inputs)}")
@@ -176,9 +200,42 @@ class F16ControlLaw:
         self._defaults = {n: model.variables[n].initial_value for n in model.inputs if n not in given}
         self._order = model.inputs
         # the generated code of the control law (daveml.codegen): evaluate()'s values, faster
-        self._law = scalar_function(model, self._order, ("el", "ail", "rdr", "PWR"))
+        self._law = scalar_function(model, self._order, ("el", "ail", "rdr", "PWR"), jit=use_jit(jit))
         self.course_line = course_line
-        self._navigates = all(name in inputs for name in _NAVIGATION)
+        self._navigates = all(name in inputs for name in NAVIGATION_INPUTS)
+
+    @property
+    def argument_names(self) -> tuple[str, ...]:
+        """The law's inputs in the order its generated function takes them (the model's inputs)."""
+        return tuple(self._order)
+
+    def fed_back(self) -> frozenset[str]:
+        """The inputs this law takes from the flight condition (feedback, navigation, ``latOffset``)."""
+        fed = set(FEEDBACK_INPUTS) | (set(NAVIGATION_INPUTS) if self._navigates else set())
+        return frozenset(fed | ({"latOffset"} if self.course_line is not None else set()))
+
+    def held_inputs(self) -> dict[str, float | Step]:
+        """The inputs that are not fed back: the commands and the file's initial values."""
+        return {**self._defaults, **self.commands}
+
+    def switch_times(self) -> tuple[float, ...]:
+        """Every time at which a command steps (s, sorted, each once): the segment boundaries of a flight."""
+        times = [c.at for c in self.commands.values() if isinstance(c, Step)]
+        if self.course_line is not None:
+            times += self.course_line.switch_times()
+        return tuple(sorted(set(times)))
+
+    def during(self, start: float, end: float) -> F16ControlLaw:
+        """This law with the commands it holds inside ``(start, end)`` as constants.
+
+        ``start`` and ``end`` are consecutive segment boundaries (:meth:`switch_times`), so
+        no command changes inside; the constant is the command's value at the midpoint.
+        """
+        mid = 0.5 * (start + end)
+        law = copy.copy(self)
+        law.commands = {name: _value(command, mid) for name, command in self.commands.items()}
+        law.course_line = None if self.course_line is None else self.course_line.during(start, end)
+        return law
 
     def inputs(self, t: float, k: F16Condition) -> dict[str, float]:
         """Every input given to the model at ``(t, condition)``."""
