@@ -33,7 +33,12 @@ from rigidmotion import (
     StatefulRigidBody,
     Vector,
 )
-from rigidmotion.bodies.kernels import angular_acceleration, inverse_symmetric
+from rigidmotion.bodies.kernels import (
+    angular_acceleration,
+    inverse_symmetric,
+    principal_angular_acceleration,
+    principal_axes,
+)
 
 # A full (non-diagonal) tensor, an offset CG, a force applied away from it and a
 # pure moment: every term of the 6-DoF equations is non-zero.
@@ -167,3 +172,66 @@ def test_principal_axes_angular_acceleration_is_eulers_equations(seed):
         norm(m) + norm(w) ** 2 * norm(tensor, 2) + np.linalg.cond(tensor) * norm(torque)
     )
     assert norm(np.array(got) - expected) <= bound
+
+
+PRINCIPAL = Inertia(12.0, Vector(0.1, -0.05, 0.3), ((2.0, 0.0, 0.0), (0.0, 3.0, 0.0), (0.0, 0.0, 4.0)))
+
+
+@pytest.mark.parametrize("method", ["RK4", "RK45"])
+def test_short_form_chosen_once_agrees_with_the_choice_per_call(method):
+    """A constant principal tensor takes the short form of the angular acceleration, chosen once
+    when the body is built; the same tensor from an inertia callback is tested per call
+    (``angular_acceleration``). Same operations on the same floats: equal to the bit."""
+    def force_reading_attitude(t, state):
+        q = state.orientation
+        return ForceMomentSystem(Vector(q.x, -q.y, 40.0 * q.w), Vector(0.5, 0.02, -0.1),
+                                 Vector(q.z, 0.05, -0.3 * state.angular_velocity.z))  # fmt: skip
+
+    gravity = Vector(0.0, 0.0, -9.81)
+    once = RigidBody(start(), force_reading_attitude, PRINCIPAL, method=method, gravity=gravity)
+    per_call = RigidBody(start(), force_reading_attitude, lambda t, s: PRINCIPAL, method=method,
+                         gravity=gravity)  # fmt: skip
+    for _ in range(40):
+        assert once.step(0.01) == per_call.step(0.01)
+        assert once.integrator.y.tolist() == per_call.integrator.y.tolist()
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_principal_short_form_is_the_full_form_to_the_bit(seed):
+    """``principal_angular_acceleration`` drops only products with exact zeros from the full
+    form ``J^-1 (M - w x (J w) - J' w)``; adding an exact zero is exact in IEEE arithmetic, so
+    with non-zero results the two agree to the bit (the full form written out here)."""
+    rng = np.random.default_rng(seed)
+    jxx, jyy, jzz = rng.uniform(0.5, 5.0, 3)
+    wx, wy, wz = rng.uniform(-3.0, 3.0, 3)
+    mx, my, mz = rng.uniform(-2.0, 2.0, 3)
+    ixx, _, _, iyy, _, izz = inverse_symmetric(jxx, 0.0, 0.0, jyy, 0.0, jzz)
+    zero = 0.0
+    hx = jxx * wx + zero * wy + zero * wz
+    hy = zero * wx + jyy * wy + zero * wz
+    hz = zero * wx + zero * wy + jzz * wz
+    tx = mx - (wy * hz - wz * hy) - (zero * wx + zero * wy + zero * wz)
+    ty = my - (wz * hx - wx * hz) - (zero * wx + zero * wy + zero * wz)
+    tz = mz - (wx * hy - wy * hx) - (zero * wx + zero * wy + zero * wz)
+    full = (
+        ixx * tx + zero * ty + zero * tz,
+        zero * tx + iyy * ty + zero * tz,
+        zero * tx + zero * ty + izz * tz,
+    )
+    short = principal_angular_acceleration((jxx, jyy, jzz), (ixx, iyy, izz), wx, wy, wz, mx, my, mz)
+    assert short == full
+    j = (jxx, 0.0, 0.0, jyy, 0.0, jzz)
+    assert angular_acceleration(j, inverse_symmetric(*j), (0.0,) * 6, wx, wy, wz, mx, my, mz) == full
+
+
+def test_principal_axes_needs_a_diagonal_tensor_and_no_rate():
+    diagonal, rate = (2.0, 0.0, 0.0, 3.0, 0.0, 4.0), (0.0,) * 6
+    assert principal_axes(diagonal, rate)
+    for k in (1, 2, 4):  # each product of inertia
+        tensor = list(diagonal)
+        tensor[k] = 0.1
+        assert not principal_axes(tuple(tensor), rate)
+    for k in range(6):  # each entry of J'
+        changing = [0.0] * 6
+        changing[k] = -0.01
+        assert not principal_axes(diagonal, tuple(changing))

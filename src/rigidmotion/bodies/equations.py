@@ -31,7 +31,14 @@ from ..inertia_rate import ZERO_RATE, InertiaRate
 from ..vector import Vector, as_vector
 from ._base import callback_name, check_callback_result_finite
 from .constraints import LaunchRail
-from .kernels import angular_acceleration, holding_moment, inverse_symmetric, rotate
+from .kernels import (
+    angular_acceleration,
+    holding_moment,
+    inverse_symmetric,
+    principal_angular_acceleration,
+    principal_axes,
+    rotate,
+)
 
 __all__ = ["SixDoFEquations", "ThreeDoFEquations", "equations_of"]
 
@@ -95,7 +102,7 @@ class SixDoFEquations:
         rates of a body on a rail; see :mod:`rigidmotion.bodies.constraints`).
     """
 
-    __slots__ = ("_constant", "_constraint", "_forces", "_gravity", "_inertia", "_source")
+    __slots__ = ("_constant", "_constraint", "_forces", "_fused", "_gravity", "_inertia", "_source")
 
     def __init__(self, forces: Any, inertia: Any, gravity: Any = None, constraint: Any = None) -> None:
         self._forces = check_signature(forces, "forces", "t, state")
@@ -112,6 +119,7 @@ class SixDoFEquations:
             raise InvalidTypeError(
                 f"inertia must be an Inertia or a callable inertia(t, state), got {inertia!r}"
             )
+        self._fused = _fused_accelerations(self)
 
     @property
     def forces(self) -> Any:
@@ -172,42 +180,18 @@ class SixDoFEquations:
 
         Order: dr/dt (3), dv/dt (3), body rates w (3), dw/dt (3).
         """
-        ax, ay, az, dwx, dwy, dwz = self.accelerations(t, s, state)
+        ax, ay, az, dwx, dwy, dwz = self._fused(t, s, state)
         return (s[3], s[4], s[5], ax, ay, az, s[10], s[11], s[12], dwx, dwy, dwz)
 
-    def accelerations(self, t: float, s: tuple[float, ...], state: Any) -> tuple[float, ...]:
-        """``(dv/dt, dw/dt)`` (6 floats) at flat state ``s`` (13 values); ``state`` goes to callbacks.
+    @property
+    def accelerations(self) -> Any:
+        """``accelerations(t, s, state) -> (dv/dt, dw/dt)`` (6 floats) at flat state ``s`` (13 values).
 
-        Every body's right-hand side comes here once per stage, so the force callback's
-        result is checked inline (what :meth:`force_moment` checks, with its messages):
-        a ForceMomentSystem whose 9 values sum to a finite number (a sum is non-finite
-        iff an entry is, or the entries overflow; both are reported).
+        ``state`` goes to the callbacks. A function built once for this body's options
+        (see :func:`_fused_accelerations`): every body's right-hand side calls it once
+        per stage, so a body keeps it rather than looking it up.
         """
-        mass, (cx, cy, cz), j, j_inv, j_dot = self._constant or self.mass_properties(t, state)
-        fms = self._forces(t, state)
-        if type(fms) is not ForceMomentSystem and not isinstance(fms, ForceMomentSystem):
-            raise self._not_a_system(fms)
-        (fx, fy, fz), (lx, ly, lz), (mx, my, mz) = fms
-        total = fx + fy + fz + lx + ly + lz + mx + my + mz
-        if total - total != 0.0:  # inf or nan
-            check_callback_result_finite((*fms[0], *fms[1], *fms[2]), self._forces, t, "force-moment system")
-        ax, ay, az = lx - cx, ly - cy, lz - cz
-        if ax != 0.0 or ay != 0.0 or az != 0.0:
-            mx += ay * fz - az * fy
-            my += az * fx - ax * fz
-            mz += ax * fy - ay * fx
-        gravity = self._gravity
-        gx, gy, gz = gravity.constant if gravity.model is None else gravity.at(t, s[0], s[1], s[2])
-        gfx, gfy, gfz = rotate(s[6], s[7], s[8], s[9], fx, fy, fz)
-        wx, wy, wz = s[10], s[11], s[12]
-        if self._constraint is not None:  # the rail's reaction moment holds the rates (zero on a rail)
-            mx, my, mz = holding_moment(j, j_dot, wx, wy, wz)
-        dwx, dwy, dwz = angular_acceleration(j, j_inv, j_dot, wx, wy, wz, mx, my, mz)
-        inv_m = 1.0 / mass
-        ax, ay, az = gfx * inv_m + gx, gfy * inv_m + gy, gfz * inv_m + gz
-        if self._constraint is not None:
-            ax, ay, az = self._constraint.acceleration(ax, ay, az, s)
-        return ax, ay, az, dwx, dwy, dwz
+        return self._fused
 
 
 class ThreeDoFEquations:
@@ -290,6 +274,73 @@ class ThreeDoFEquations:
         if self._constraint is not None:
             ax, ay, az = self._constraint.acceleration(ax, ay, az, s)
         return (s[3], s[4], s[5], ax, ay, az)
+
+
+def _fused_accelerations(equations: SixDoFEquations) -> Any:
+    """The function ``(t, s, state) -> (dv/dt, dw/dt)`` of ``equations`` (see the module docstring).
+
+    Every body's right-hand side calls it once per stage, so what does not change
+    during a run is bound once, here, as closure variables: the force callback, the
+    gravity term, the rail and constant mass properties (with ``1 / m`` and, for a
+    principal tensor with ``J' = 0``, the choice of the short form of the angular
+    acceleration: :func:`~.kernels.principal_axes`). The same operations on the same
+    floats as evaluating every term per call, so the results are the same to the bit.
+    The force callback's result is checked inline (what
+    :meth:`SixDoFEquations.force_moment` checks, with its messages): a
+    ForceMomentSystem whose 9 values sum to a finite number (a sum is non-finite iff
+    an entry is, or the entries overflow; both are reported).
+    """
+    forces = equations._forces
+    constant = equations._constant
+    mass_properties = equations.mass_properties
+    not_a_system = equations._not_a_system
+    constraint = equations._constraint
+    gravity = equations._gravity
+    gravity_at = gravity.at if gravity.model is not None else None
+    g_constant = gravity.constant
+    short = False  # the principal short form, chosen once (constant mass properties only)
+    if constant is not None:
+        _, cg0, j0, j_inv0, j_dot0 = constant
+        inv_m0 = 1.0 / constant[0]
+        short = principal_axes(j0, j_dot0)
+        j_diagonal, j_inv_diagonal = (j0[0], j0[3], j0[5]), (j_inv0[0], j_inv0[3], j_inv0[5])
+
+    def accelerations(t: float, s: Any, state: Any) -> tuple[float, float, float, float, float, float]:
+        if constant is None:
+            mass, (cx, cy, cz), j, j_inv, j_dot = mass_properties(t, state)
+            inv_m = 1.0 / mass
+        else:
+            cx, cy, cz = cg0
+            inv_m = inv_m0
+        fms = forces(t, state)
+        if type(fms) is not ForceMomentSystem and not isinstance(fms, ForceMomentSystem):
+            raise not_a_system(fms)
+        (fx, fy, fz), (lx, ly, lz), (mx, my, mz) = fms
+        total = fx + fy + fz + lx + ly + lz + mx + my + mz
+        if total - total != 0.0:  # inf or nan
+            check_callback_result_finite((*fms[0], *fms[1], *fms[2]), forces, t, "force-moment system")
+        ax, ay, az = lx - cx, ly - cy, lz - cz
+        if ax != 0.0 or ay != 0.0 or az != 0.0:
+            mx += ay * fz - az * fy
+            my += az * fx - ax * fz
+            mz += ax * fy - ay * fx
+        gx, gy, gz = g_constant if gravity_at is None else gravity_at(t, s[0], s[1], s[2])
+        ax, ay, az = rotate(s[6], s[7], s[8], s[9], fx, fy, fz)
+        ax, ay, az = ax * inv_m + gx, ay * inv_m + gy, az * inv_m + gz
+        if short and constraint is None:
+            dwx, dwy, dwz = principal_angular_acceleration(j_diagonal, j_inv_diagonal, s[10], s[11], s[12],
+                                                           mx, my, mz)  # fmt: skip
+            return ax, ay, az, dwx, dwy, dwz
+        if constant is not None:
+            j, j_inv, j_dot = j0, j_inv0, j_dot0
+        if constraint is not None:  # the rail's reaction moment holds the rates (zero on a rail)
+            mx, my, mz = holding_moment(j, j_dot, s[10], s[11], s[12])
+        dwx, dwy, dwz = angular_acceleration(j, j_inv, j_dot, s[10], s[11], s[12], mx, my, mz)
+        if constraint is not None:
+            ax, ay, az = constraint.acceleration(ax, ay, az, s)
+        return ax, ay, az, dwx, dwy, dwz
+
+    return accelerations
 
 
 def _check_constraint(constraint: Any) -> Any:

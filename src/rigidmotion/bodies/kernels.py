@@ -35,6 +35,8 @@ __all__ = [
     "exp_rotation",
     "holding_moment",
     "inverse_symmetric",
+    "principal_angular_acceleration",
+    "principal_axes",
     "rail_acceleration",
     "rotate",
     "rotate_inverse",
@@ -167,14 +169,8 @@ def angular_acceleration(
     jxx, jxy, jxz, jyy, jyz, jzz = j
     dxx, dxy, dxz, dyy, dyz, dzz = j_dot
     ixx, ixy, ixz, iyy, iyz, izz = j_inv
-    principal = jxy == 0.0 and jxz == 0.0 and jyz == 0.0
-    if principal and dxx == 0.0 and dxy == 0.0 and dxz == 0.0 and dyy == 0.0 and dyz == 0.0 and dzz == 0.0:
-        hx, hy, hz = jxx * wx, jyy * wy, jzz * wz
-        return (
-            ixx * (mx - (wy * hz - wz * hy)),
-            iyy * (my - (wz * hx - wx * hz)),
-            izz * (mz - (wx * hy - wy * hx)),
-        )
+    if principal_axes(j, j_dot):
+        return principal_angular_acceleration((jxx, jyy, jzz), (ixx, iyy, izz), wx, wy, wz, mx, my, mz)
     hx = jxx * wx + jxy * wy + jxz * wz
     hy = jxy * wx + jyy * wy + jyz * wz
     hz = jxz * wx + jyz * wy + jzz * wz
@@ -185,6 +181,45 @@ def angular_acceleration(
         ixx * tx + ixy * ty + ixz * tz,
         ixy * tx + iyy * ty + iyz * tz,
         ixz * tx + iyz * ty + izz * tz,
+    )
+
+
+def principal_axes(
+    j: tuple[float, float, float, float, float, float], j_dot: tuple[float, float, float, float, float, float]
+) -> bool:
+    """Whether ``J`` is diagonal (principal axes) and ``J' = 0``: :func:`angular_acceleration`'s short form.
+
+    ``j`` and ``j_dot`` are given by their 6 unique entries ``(xx, xy, xz, yy, yz, zz)``.
+    """
+    return (
+        j[1] == 0.0 and j[2] == 0.0 and j[4] == 0.0 and j_dot[0] == 0.0 and j_dot[1] == 0.0
+        and j_dot[2] == 0.0 and j_dot[3] == 0.0 and j_dot[4] == 0.0 and j_dot[5] == 0.0
+    )  # fmt: skip
+
+
+def principal_angular_acceleration(
+    j_diagonal: tuple[float, float, float],
+    j_inv_diagonal: tuple[float, float, float],
+    wx: float,
+    wy: float,
+    wz: float,
+    mx: float,
+    my: float,
+    mz: float,
+) -> tuple[float, float, float]:
+    """:func:`angular_acceleration` for principal axes with ``J' = 0`` (see :func:`principal_axes`).
+
+    ``j_diagonal`` is ``(Jxx, Jyy, Jzz)`` and ``j_inv_diagonal`` the diagonal of ``J^-1``
+    (``1 / Jxx, ...`` as :func:`inverse_symmetric` computes them). Bodies with a constant
+    principal tensor call it directly (the test is made once).
+    """
+    jxx, jyy, jzz = j_diagonal
+    ixx, iyy, izz = j_inv_diagonal
+    hx, hy, hz = jxx * wx, jyy * wy, jzz * wz
+    return (
+        ixx * (mx - (wy * hz - wz * hy)),
+        iyy * (my - (wz * hx - wx * hz)),
+        izz * (mz - (wx * hy - wy * hx)),
     )
 
 
