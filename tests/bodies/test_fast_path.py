@@ -16,7 +16,9 @@ and the states' attitudes are compared to the normalization's rounding bound.
 
 from __future__ import annotations
 
+import copy
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -33,6 +35,7 @@ from rigidmotion import (
     StatefulRigidBody,
     Vector,
 )
+from rigidmotion.bodies.equations import SixDoFEquations, equations_of
 from rigidmotion.bodies.kernels import (
     angular_acceleration,
     inverse_symmetric,
@@ -235,3 +238,33 @@ def test_principal_axes_needs_a_diagonal_tensor_and_no_rate():
         changing = [0.0] * 6
         changing[k] = -0.01
         assert not principal_axes(diagonal, tuple(changing))
+
+
+class CountingForces:
+    """A force model with state of its own (a module-level class, so bodies using it pickle)."""
+
+    def __init__(self) -> None:
+        self.calls = 0
+
+    def __call__(self, t, state):
+        self.calls += 1
+        return aero_like(t, state)
+
+
+@pytest.mark.parametrize("clone", [copy.deepcopy, lambda value: pickle.loads(pickle.dumps(value))],
+                         ids=["deepcopy", "pickle"])  # fmt: skip
+def test_a_copied_body_calls_its_own_callbacks(clone):
+    """The fused accelerations are a closure over the equations' callbacks: a copy (or an
+    unpickled body or equations object) must rebuild it over its own callbacks, not keep
+    calling the original's. Its rates are the original's, bit for bit."""
+    equations = SixDoFEquations(CountingForces(), INERTIA, Vector(0.0, 0.0, -9.81))
+    twin = clone(equations)
+    state = start()
+    assert twin.accelerations(0.3, state, state) == equations.accelerations(0.3, state, state)
+    assert (twin.forces.calls, equations.forces.calls) == (1, 1)
+    original = RigidBody(start(), CountingForces(), INERTIA, method="RK4")
+    original.step(0.01)
+    calls = original.integrator.nfev
+    copied = clone(original)
+    copied.step(0.01)  # 4 stages: the copy's force model only
+    assert (equations_of(copied).forces.calls, equations_of(original).forces.calls) == (calls + 4, calls)

@@ -65,9 +65,23 @@ class _ChartBody(_Body):
             groups += [(name, _size_of(value)) for name, value in template.variables.items()]
         chart = self._chart_of(rigid, template)
         if self._six_dof and template is None:
-            self._rhs = _six_dof_rhs(equations.accelerations, self._q0)  # type: ignore[method-assign]
+            self._accelerations = equations.accelerations
+            self._rhs = self._rhs_six_dof  # type: ignore[method-assign]
         recentre = self._recentre if self._six_dof else None
         self._init_integrator(chart, t0, method, groups, self._options, recentre)
+
+    # ------------------------------------------------------------------ copies
+    def __getstate__(self) -> dict[str, Any]:
+        """The body's attributes less the equations' ``accelerations`` function (a closure over
+        the original equations: a copy or an unpickled body rebuilds it from its own)."""
+        state = self.__dict__.copy()
+        state.pop("_accelerations", None)
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        if self._six_dof and self._variables is None:
+            self._accelerations = self._equations.accelerations
 
     # ------------------------------------------------------------------ state objects
     def _flat_rigid(self, y: list[float], q0: Any = None) -> list[float]:
@@ -121,8 +135,7 @@ class _ChartBody(_Body):
         flat = list(rigid)
         if self._six_dof:
             chart = [0.0] * CHART_SIZE_SIX_DOF
-            if not hasattr(self, "_q0"):
-                self._q0 = [0.0] * 4  # the chart centre: one list, changed in place (the fast RHS holds it)
+            self._q0 = [0.0] * 4  # the chart centre, changed in place by every step's re-centring
             chart_from_physical(flat, chart, self._q0)
         else:
             chart = flat
@@ -131,6 +144,26 @@ class _ChartBody(_Body):
         return np.array(chart)
 
     # ------------------------------------------------------------------ right-hand side
+    def _rhs_six_dof(self, t: float, y: Any) -> tuple[float, ...]:
+        """Fast path of :meth:`_rhs` for a 6-DoF body without extra variables.
+
+        The same formulas on the same floats as :meth:`_rhs` (``physical_from_chart``,
+        ``SixDoFEquations.rates``, ``chart_rate``), unrolled: no intermediate lists. At
+        ``theta = 0`` (every step's first stage) the attitude is ``q0`` and the chart rate
+        is ``w`` itself, exactly (``chart_rate``'s parallel case: ``theta x w = 0``).
+        """
+        rx, ry, rz, vx, vy, vz, tx, ty, tz, wx, wy, wz = y.tolist()
+        qw, qx, qy, qz = self._q0
+        if tx == 0.0 and ty == 0.0 and tz == 0.0:
+            state = _new(RigidBodyState, (rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz))
+            ax, ay, az, dwx, dwy, dwz = self._accelerations(t, state, state)
+            return (vx, vy, vz, ax, ay, az, wx, wy, wz, dwx, dwy, dwz)  # a tuple: NumPy stores it faster
+        qw, qx, qy, qz = chart_attitude(qw, qx, qy, qz, tx, ty, tz)
+        state = _new(RigidBodyState, (rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz))
+        ax, ay, az, dwx, dwy, dwz = self._accelerations(t, state, state)
+        dtx, dty, dtz = chart_rate(tx, ty, tz, wx, wy, wz)
+        return (vx, vy, vz, ax, ay, az, dtx, dty, dtz, dwx, dwy, dwz)
+
     def _rhs(self, t: float, y: Any) -> list[float]:
         values = y.tolist() if isinstance(y, np.ndarray) else list(y)
         flat = self._flat_rigid(values)
@@ -189,33 +222,6 @@ class _ChartBody(_Body):
             _flatten_rate(name, template_value, value, self._derivatives[name], t)
             rates_of_variables[name] = value
         return StateList(derivative, rates_of_variables)
-
-
-def _six_dof_rhs(accelerations: Any, q0: list[float]) -> Any:
-    """The right-hand side of a 6-DoF body without extra variables (the fast path of ``_rhs``).
-
-    The same formulas on the same floats as :meth:`_ChartBody._rhs` (``physical_from_chart``,
-    ``SixDoFEquations.rates``, ``chart_rate``), unrolled: no intermediate lists, and
-    what is fixed for the body (its ``accelerations`` function and the chart centre
-    ``q0``, a list the re-centring changes in place) bound once. At ``theta = 0`` (every
-    step's first stage) the attitude is ``q0`` and the chart rate is ``w`` itself,
-    exactly (``chart_rate``'s parallel case: ``theta x w = 0``).
-    """
-
-    def rhs(t: float, y: Any) -> tuple[float, ...]:
-        rx, ry, rz, vx, vy, vz, tx, ty, tz, wx, wy, wz = y.tolist()
-        qw, qx, qy, qz = q0
-        if tx == 0.0 and ty == 0.0 and tz == 0.0:
-            state = _new(RigidBodyState, (rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz))
-            ax, ay, az, dwx, dwy, dwz = accelerations(t, state, state)
-            return (vx, vy, vz, ax, ay, az, wx, wy, wz, dwx, dwy, dwz)  # a tuple: NumPy stores it faster
-        qw, qx, qy, qz = chart_attitude(qw, qx, qy, qz, tx, ty, tz)
-        state = _new(RigidBodyState, (rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz))
-        ax, ay, az, dwx, dwy, dwz = accelerations(t, state, state)
-        dtx, dty, dtz = chart_rate(tx, ty, tz, wx, wy, wz)
-        return (vx, vy, vz, ax, ay, az, dtx, dty, dtz, dwx, dwy, dwz)
-
-    return rhs
 
 
 def _split_state(value: Any, six_dof: bool) -> tuple[Any, StateList | None]:

@@ -121,6 +121,15 @@ class SixDoFEquations:
             )
         self._fused = _fused_accelerations(self)
 
+    def __getstate__(self) -> dict[str, Any]:
+        """The slots less ``accelerations`` (a closure: copies and unpickled objects rebuild their own)."""
+        return {name: getattr(self, name) for name in self.__slots__ if name != "_fused"}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        for name, value in state.items():
+            setattr(self, name, value)
+        self._fused = _fused_accelerations(self)
+
     @property
     def forces(self) -> Any:
         """The force callback."""
