@@ -92,7 +92,8 @@ def time_floor(steps: int, dt: float) -> tuple[float, RigidBodyState]:
     """The floor: RK4 on 13 local floats, every stage sum written out (no lists, no loops).
 
     It is the fastest plain-Python form measured: a loop over a tuple state with
-    list-comprehension stage sums (this benchmark's floor before) is ~1.6x slower, and
+    list-comprehension stage sums (this benchmark's floor before) is ~1.6x slower (1.4x
+    in instructions), and
     writing ``_rates`` out four times in the loop (no call) only ~5% faster.
     """
     rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz = initial_state()
