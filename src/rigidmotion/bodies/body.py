@@ -70,6 +70,19 @@ class _ChartBody(_Body):
         recentre = self._recentre if self._six_dof else None
         self._init_integrator(chart, t0, method, groups, self._options, recentre)
 
+    # ------------------------------------------------------------------ copies
+    def __getstate__(self) -> dict[str, Any]:
+        """The body's attributes less the equations' ``accelerations`` function (a closure over
+        the original equations: a copy or an unpickled body rebuilds it from its own)."""
+        state = self.__dict__.copy()
+        state.pop("_accelerations", None)
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        if self._six_dof and self._variables is None:
+            self._accelerations = self._equations.accelerations
+
     # ------------------------------------------------------------------ state objects
     def _flat_rigid(self, y: list[float], q0: Any = None) -> list[float]:
         """Flat rigid-body layout (13 or 6 values) from the chart layout."""
