@@ -98,15 +98,30 @@ class RKStepper:
         self._err_row = m[s + 1]
         self._err_low_row = m[s + 2]
         self._c = tableau.c.tolist()
-        self._bufs = (np.zeros((1 + total, n)), np.zeros((1 + total, n)))
-        self._heads = tuple(tuple(buf[: i + 1] for i in range(s + 1)) for buf in self._bufs)
-        self._flat = tuple(buf[1 : 1 + s].reshape(-1) for buf in self._bufs)
+        self._bind((np.zeros((1 + total, n)), np.zeros((1 + total, n))))
         self._ones = np.ones(s * n)
         dense = np.zeros((tableau.dense_stages, 1 + total))
         dense[:, 0] = 1.0
         dense[:, 1:] = tableau.dense_a
         self._dense_coef = dense
         self._p_t = tableau.dense_p.T
+
+    def _bind(self, bufs: tuple[np.ndarray, np.ndarray]) -> None:
+        """Use ``bufs`` as the stage buffers, with the views each stage reads into them."""
+        s = self.stages
+        self._bufs = bufs
+        self._heads = tuple(tuple(buf[: i + 1] for i in range(s + 1)) for buf in bufs)
+        self._flat = tuple(buf[1 : 1 + s].reshape(-1) for buf in bufs)
+
+    def __getstate__(self) -> dict:
+        # The views (stage heads, scaled coefficient rows) would be copied as independent
+        # arrays and go stale: keep the data, rebuild the views. The buffers themselves go
+        # through the copy's memo, so an owner holding them (the Integrator) still shares them.
+        return {"tableau": self.tableau, "n": self.n, "bufs": self._bufs}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__init__(state["tableau"], state["n"])
+        self._bind(state["bufs"])
 
     @property
     def buffers(self) -> tuple[np.ndarray, np.ndarray]:
