@@ -101,6 +101,7 @@ __all__ = [
     "OUT_TENSOR_RATE",
     "CompiledPlan",
     "compile_plan",
+    "mass_record",
 ]
 
 
@@ -251,6 +252,19 @@ def _mass_model(packer: _Packer, mass: Any, what: str, six_dof: bool) -> Any:
     else:
         raise NotCompilable(f"{what} is {_describe(mass)}, which the compiled engine cannot run")
     return model if isinstance(model, MassModel) else None
+
+
+def mass_record(mass: Any, six_dof: bool) -> tuple[float, list[float]]:
+    """``(kind, record)``: how :func:`compile_plan` packs the body's mass ``mass`` into ``p``.
+
+    ``kind`` goes to ``p[H_M_KIND]`` and ``record`` starts at ``p[H_M_DATA]``; ``mass``
+    is what the body was built with (an Inertia, a mass, a MassModel, or for a 3-DoF
+    body its ``point_mass``). An ensemble whose draws change only the mass rewrites
+    this record instead of compiling the whole body again.
+    """
+    packer = _Packer()
+    _mass_model(packer, mass, "inertia" if six_dof else "mass", six_dof)
+    return packer.header[sm.H_M_KIND], packer.records
 
 
 def _describe(value: Any) -> str:

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..errors import ModelFaultError
 
-__all__ = ["run_batched"]
+__all__ = ["group_key", "run_batched"]
 
 
 def _key_part(value: Any) -> Any:
@@ -32,7 +32,7 @@ def _key_part(value: Any) -> Any:
     return repr(value)  # controllers: frozen dataclasses with a faithful repr
 
 
-def _group_key(plan: Any, arguments: dict[str, Any], t_end: float) -> tuple:
+def group_key(plan: Any, arguments: dict[str, Any], t_end: float) -> tuple:
     """Runs with equal keys can share one batch call (same model, probes and loop options)."""
     fixed = tuple((name, _key_part(value)) for name, value in sorted(arguments.items()))
     return (plan.model, plan.probes_function, plan.six_dof, float(t_end), fixed)
@@ -79,7 +79,7 @@ def run_batched(scenarios: Sequence[Any], record_steps: bool | None = None) -> l
             results[i] = _run_alone(run)
             continue
         arguments = compiled_arguments(run.simulation, plan)
-        groups.setdefault(_group_key(plan, arguments, run.simulation.t_end), []).append(
+        groups.setdefault(group_key(plan, arguments, run.simulation.t_end), []).append(
             (i, run, choice, plan, arguments)
         )
     for members in groups.values():

@@ -38,7 +38,8 @@ from ..vector import Vector
 from .batching import run_batched
 from .dispersions import apply_dispersions, get_path
 
-__all__ = ["COLUMNS", "ChunkTask", "run_chunk", "run_scenarios", "validated_scenario"]
+__all__ = ["COLUMNS", "ChunkTask", "error_message", "event_columns", "result_columns", "run_chunk",
+           "run_generator", "run_scenarios", "validated_scenario"]  # fmt: skip
 
 #: Columns of every row, before the drawn values (one ``"value:<path>"`` column each).
 COLUMNS = (
@@ -80,6 +81,7 @@ class ChunkTask:
     seed: int
     indices: tuple[int, ...]
     runner: Callable[[Sequence[Scenario]], list[Any]] = field(default=run_scenarios)
+    plan: Any = None  #: a DispersionPlan of the ensemble (default runner only), or None
 
 
 def _as_input(value: Any, spec: Any, kind: str) -> Any:
@@ -122,36 +124,64 @@ def validated_scenario(data: dict[str, Any], source: Any, paths: Sequence[str] =
     return scenario
 
 
-def _message(exc: BaseException) -> str:
+def error_message(exc: BaseException) -> str:
+    """The one-line message a row records for ``exc``."""
     return "".join(traceback.format_exception_only(type(exc), exc)).strip().replace("\n", "; ")
 
 
 def _draw(task: ChunkTask, index: int, row: dict[str, Any]) -> Scenario | None:
     """Draw and validate run ``index``; on an invalid draw, mark ``row`` and return None."""
-    rng = np.random.default_rng(np.random.SeedSequence(task.seed, spawn_key=(index,)))
+    rng = run_generator(task, index)
     try:
         dispersed, values = apply_dispersions(task.data, task.dispersions, rng)
         row.update({f"value:{path}": value for path, value in values.items()})
         return validated_scenario(dispersed, task.source, list(task.dispersions))
     except RigidMotionError as exc:
-        row.update(status="invalid", error=f"invalid draw: {_message(exc)}")
+        row.update(status="invalid", error=f"invalid draw: {error_message(exc)}")
     except Exception as exc:  # a user sampler that raises
-        row.update(status="failed", error=_message(exc))
+        row.update(status="failed", error=error_message(exc))
     return None
 
 
+def _new_row(task: ChunkTask, index: int) -> dict[str, Any]:
+    row: dict[str, Any] = dict.fromkeys(COLUMNS)
+    row.update(run=int(index), seed=int(task.seed), status="ok", error="")
+    row.update({f"value:{path}": None for path in task.dispersions})
+    return row
+
+
+def run_generator(task: ChunkTask, index: int) -> np.random.Generator:
+    """The generator of run ``index``: ``default_rng(SeedSequence(seed, spawn_key=(index,)))``."""
+    return np.random.default_rng(np.random.SeedSequence(task.seed, spawn_key=(index,)))
+
+
 def run_chunk(task: ChunkTask) -> list[dict[str, Any]]:
-    """The rows of every run of ``task``, in index order (module level: workers import it)."""
-    rows, scenarios, pending = [], [], []
-    for index in task.indices:
-        row: dict[str, Any] = dict.fromkeys(COLUMNS)
-        row.update(run=int(index), seed=int(task.seed), status="ok", error="")
-        row.update({f"value:{path}": None for path in task.dispersions})
-        scenario = _draw(task, index, row)
+    """The rows of every run of ``task``, in index order (module level: workers import it).
+
+    With a :class:`~rigidmotion.montecarlo.plan.DispersionPlan` (``task.plan``) the draws
+    are mapped to the compiled parameters and run in one batch; the runs it cannot map
+    take the full path (validation, build, the batch runner), as every run does without one.
+    """
+    rows = [_new_row(task, index) for index in task.indices]
+    if task.plan is not None:
+        from .planned import run_planned
+
+        _full_path(task, run_planned(task, rows))
+    else:
+        _full_path(task, rows)
+    return rows
+
+
+def _full_path(task: ChunkTask, rows: list[dict[str, Any]]) -> None:
+    """Fill ``rows`` (new rows of runs of ``task``): each drawn, validated, built and run by the runner."""
+    if not rows:
+        return
+    scenarios, pending = [], []
+    for row in rows:
+        scenario = _draw(task, row["run"], row)
         if scenario is not None:
             scenarios.append(scenario)
             pending.append(row)
-        rows.append(row)
     results = task.runner(scenarios) if scenarios else []
     if len(results) != len(scenarios):
         raise RigidMotionError(
@@ -160,10 +190,9 @@ def run_chunk(task: ChunkTask) -> list[dict[str, Any]]:
         )
     for row, scenario, result in zip(pending, scenarios, results, strict=True):
         if isinstance(result, BaseException):
-            row.update(status="failed", error=_message(result))
+            row.update(status="failed", error=error_message(result))
         else:
             row.update(result_columns(result, scenario))
-    return rows
 
 
 def _event(events: list[dict[str, Any]], name: str) -> dict[str, Any] | None:
@@ -186,8 +215,7 @@ def _event_state(event: dict[str, Any], traj: Any) -> tuple[list[float], list[fl
     return list(position_at(traj, t)), None
 
 
-def _launch_site_altitude(scenario: Scenario, altitude: Callable[[Vector], float]) -> float:
-    data = scenario.data
+def _launch_site_altitude(data: dict[str, Any], altitude: Callable[[Vector], float]) -> float:
     x, y, z = data["initial"]["position"]
     if data["environment"]["gravity"]["model"] == "uniform":
         return float(altitude(Vector(x, y, 0.0)))  # the frame origin's elevation
@@ -197,19 +225,23 @@ def _launch_site_altitude(scenario: Scenario, altitude: Callable[[Vector], float
 def result_columns(result: Any, scenario: Scenario) -> dict[str, Any]:
     """The statistics columns of one run's ``SimulationResult``, from its located events."""
     traj = result.trajectory
-    altitude = scenario.environment().altitude
-    out: dict[str, Any] = {
-        "reason": result.reason,
-        "t_final_s": float(traj.t[-1]),
-        "steps": int(result.steps),
-    }
-    apogee = _event(result.events, "apogee")
+    return event_columns(result.reason, float(traj.t[-1]), int(result.steps), result.events,
+                         scenario.data, scenario.environment().altitude, traj)  # fmt: skip
+
+
+def event_columns(reason: str, t_final: float, steps: int, events: list[dict[str, Any]], data: dict[str, Any],
+                  altitude: Callable[[Vector], float], traj: Any = None) -> dict[str, Any]:  # fmt: skip
+    """The statistics columns of a run that stopped for ``reason`` at ``t_final`` after ``steps``
+    steps, from its located ``events`` (with ``"position"`` and ``"velocity"``, or else read
+    from the trajectory ``traj``), its scenario ``data`` and its environment's ``altitude``."""
+    out: dict[str, Any] = {"reason": reason, "t_final_s": t_final, "steps": steps}
+    apogee = _event(events, "apogee")
     if apogee is not None:
         position, _ = _event_state(apogee, traj)
         asl = float(altitude(Vector(*position)))
         out.update(apogee_time_s=float(apogee["time"]), apogee_altitude_asl_m=asl,
-                   apogee_altitude_agl_m=asl - _launch_site_altitude(scenario, altitude))  # fmt: skip
-    impact = _event(result.events, "ground_impact")
+                   apogee_altitude_agl_m=asl - _launch_site_altitude(data, altitude))  # fmt: skip
+    impact = _event(events, "ground_impact")
     if impact is not None:
         position, velocity = _event_state(impact, traj)
         speed = None if velocity is None else float(np.linalg.norm(velocity))

@@ -35,6 +35,7 @@ __all__ = [
     "UserSampler",
     "apply_dispersions",
     "dispersion_from_dict",
+    "draw_value",
     "get_path",
     "set_path",
 ]
@@ -182,17 +183,22 @@ def apply_dispersions(
     out = copy.deepcopy(dict(data))
     values: dict[str, float] = {}
     for path, dispersion in dispersions.items():
-        if not isinstance(dispersion, Dispersion):
-            raise InvalidTypeError(f"dispersion of {path!r} must be a Dispersion, got {dispersion!r}")
-        nominal = get_path(out, path)
-        if isinstance(nominal, bool) or not isinstance(nominal, int | float):
-            raise ScenarioError(f"{path}: only numbers can be dispersed, got {nominal!r}")
-        value = dispersion.sample(rng, float(nominal))
-        if not math.isfinite(value):
-            raise InvalidValueError(f"{path}: the dispersion drew a non-finite value {value!r}")
+        value = draw_value(path, dispersion, get_path(out, path), rng)
         set_path(out, path, value)
         values[path] = value
     return out, values
+
+
+def draw_value(path: str, dispersion: Dispersion, nominal: Any, rng: np.random.Generator) -> float:
+    """One draw of ``dispersion`` around the scenario's value ``nominal`` at ``path`` (checked finite)."""
+    if not isinstance(dispersion, Dispersion):
+        raise InvalidTypeError(f"dispersion of {path!r} must be a Dispersion, got {dispersion!r}")
+    if isinstance(nominal, bool) or not isinstance(nominal, int | float):
+        raise ScenarioError(f"{path}: only numbers can be dispersed, got {nominal!r}")
+    value = dispersion.sample(rng, float(nominal))
+    if not math.isfinite(value):
+        raise InvalidValueError(f"{path}: the dispersion drew a non-finite value {value!r}")
+    return value
 
 
 _KINDS = {"normal": Normal, "uniform": Uniform, "truncated_normal": TruncatedNormal}

@@ -47,18 +47,22 @@ from .chunks import COLUMNS, ChunkTask, run_chunk, run_scenarios, validated_scen
 from .dispersions import Dispersion
 from .executors import Executor, InProcessExecutor, get_executor
 from .fingerprint import ensemble_fingerprint, scenario_files
+from .plan import dispersion_plan
 from .progress import EnsembleProgress
 
 __all__ = ["COLUMNS", "run_ensemble", "run_one", "snapshot"]
 
 #: Largest default chunk: on the Python path a run takes about a second, and Ctrl-C
-#: drops the chunks in flight.
+#: drops the chunks in flight. With a dispersion plan a run takes milliseconds, and a
+#: bigger batch spreads the cost of a task (sending it, one batch call) over more runs.
 _DEFAULT_MAX_CHUNK = 8
+_DEFAULT_MAX_PLANNED_CHUNK = 64
 
 
 def _task(scenario: Scenario, dispersions: Mapping[str, Dispersion], seed: int, indices: Sequence[int],
-          runner: Callable[..., list[Any]]) -> ChunkTask:  # fmt: skip
-    return ChunkTask(scenario.data, scenario.source, dict(dispersions), int(seed), tuple(indices), runner)
+          runner: Callable[..., list[Any]], plan: Any = None) -> ChunkTask:  # fmt: skip
+    return ChunkTask(scenario.data, scenario.source, dict(dispersions), int(seed), tuple(indices), runner,
+                     plan)  # fmt: skip
 
 
 def snapshot(scenario: Scenario, files: Mapping[str, Any]) -> Scenario:
@@ -202,8 +206,12 @@ def run_ensemble(scenario: Scenario, dispersions: Mapping[str, Dispersion], runs
     try:
         done = store.done()
         todo = [i for i in range(runs) if i not in done]
-        size = chunk_size or max(1, min(_DEFAULT_MAX_CHUNK, math.ceil(len(todo) / (4 * _width(runner_obj)))))
-        tasks = (_task(scenario, dispersions, seed, chunk, runner) for chunk in _chunks(todo, size))
+        plan = None
+        if runner is run_scenarios and todo:  # a custom runner gets the dispersed scenarios themselves
+            plan, _why = dispersion_plan(scenario, dispersions, fingerprint["sha256"])
+        largest = _DEFAULT_MAX_CHUNK if plan is None else _DEFAULT_MAX_PLANNED_CHUNK
+        size = chunk_size or max(1, min(largest, math.ceil(len(todo) / (4 * _width(runner_obj)))))
+        tasks = (_task(scenario, dispersions, seed, chunk, runner, plan) for chunk in _chunks(todo, size))
         callback, reporter = _progress(progress, runs, runs - len(todo))
         try:
             _stream(runner_obj.imap_unordered(run_chunk, tasks), store, flush_every, callback)

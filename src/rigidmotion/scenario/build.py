@@ -48,8 +48,8 @@ from ..simulation.runner import Simulation
 from ..states import RigidBodyState, RigidBodyState3DoF
 from ..vector import AngularVelocity, Vector
 
-__all__ = ["PROBE_UNITS", "BodyModel", "ScenarioRun", "build_body", "build_environment", "build_run",
-           "flight_metadata", "initial_state", "scenario_probes"]  # fmt: skip
+__all__ = ["PROBE_UNITS", "BodyModel", "ScenarioRun", "body_mass", "build_body", "build_environment",
+           "build_run", "chosen_forces", "flight_metadata", "initial_state", "scenario_probes"]  # fmt: skip
 
 PROBE_UNITS = {
     "altitude": "m", "airspeed": "m/s", "mach": "-", "dynamic_pressure": "Pa", "density": "kg/m^3",
@@ -168,12 +168,49 @@ def _blocks(data: dict, resources: dict, axes: aero.BodyAxes, indices: Any = Non
         thrust = Thrust(curve, direction, _optional_vector(spec["location"]), spec["ignition_time"])
         blocks.append(thrust)
         thrusts.append(thrust)
-        if spec["propellant_mass"] > 0.0:
-            grain = resources["propellants"].get(key)
-            if grain is None:  # 3-DoF: only the mass matters
-                grain = Inertia(spec["propellant_mass"], Vector(), (1.0, 1.0, 1.0))
-            propellants.append(Propellant(grain, curve, spec["ignition_time"]))
+        grain = _propellant(spec, key, resources)
+        if grain is not None:
+            propellants.append(grain)
     return blocks, propellants, thrusts
+
+
+def _propellant(spec: dict, key: str, resources: dict) -> Propellant | None:
+    """The propellant of the thrust force ``spec`` (``key`` is ``forces[i]``), or None without one."""
+    if not spec["propellant_mass"] > 0.0:
+        return None
+    grain = resources["propellants"].get(key)
+    if grain is None:  # 3-DoF: only the mass matters
+        grain = Inertia(spec["propellant_mass"], Vector(), (1.0, 1.0, 1.0))
+    return Propellant(grain, resources["curves"][key], spec["ignition_time"])
+
+
+def chosen_forces(data: dict) -> list[int] | None:
+    """The indices of the forces that act on a run without phases (``body.forces``), None for all."""
+    names = data["body"].get("forces")
+    if names is None:
+        return None
+    from .flight_checks import force_names
+
+    return [i for i, name in enumerate(force_names(data)) if name in set(names)]
+
+
+def body_mass(data: dict, resources: dict, propellants: list[Propellant] | None = None) -> Any:
+    """The body's mass model of a run without phases, as :func:`build_run` makes it.
+
+    A :class:`~rigidmotion.forcemodels.BurningMassModel` of the dry inertia and the
+    ``propellants`` (default: those of the :func:`chosen_forces`), or the dry
+    :class:`~rigidmotion.inertia.Inertia` when there are none. ``resources`` are what
+    the validation read (``resources["dry"]``, the propellant grains and curves).
+    """
+    if propellants is None:
+        forces = data["forces"]
+        chosen = chosen_forces(data)
+        indices = range(len(forces)) if chosen is None else sorted(chosen)
+        found = (_propellant(forces[i], f"forces[{i}]", resources) for i in indices
+                 if forces[i]["type"] == "thrust")  # fmt: skip
+        propellants = [grain for grain in found if grain is not None]
+    dry = resources.get("dry") or Inertia(data["body"]["mass"], Vector(), (1.0, 1.0, 1.0))
+    return BurningMassModel(dry, propellants) if propellants else dry
 
 
 def initial_state(data: dict, orientation: Quaternion | None = None) -> Any:
@@ -307,15 +344,8 @@ def build_run(data: dict, resources: dict, metadata: dict[str, Any]) -> Scenario
     six_dof = body_spec["kind"] == "6dof"
     axes = _axes(body_spec)
     environment = build_environment(data["environment"], resources)
-    chosen = None
-    if body_spec.get("forces") is not None:  # body.forces names the forces that act (no phases here)
-        from .flight_checks import force_names
-
-        names = force_names(data)
-        chosen = [i for i, name in enumerate(names) if name in set(body_spec["forces"])]
-    blocks, propellants, thrusts = _blocks(data, resources, axes, chosen)
-    dry = resources.get("dry") or Inertia(body_spec["mass"], Vector(), (1.0, 1.0, 1.0))
-    mass: Any = BurningMassModel(dry, propellants) if propellants else dry
+    blocks, propellants, thrusts = _blocks(data, resources, axes, chosen_forces(data))
+    mass = body_mass(data, resources, propellants)
     forces = CompositeForces(blocks, environment, mass if six_dof else None)
     options = {"rtol": integrator["rtol"], "atol": integrator["atol"]}
     options.update({k: integrator[k] for k in ("max_step", "min_step") if integrator[k] is not None})

@@ -35,6 +35,7 @@ __all__ = [
     "EngineChoice",
     "check_engine",
     "compiled_arguments",
+    "compiled_events",
     "compiled_result",
     "compiled_unavailable",
     "load_engine",
@@ -179,22 +180,12 @@ def compiled_result(simulation: Any, plan: Any, choice: EngineChoice, result: An
     batch run); the trajectory has the Python path's columns, probes, events and
     metadata, and the body is left at the run's end state and time.
     """
-    from .runner import SimulationResult, event_record
+    from .runner import SimulationResult
     from .trajectory import Trajectory
 
-    if result.probes.size and not np.all(np.isfinite(result.probes)):
-        # The compiled probes write NaN where the Python path raises (a probe outside an
-        # atmosphere or wind table whose policy is "raise"): a fault, diagnosed as one.
-        raise ModelFaultError("a compiled probe is not finite at a recorded sample (outside a table whose "
-                              "policy is raise?)")  # fmt: skip
+    found, reason = compiled_events(plan, result)
     body = simulation.body
     integrator = body.integrator
-    found = []
-    for (index, t), state in zip(result.events, result.event_states, strict=True):
-        found.append(event_record(plan.event_names[index], t, _rigid_state(state)))
-    reason = "end_time"
-    if result.reason == "event":  # the last event found is the terminal one
-        reason = plan.event_names[result.events[-1][0]]
     states = result.states
     # The plan's first columns are the simulation's probes, in order (then those the events need).
     probes = {name: result.probes[:, k] for k, name in enumerate(simulation.probes)}
@@ -217,6 +208,28 @@ def compiled_result(simulation: Any, plan: Any, choice: EngineChoice, result: An
     body.reset(trajectory.state_at(len(trajectory) - 1), float(result.t[-1]))
     return SimulationResult(trajectory, reason, int(result.n_accepted), int(result.nfev), found, "compiled",
                             choice.reason)  # fmt: skip
+
+
+def compiled_events(plan: Any, result: Any) -> tuple[list[dict[str, Any]], str]:
+    """``(events, reason)`` of a compiled run: the located events as a run records them
+    (:func:`~rigidmotion.simulation.runner.event_record`) and why it stopped
+    (``"end_time"`` or the terminal event's name).
+
+    Raises :class:`~rigidmotion.errors.ModelFaultError` where a recorded probe is not
+    finite: the compiled probes write NaN where the Python path raises (a probe outside
+    an atmosphere or wind table whose policy is "raise"), a fault diagnosed as one.
+    """
+    from .runner import event_record
+
+    if result.probes.size and not np.all(np.isfinite(result.probes)):
+        raise ModelFaultError("a compiled probe is not finite at a recorded sample (outside a table whose "
+                              "policy is raise?)")  # fmt: skip
+    found = [event_record(plan.event_names[index], t, _rigid_state(state))
+             for (index, t), state in zip(result.events, result.event_states, strict=True)]  # fmt: skip
+    reason = "end_time"
+    if result.reason == "event":  # the last event found is the terminal one
+        reason = plan.event_names[result.events[-1][0]]
+    return found, reason
 
 
 def _first_step(simulation: Any, integrator: Any) -> float | None:

@@ -1,0 +1,350 @@
+"""A dispersion plan: an ensemble's draws mapped straight to the compiled engine's parameters.
+
+Validating, building and compiling a whole scenario for every run costs about 7 ms
+of Python, twice the integration of the sounding rocket. A :class:`DispersionPlan`
+does that work once per ensemble and, per run, only what the drawn values change:
+
+* a value that the compiled twin copies into its parameter vector ``p`` (a wind
+  vector, a drag coefficient, a reference area, an ignition time...) is written
+  at its positions in ``p``;
+* a value of the initial state (``initial.*`` but ``initial.time``: position,
+  velocity, ``euler_deg``, rates) rebuilds the start state with
+  :func:`~rigidmotion.scenario.build.initial_state`, as the build does;
+* a value of the body's mass (``body.mass``, ``body.cg``, ``body.inertia``, a
+  thrust force's ``propellant_*``) rebuilds the mass model with
+  :func:`~rigidmotion.scenario.build.body_mass` and repacks its record with
+  :func:`~rigidmotion.compiled.twin.mass_record`, as :func:`compile_plan` does.
+
+Which case a path is in is not listed by hand: :func:`dispersion_plan` compiles
+the scenario at two probe values of each path (and of all paths together) through
+the full validation and build, and keeps the plan only if it reproduces those
+parameter vectors and start states bit for bit; so a run of the plan is the run
+of its fully built scenario.
+
+Every run is still validated: each drawn value against its schema key's bounds,
+then the cross-key and physics checks of
+:func:`~rigidmotion.scenario.checks.check_semantics` on the dispersed data (the
+data files are the ensemble's snapshot). A draw that fails either, or whose mass
+record would change length, runs the full per-run path instead, whose validation
+gives its usual error, word for word.
+
+:func:`dispersion_plan` returns no plan (the ensemble runs every run through the
+full path, :func:`~rigidmotion.montecarlo.chunks.run_chunk`) for: a scenario that
+does not run on the compiled engine (``engine = "python"``, a Python-only model,
+a flight in phases or on a rail), a custom batch runner, and a dispersed value that
+changes anything else (the loop options: tolerances, ``end.t_end``,
+``initial.time``, output times; events; a value packed through another formula,
+e.g. an atmosphere's constants), is an integer, a quaternion component or a Mach
+breakpoint, or is not used by the body.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import RigidMotionError
+from ..scenario.schema import SCHEMA, ArrayOf, Key, Table, Union
+from .dispersions import Dispersion, draw_value, get_path
+
+__all__ = ["DispersionPlan", "MappedRun", "Target", "dispersion_plan"]
+
+#: Paths whose value the plan reads back through the initial state or the mass model.
+_MASS_KEYS = ("body.mass", "body.cg", "body.inertia")
+_PROPELLANT_KEYS = ("propellant_mass", "propellant_cg", "propellant_inertia")
+#: Key kinds whose only schema check on a drawn float is its bounds (the others: see the module docs).
+_BOUNDED_KINDS = ("number", "numbers", "vector", "vectors", "tensor", "coefficient")
+#: Probe values: the nominal moved by these relative (and, for a zero nominal, absolute) steps,
+#: small enough to stay inside a valid scenario, distinct from the nominal in every bit pattern.
+_PROBE_STEPS = (2.0**-10, -(2.0**-11), 2.0**-7, -(2.0**-8))
+
+
+@dataclass(frozen=True)
+class Target:
+    """One dispersed path: its schema bounds and where the compiled twin copies it."""
+
+    path: str
+    nominal: float
+    above: float | None
+    minimum: float | None
+    maximum: float | None
+    copies: tuple[int, ...]
+
+    def within(self, value: float) -> bool:
+        """Whether ``value`` passes the schema key's bounds (``above`` exclusive, the others inclusive)."""
+        return ((self.above is None or value > self.above) and (self.minimum is None or value >= self.minimum)
+                and (self.maximum is None or value <= self.maximum))  # fmt: skip
+
+
+@dataclass(frozen=True)
+class MappedRun:
+    """One run mapped by the plan: its parameter vector, start state, dispersed data and the
+    resources its validation read (what :func:`~rigidmotion.scenario.build.build_environment` needs)."""
+
+    params: np.ndarray
+    state: np.ndarray
+    data: dict[str, Any]
+    resources: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class DispersionPlan:
+    """Built once per ensemble by :func:`dispersion_plan` (picklable: sent with every task).
+
+    Attributes
+    ----------
+    token : str
+        Identifies the ensemble's nominal scenario and dispersions (a worker keeps the
+        compiled nominal run under it).
+    targets : tuple of Target
+        One per dispersion, in draw order.
+    params, state : ndarray
+        The nominal parameter vector and start state.
+    state_from_initial : bool
+        A draw changes the start state (rebuilt from ``initial``).
+    mass_region : (offset, length, kind) or None
+        The mass record that a draw changes (rebuilt from the mass model).
+    rebuild_environment : bool
+        A draw changes the altitude model a row's apogee altitude uses.
+    """
+
+    token: str
+    targets: tuple[Target, ...]
+    params: np.ndarray
+    state: np.ndarray
+    six_dof: bool
+    state_from_initial: bool
+    mass_region: tuple[int, int, float] | None
+    rebuild_environment: bool
+
+    def draw(self, dispersions: Mapping[str, Dispersion], rng: np.random.Generator) -> dict[str, float]:
+        """The drawn values, in order, from the run's generator (as
+        :func:`~rigidmotion.montecarlo.dispersions.apply_dispersions` draws them)."""
+        return {t.path: draw_value(t.path, dispersions[t.path], t.nominal, rng) for t in self.targets}
+
+    def map(self, data: dict[str, Any], source: Any, values: Mapping[str, float]) -> MappedRun | None:
+        """The run of the drawn ``values`` on nominal ``data``, or None when it must take the full path
+        (a value outside its bounds, a failed physics check, a mass record of another length)."""
+        from ..compiled.twin import mass_record
+        from ..scenario.build import body_mass, initial_state
+        from ..scenario.checks import check_semantics
+
+        if not all(t.within(values[t.path]) for t in self.targets):
+            return None
+        run_data = with_values(data, values)
+        resources, problems = check_semantics(run_data, source, set())
+        if problems:
+            return None
+        params = self.params.copy()
+        for target in self.targets:
+            params[list(target.copies)] = values[target.path]
+        state = self.state
+        if self.state_from_initial:
+            state = np.array(list(initial_state(run_data)), dtype=np.float64)
+        if self.mass_region is not None:
+            offset, length, kind = self.mass_region
+            mass = body_mass(run_data, resources)
+            if not self.six_dof:
+                mass = mass.point_mass if hasattr(mass, "point_mass") else mass.mass
+            new_kind, record = mass_record(mass, self.six_dof)
+            if new_kind != kind or len(record) != length:
+                return None
+            params[offset : offset + length] = record
+        return MappedRun(params, state, run_data, resources)
+
+
+def with_values(data: dict[str, Any], values: Mapping[str, float]) -> dict[str, Any]:
+    """``data`` with ``values`` at their dotted paths; only the containers on those paths are copied
+    (the rest is shared with ``data``, which is left as it was)."""
+    out = dict(data)
+    for path, value in values.items():
+        segments = [int(p) if p.isdigit() else p for p in path.split(".")]
+        node = out
+        for seg in segments[:-1]:
+            child = node[seg]
+            child = dict(child) if isinstance(child, dict) else list(child)
+            node[seg] = child
+            node = child
+        node[segments[-1]] = value
+    return out
+
+
+def _schema_key(data: dict[str, Any], path: str) -> tuple[Key | None, list[str]]:
+    """The schema key holding ``path`` and the segments below it (indices into its value)."""
+    spec: Any = SCHEMA
+    node: Any = data
+    parts = path.split(".")
+    for i, part in enumerate(parts):
+        if isinstance(spec, Key):
+            return spec, parts[i:]
+        if isinstance(spec, ArrayOf):
+            if not part.isdigit():
+                return None, []
+            spec, node = spec.item, node[int(part)]
+            continue
+        if isinstance(spec, Union):
+            variant = spec.variants.get(node.get(spec.tag)) if isinstance(node, dict) else None
+            if variant is None:
+                return None, []
+            spec = variant
+        if not isinstance(spec, Table) or part not in spec.keys or not isinstance(node, dict):
+            return None, []
+        spec, node = spec.keys[part], node.get(part)
+    return (spec, []) if isinstance(spec, Key) else (None, [])
+
+
+def _bounded(key: Key | None, below: list[str]) -> bool:
+    """Whether the schema checks a drawn float at this key by its bounds alone."""
+    if key is None or key.kind not in _BOUNDED_KINDS:
+        return False
+    if key.kind == "coefficient":  # a number, or an entry of its values (the Mach keys must increase)
+        return below == [] or (len(below) == 2 and below[0] == "values")
+    return True
+
+
+def _family(path: str) -> str:
+    if path.startswith("initial.") and not path.startswith("initial.time"):
+        return "state"
+    parts = path.split(".")
+    propellant = len(parts) >= 3 and parts[0] == "forces" and parts[2] in _PROPELLANT_KEYS
+    if path.startswith(_MASS_KEYS) or propellant:
+        return "mass"
+    return ""
+
+
+def _compiled(data: dict[str, Any], source: Any, paths: list[str]) -> Any:
+    """``(plan, loop key, altitude of a run)`` of the fully validated and built ``data``, or None."""
+    from ..simulation.engines import compiled_arguments
+    from .batching import group_key
+    from .chunks import validated_scenario
+
+    try:
+        scenario = validated_scenario(data, source, paths)
+        run = scenario.build()
+    except RigidMotionError:
+        return None
+    if run.flight is not None:
+        return None
+    run.simulation.record_steps = False  # as an ensemble's runs
+    _, plan = run.simulation.choose_engine()
+    if plan is None:
+        return None
+    key = group_key(plan, compiled_arguments(run.simulation, plan), run.simulation.t_end)
+    return plan, key
+
+
+def _probes(nominal: float) -> list[float]:
+    scale = abs(nominal) if nominal != 0.0 else 1.0
+    return [nominal + step * scale for step in _PROBE_STEPS]
+
+
+def dispersion_plan(scenario: Any, dispersions: Mapping[str, Dispersion],
+                    token: str) -> tuple[DispersionPlan | None, str]:  # fmt: skip
+    """``(plan, why)``: the plan of an ensemble of ``scenario`` (its snapshot), or None and why not.
+
+    Probes every dispersed path at two values through the full validation, build and
+    compilation (about 10 ms each), and all paths together, and keeps the plan only if
+    it reproduces them bit for bit (see the module docstring).
+    """
+    data, source = scenario.data, scenario.source
+    paths = list(dispersions)
+    base = _compiled(data, source, paths)
+    if base is None:
+        return None, "the scenario does not run on the compiled engine in one piece"
+    plan0, key0 = base
+    seen: set[tuple[str, ...]] = set()
+    targets, families, regions = [], set(), []
+    for path in paths:
+        segments = tuple(path.split("."))
+        if segments in seen or any(s.isdigit() and s != str(int(s)) for s in segments):
+            return None, f"{path}: another spelling of a dispersed path"
+        seen.add(segments)
+        try:
+            nominal = get_path(data, path)
+        except RigidMotionError:
+            return None, f"{path}: not a value of the scenario"
+        key, below = _schema_key(data, path)
+        if isinstance(nominal, bool) or not isinstance(nominal, float | int) or not _bounded(key, below):
+            return None, f"{path}: its schema check is more than bounds"
+        found = _probe_path(data, source, paths, path, float(nominal), plan0, key0)
+        if isinstance(found, str):
+            return None, found
+        copies, family = found
+        families.add(family)
+        targets.append(Target(path, float(nominal), key.above, key.minimum, key.maximum, copies))
+    mass_region = None
+    if "mass" in families:
+        offset = int(plan0.params[_mass_data_slot()])
+        from ..compiled.twin import mass_record
+        from ..scenario.build import body_mass
+        from ..scenario.checks import check_semantics
+
+        resources, _ = check_semantics(data, source, set())
+        mass = body_mass(data, resources)
+        if not plan0.six_dof:
+            mass = mass.point_mass if hasattr(mass, "point_mass") else mass.mass
+        kind, record = mass_record(mass, plan0.six_dof)
+        mass_region = (offset, len(record), kind)
+        regions.append(mass_region)
+    rebuild = any(p.startswith(("environment.elevation", "environment.gravity")) for p in paths)
+    plan = DispersionPlan(token, tuple(targets), plan0.params, plan0.state, plan0.six_dof,
+                          "state" in families, mass_region, rebuild)  # fmt: skip
+    for k in range(2):  # every path at once, at its k-th probe, against the full build
+        values = {t.path: _probes(t.nominal)[k] for t in targets}
+        full = _compiled(with_values(data, values), source, paths)
+        mapped = plan.map(data, source, values)
+        if full is None or mapped is None or not _same(full, mapped, key0):
+            return None, "the draws together compile differently than the plan maps them"
+    return plan, "draws mapped to the compiled parameters"
+
+
+def _mass_data_slot() -> int:
+    from ..compiled.scenario_model import H_M_DATA
+
+    return H_M_DATA
+
+
+def _same(full: Any, mapped: MappedRun, key0: Any) -> bool:
+    plan, key = full
+    same_params = plan.params.shape == mapped.params.shape and np.array_equal(plan.params, mapped.params)
+    return key == key0 and same_params and np.array_equal(plan.state, mapped.state)
+
+
+def _probe_path(data: dict[str, Any], source: Any, paths: list[str], path: str, nominal: float,
+                plan0: Any, key0: Any) -> tuple[tuple[int, ...], str] | str:  # fmt: skip
+    """``(copies, family)`` of ``path`` from two probe compilations, or why the plan cannot map it."""
+    family = _family(path)
+    probes = []
+    for value in _probes(nominal):
+        full = _compiled(with_values(data, {path: value}), source, paths)
+        if full is not None:
+            probes.append((value, full[0], full[1]))
+        if len(probes) == 2:
+            break
+    if len(probes) < 2:
+        return f"{path}: no valid probe value near the nominal {nominal!r}"
+    copies: set[int] = set()
+    others: set[int] = set()
+    for value, plan, key in probes:
+        if key != key0 or plan.params.shape != plan0.params.shape:
+            return f"{path}: changes the run's options, events or layout, not only its parameters"
+        if not np.array_equal(plan.state, plan0.state) and family != "state":
+            return f"{path}: changes the start state through a formula the plan does not rebuild"
+        changed = np.flatnonzero(plan.params != plan0.params)
+        copies |= {int(k) for k in changed if plan.params[k] == value}
+        others |= {int(k) for k in changed if plan.params[k] != value}
+    copies -= others
+    for value, plan, _ in probes:  # a copy position holds the value at every probe
+        if any(plan.params[k] != value for k in copies):
+            others |= {k for k in copies if plan.params[k] != value}
+    copies -= others
+    if others and family != "mass":
+        return f"{path}: packed into the parameters through a formula the plan does not rebuild"
+    if others:
+        offset = int(plan0.params[_mass_data_slot()])
+        if min(others) < offset:
+            return f"{path}: changes parameters outside the mass record"
+    return tuple(sorted(copies)), family if (others or family == "state") else ""

@@ -1,0 +1,99 @@
+"""The runs of a chunk with a dispersion plan: draws mapped to parameters, one batch call, rows.
+
+See :mod:`rigidmotion.montecarlo.plan`. A worker compiles the nominal run once per
+ensemble (kept under the plan's token) for the engine, its loop options and the
+altitude model of the rows; each run then costs its draws, its checks and the
+writes into a copy of the nominal parameter vector. The rows are those of the full
+path: the same events (:func:`~rigidmotion.simulation.engines.compiled_events`) and
+the same statistics (:func:`~rigidmotion.montecarlo.chunks.event_columns`). A run
+whose compiled model reports a fault goes back to the full path, which diagnoses it
+on the Python path as a single run does.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import ModelFaultError
+
+__all__ = ["run_planned"]
+
+
+@dataclass(frozen=True)
+class _Nominal:
+    """What every planned run of an ensemble shares (built once per worker process)."""
+
+    plan: Any  # the nominal CompiledPlan: model, probes, event names
+    arguments: dict[str, Any]
+    t_end: float
+    altitude: Any
+
+
+_NOMINAL: dict[str, _Nominal] = {}
+
+
+def _nominal(task: Any) -> _Nominal:
+    from ..simulation.engines import compiled_arguments
+    from .chunks import validated_scenario
+
+    found = _NOMINAL.get(task.plan.token)
+    if found is None:
+        scenario = validated_scenario(task.data, task.source, list(task.dispersions))
+        run = scenario.build()
+        run.simulation.record_steps = False  # a row uses the located events and the end only
+        _, plan = run.simulation.choose_engine()
+        found = _Nominal(plan, compiled_arguments(run.simulation, plan), run.simulation.t_end,
+                         scenario.environment().altitude)  # fmt: skip
+        _NOMINAL.clear()  # a worker serves one ensemble at a time
+        _NOMINAL[task.plan.token] = found
+    return found
+
+
+def run_planned(task: Any, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Fill the ``rows`` of ``task`` (one per index, in order) that the plan maps; returns the
+    others, for the full path (an invalid or out-of-bounds draw, a sampler that raised, a fault)."""
+    from ..compiled import simulate_batch
+    from ..compiled.api import raise_failure
+    from ..scenario.build import build_environment
+    from ..simulation.engines import compiled_events
+    from .chunks import error_message, event_columns, run_generator
+
+    plan = task.plan
+    nominal = _nominal(task)
+    mapped, full = [], []
+    for row in rows:
+        try:
+            values = plan.draw(task.dispersions, run_generator(task, row["run"]))
+        except Exception:  # the full path draws again and records why
+            full.append(row)
+            continue
+        run = plan.map(task.data, task.source, values)
+        if run is None:
+            full.append(row)
+            continue
+        row.update({f"value:{path}": value for path, value in values.items()})
+        mapped.append((row, run))
+    if not mapped:
+        return full
+    states = np.array([run.state for _, run in mapped])
+    params = np.array([run.params for _, run in mapped])
+    batch = simulate_batch(nominal.plan.model, states, params, nominal.t_end, **nominal.arguments)
+    for (row, run), result, info in zip(mapped, batch.results, batch.info, strict=True):
+        try:
+            raise_failure(info, batch.options)
+            events, reason = compiled_events(nominal.plan, result)
+        except ModelFaultError:
+            full.append(row)
+            continue
+        except Exception as exc:  # recorded in the row, as the full path records it
+            row.update(status="failed", error=error_message(exc))
+            continue
+        altitude = nominal.altitude
+        if plan.rebuild_environment:
+            altitude = build_environment(run.data["environment"], run.resources).altitude
+        row.update(event_columns(reason, float(result.t[-1]), int(result.n_accepted), events, run.data,
+                                 altitude))  # fmt: skip
+    return full
