@@ -10,6 +10,9 @@
    the same dispersed runs through the batch engine directly (one
    ``simulate_batch`` call on every core, the scenarios built beforehand);
    targets: 1000 runs in at most 10 s on 2 cores and at most 1.5x the batch engine.
+   Medians of interleaved repeats of the wall time, and of the CPU time (the command's
+   with its worker processes; the batch call's over its threads), whose ratio a loaded
+   machine disturbs less; the load average is printed before and after.
 
 Run: ``python benchmarks/bench_scenarios.py [--runs N] [--repeats R]``.
 """
@@ -18,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -69,7 +73,7 @@ def bench_run(repeats: int) -> None:
     print(f"  Python path      {python * 1e3:8.2f} ms   python / compiled = {python / compiled:.1f}")
 
 
-def _direct(folder: Path, runs: int, dispersions: dict) -> float:
+def _direct(folder: Path, runs: int, dispersions: dict) -> tuple[float, float]:
     """The same dispersed runs through one simulate_batch call (scenarios built before the clock)."""
     scenario = load_example("sounding-rocket")
     plans, simulation = [], None
@@ -84,9 +88,9 @@ def _direct(folder: Path, runs: int, dispersions: dict) -> float:
     states = np.array([p.state for p in plans])
     params = pad_parameters([p.params for p in plans])
     simulate_batch(plans[0].model, states[:2], params[:2], simulation.t_end, **arguments)  # warm
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     simulate_batch(plans[0].model, states, params, simulation.t_end, **arguments)
-    return time.perf_counter() - start
+    return time.perf_counter() - start, time.process_time() - cpu
 
 
 def bench_montecarlo(runs: int, repeats: int) -> None:
@@ -99,26 +103,35 @@ def bench_montecarlo(runs: int, repeats: int) -> None:
         (folder / "dispersions.toml").write_text(DISPERSIONS)
         dispersions = load_dispersions(str(folder / "dispersions.toml"))
 
-        def command(n: int, name: str) -> float:
+        def command(n: int, name: str) -> tuple[float, float]:
             out = folder / f"{name}.parquet"
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
             start = time.perf_counter()
             words = ["montecarlo", str(scenario_file), "--runs", str(n), "--dispersions",
                      str(folder / "dispersions.toml"), "-o", str(out), "--quiet"]  # fmt: skip
             subprocess.run([sys.executable, "-m", "rigidmotion", *words], check=True, capture_output=True,
                            env=os.environ)  # fmt: skip
-            return time.perf_counter() - start
+            wall = time.perf_counter() - start
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)  # the command and its workers, reaped
+            return wall, after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
 
         command(8, "warm")  # compiles or loads the engines
+        load = os.getloadavg()
         cli_times, direct_times = [], []
         for k in range(repeats):
             cli_times.append(command(runs, f"ensemble{k}"))
             direct_times.append(_direct(folder, runs, dispersions))
-    cli, direct = statistics.median(cli_times), statistics.median(direct_times)
+        load_after = os.getloadavg()
+    cli, direct = (statistics.median(t[0] for t in times) for times in (cli_times, direct_times))
+    cli_cpu, direct_cpu = (statistics.median(t[1] for t in times) for times in (cli_times, direct_times))
     cores = os.cpu_count()
-    print(f"montecarlo, sounding rocket, {runs} runs, 3 dispersions, {cores} cores, medians of {repeats}:")
-    print(f"  rigidmotion montecarlo (whole command)  {cli:7.2f} s   (target <= 10 s for 1000 runs)")
-    print(f"  batch engine directly (simulate_batch)  {direct:7.2f} s")
-    print(f"  ratio command / batch engine            {cli / direct:7.2f}    (target <= 1.5)")
+    print(f"montecarlo, sounding rocket, {runs} runs, 3 dispersions, {cores} cores, medians of {repeats}")
+    print(f"  (load average {load[0]:.1f} before, {load_after[0]:.1f} after):")
+    print("                                            wall       CPU")
+    print(f"  rigidmotion montecarlo (whole command)  {cli:7.2f} s {cli_cpu:7.2f} s   (target <= 10 s wall)")
+    print(f"  batch engine directly (simulate_batch)  {direct:7.2f} s {direct_cpu:7.2f} s")
+    print(f"  ratio command / batch engine            {cli / direct:7.2f}   {cli_cpu / direct_cpu:7.2f}     "
+          "(target <= 1.5)")
 
 
 def main() -> None:

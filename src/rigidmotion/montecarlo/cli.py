@@ -75,8 +75,8 @@ def configure_parser(parser: argparse.ArgumentParser) -> None:
                              "or a Dask cluster (needs --scheduler)")  # fmt: skip
     parser.add_argument("--workers", type=int, help="local worker processes (default: the CPU count)")
     parser.add_argument("--chunk-size", type=int, metavar="N",
-                        help="runs per task sent to a worker (default: up to 8); results do not "
-                             "depend on it")  # fmt: skip
+                        help="runs per task sent to a worker (default: up to 8, or 64 when the draws map "
+                             "to the compiled parameters); results do not depend on it")  # fmt: skip
     parser.add_argument(
         "--scheduler",
         metavar="ADDRESS",

@@ -133,6 +133,18 @@ def _chunks(todo: list[int], size: int) -> list[list[int]]:
     return [todo[i : i + size] for i in range(0, len(todo), size)]
 
 
+def _guided_chunks(todo: list[int], largest: int, width: int) -> list[list[int]]:
+    """Chunks of at most ``largest`` runs, each a quarter of a worker's share of what is left once
+    that is smaller (but at least ``_DEFAULT_MAX_CHUNK``): big batches while there is much to do,
+    small ones at the end, so that the workers finish together."""
+    out, start = [], 0
+    while start < len(todo):
+        size = max(_DEFAULT_MAX_CHUNK, min(largest, math.ceil((len(todo) - start) / (4 * width))))
+        out.append(todo[start : start + size])
+        start += size
+    return out
+
+
 def _progress(progress: Any, total: int, already: int) -> tuple[Callable[[dict], Any] | None, Any]:
     """(row callback, reporter to close) for the ``progress`` argument."""
     if callable(progress):
@@ -209,9 +221,14 @@ def run_ensemble(scenario: Scenario, dispersions: Mapping[str, Dispersion], runs
         plan = None
         if runner is run_scenarios and todo:  # a custom runner gets the dispersed scenarios themselves
             plan, _why = dispersion_plan(scenario, dispersions, fingerprint["sha256"])
-        largest = _DEFAULT_MAX_CHUNK if plan is None else _DEFAULT_MAX_PLANNED_CHUNK
-        size = chunk_size or max(1, min(largest, math.ceil(len(todo) / (4 * _width(runner_obj)))))
-        tasks = (_task(scenario, dispersions, seed, chunk, runner, plan) for chunk in _chunks(todo, size))
+        if chunk_size is not None:
+            chunks = _chunks(todo, chunk_size)
+        elif plan is None:
+            size = max(1, min(_DEFAULT_MAX_CHUNK, math.ceil(len(todo) / (4 * _width(runner_obj)))))
+            chunks = _chunks(todo, size)
+        else:
+            chunks = _guided_chunks(todo, _DEFAULT_MAX_PLANNED_CHUNK, _width(runner_obj))
+        tasks = (_task(scenario, dispersions, seed, chunk, runner, plan) for chunk in chunks)
         callback, reporter = _progress(progress, runs, runs - len(todo))
         try:
             _stream(runner_obj.imap_unordered(run_chunk, tasks), store, flush_every, callback)

@@ -39,7 +39,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from ..daveml.f16 import F16
 from ..earth.constants import FT, LBF
@@ -206,7 +205,7 @@ def trim_level_flight(f16: F16, earth: EarthModel, *, latitude: float, longitude
         res = _residuals(flight_at(x), course, level_frame)
         return [res["along_track"], res["down"], res["q_dot"]]
 
-    solution = least_squares(fun, _START, x_scale=(1.0, 1.0, 10.0), xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    solution = _solve(fun)
     flight = flight_at(solution.x)
     residuals = _residuals(flight, course, level_frame)
     _check(solution, [residuals["along_track"], residuals["down"], residuals["q_dot"]])
@@ -250,7 +249,7 @@ def flat_earth_trim(f16: F16, *, altitude_ft: float, airspeed_ft_s: float, gravi
         r = balance(x)
         return [r["along_track"], r["down"], r["q_dot"]]
 
-    solution = least_squares(fun, _START, x_scale=(1.0, 1.0, 10.0), xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    solution = _solve(fun)
     residuals = balance(solution.x)
     _check(solution, fun(solution.x))
     if math.isnan(residuals["p_dot"]) or math.isnan(residuals["r_dot"]):  # balance() marks them
@@ -266,6 +265,18 @@ def flat_earth_trim(f16: F16, *, altitude_ft: float, airspeed_ft_s: float, gravi
 # A trim is accepted when every solved residual is below 1e-9 in its unit (m/s^2, rad/s^2):
 # 1e-10 g, a million times smaller than what moves the 180-s flight by a foot.
 _RESIDUAL_LIMIT = 1e-9
+
+
+
+def _solve(fun: Any) -> Any:
+    """The root of the three trim equations ``fun`` by :func:`scipy.optimize.least_squares` from ``_START``.
+
+    SciPy's optimizers are imported here, not with the module: every ``rigidmotion``
+    command builds the ``verify`` parser, and importing them costs most of a second.
+    """
+    from scipy.optimize import least_squares
+
+    return least_squares(fun, _START, x_scale=(1.0, 1.0, 10.0), xtol=1e-15, ftol=1e-15, gtol=1e-15)
 
 
 def _check(solution: Any, residuals: list[float]) -> None:

@@ -1,0 +1,112 @@
+"""The dispersion plan: draws mapped to the compiled parameters give the full path's rows, bit for bit."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+
+pytest.importorskip("pyarrow")
+
+from rigidmotion.examples import load_example
+from rigidmotion.montecarlo import ChunkTask, Normal, Uniform, read_results, run_chunk, run_ensemble
+from rigidmotion.montecarlo.chunks import run_scenarios
+from rigidmotion.montecarlo.ensemble import snapshot
+from rigidmotion.montecarlo.fingerprint import scenario_files
+from rigidmotion.montecarlo.plan import dispersion_plan
+from rigidmotion.scenario import Scenario
+from rigidmotion.simulation.engines import compiled_unavailable
+
+pytestmark = pytest.mark.skipif(compiled_unavailable() is not None, reason="a plan needs the compiled engine")
+
+#: Every way the plan maps a draw: copies into p (wind, drag table, area, damping), the start state
+#: (attitude, velocity), and the mass record (dry mass, CG, inertia, propellant).
+DISPERSIONS = {
+    "body.mass": Normal(0.2),
+    "body.cg.2": Normal(0.02),
+    "body.inertia.2": Normal(0.001),  # the axial moment: I1 + I2 >= I3 holds for any draw near it
+    "forces.0.propellant_mass": Normal(0.1),
+    "forces.0.propellant_cg.2": Normal(0.01),
+    "initial.euler_deg.1": Uniform(3.0, 5.0),
+    "initial.velocity.0": Normal(0.5),
+    "environment.wind.velocities.2.0": Normal(2.0),
+    "forces.1.cd.values.3": Normal(0.02),
+    "forces.2.reference_area": Normal(1e-4),
+    "forces.3.cmq": Normal(100.0),
+    "environment.elevation": Uniform(0.0, 1500.0),  # also the altitude model of the rows
+}
+
+
+def _snapshot(name: str = "sounding-rocket") -> Scenario:
+    scenario = load_example(name)
+    return snapshot(scenario, scenario_files(scenario.data, scenario.source))
+
+
+def _rows(scenario: Scenario, dispersions: dict, indices: range, plan) -> list[dict]:
+    task = ChunkTask(scenario.data, scenario.source, dispersions, 7, tuple(indices), run_scenarios, plan)
+    nominal = copy.deepcopy(task.data)
+    rows = run_chunk(task)
+    assert task.data == nominal  # the runs' copies left the nominal data alone
+    return rows
+
+
+def test_planned_rows_are_the_full_paths_rows_bit_for_bit() -> None:
+    scenario = _snapshot()
+    plan, why = dispersion_plan(scenario, DISPERSIONS, "test")
+    assert plan is not None, why
+    assert plan.state_from_initial and plan.mass_region is not None and plan.rebuild_environment
+    assert {t.path for t in plan.targets if t.copies} >= {"environment.wind.velocities.2.0", "forces.3.cmq"}
+    planned = _rows(scenario, DISPERSIONS, range(6), plan)
+    full = _rows(scenario, DISPERSIONS, range(6), None)  # validated, built and compiled per run
+    assert [r["status"] for r in planned] == ["ok"] * 6
+    assert planned == full  # every column equal (floats compared exactly)
+    assert len({r["apogee_altitude_asl_m"] for r in planned}) == 6  # the draws really differ
+
+
+def test_out_of_range_and_unphysical_draws_get_the_full_validations_error() -> None:
+    scenario = _snapshot()
+    dispersions = {
+        "body.mass": Normal(12.0),  # mass > 0 (schema bound): about 18% of the draws fail it
+        "body.inertia.2": Uniform(12.0, 12.8),  # I1 + I2 >= I3 = 12.4 (physics check): half fail it
+        "initial.position.2": Uniform(-0.5, 1.5),  # a start below the ground (physics check)
+    }
+    plan, why = dispersion_plan(scenario, dispersions, "test")
+    assert plan is not None, why
+    planned = _rows(scenario, dispersions, range(24), plan)
+    full = _rows(scenario, dispersions, range(24), None)
+    assert planned == full
+    errors = " ".join(r["error"] for r in planned)
+    assert "body.mass: must be > 0" in errors and "physical inertia tensor" in errors
+    assert "starts below the ground" in errors
+    assert {r["status"] for r in planned} == {"ok", "invalid"}
+
+
+@pytest.mark.parametrize("path", ["integrator.rtol", "end.t_end", "initial.time", "integrator.max_steps"])
+def test_draws_the_plan_cannot_map_take_the_full_path(path, tmp_path) -> None:
+    scenario = _snapshot()
+    dispersions = {"body.mass": Normal(0.1), path: Normal(0.0)}  # the nominal value itself
+    plan, why = dispersion_plan(scenario, dispersions, "test")
+    assert plan is None and why.startswith(f"{path}: ")  # the loop options, t0; an integer key
+    out = run_ensemble(scenario, dispersions, 2, 0, tmp_path / "mc.parquet", executor="inprocess")
+    rows = read_results(out)
+    # A float drawn for an integer key is refused by the full validation, as without a plan.
+    expected = "invalid" if path == "integrator.max_steps" else "ok"
+    assert list(rows["status"]) == [expected] * 2
+
+
+def test_an_ensemble_with_a_plan_builds_the_scenario_a_fixed_number_of_times(tmp_path, monkeypatch) -> None:
+    scenario = load_example("sounding-rocket")
+    dispersions = {"body.mass": Normal(0.2), "initial.euler_deg.1": Uniform(3.0, 5.0)}
+    builds = []
+    original = Scenario.build
+    monkeypatch.setattr(Scenario, "build", lambda self: builds.append(1) or original(self))
+    counts = []
+    for runs in (4, 20):
+        builds.clear()
+        out = tmp_path / f"mc{runs}.parquet"
+        out = run_ensemble(scenario, dispersions, runs, 3, out, executor="inprocess")
+        assert set(read_results(out)["status"]) == {"ok"}
+        counts.append(len(builds))
+    # The plan's probes and one nominal build per worker, whatever the number of runs (without a
+    # plan every run is validated and built: 4 and 20 builds more).
+    assert counts[0] == counts[1]
