@@ -14,7 +14,7 @@ from rigidmotion.montecarlo.chunks import run_scenarios
 from rigidmotion.montecarlo.ensemble import snapshot
 from rigidmotion.montecarlo.fingerprint import scenario_files
 from rigidmotion.montecarlo.plan import dispersion_plan
-from rigidmotion.scenario import Scenario
+from rigidmotion.scenario import Scenario, parse_scenario
 from rigidmotion.simulation.engines import compiled_unavailable
 
 pytestmark = pytest.mark.skipif(compiled_unavailable() is not None, reason="a plan needs the compiled engine")
@@ -110,3 +110,42 @@ def test_an_ensemble_with_a_plan_builds_the_scenario_a_fixed_number_of_times(tmp
     # The plan's probes and one nominal build per worker, whatever the number of runs (without a
     # plan every run is validated and built: 4 and 20 builds more).
     assert counts[0] == counts[1]
+
+
+BOOSTED_THROW = """
+[body]
+kind = "3dof"
+mass = 2.0
+[initial]
+position = [0.0, 0.0, 1.0]
+velocity = [3.0, 0.0, 10.0]
+[environment.atmosphere]
+model = "constant"
+temperature = 280.0
+pressure = 90000.0
+[[forces]]
+type = "thrust"
+time = [0.0, 0.1, 1.0, 1.2]
+thrust = [0.0, 50.0, 40.0, 0.0]
+propellant_mass = 0.2
+[[forces]]
+type = "drag"
+reference_area = 0.01
+cd = 0.5
+[end]
+t_end = 60.0
+"""
+
+
+def test_a_3dof_burning_mass_is_mapped_and_other_formulas_are_not() -> None:
+    scenario = parse_scenario(BOOSTED_THROW, "boost.toml")
+    dispersions = {"body.mass": Normal(0.1), "forces.0.propellant_mass": Normal(0.02),
+                   "forces.0.ignition_time": Uniform(0.0, 0.5), "forces.1.cd": Normal(0.05)}  # fmt: skip
+    plan, why = dispersion_plan(scenario, dispersions, "test")
+    assert plan is not None and plan.mass_region is not None, why  # the point mass of a burning motor
+    assert _rows(scenario, dispersions, range(6), plan) == _rows(scenario, dispersions, range(6), None)
+    # The gas constants give the density (p / (R T)) and a thrust entry the impulse table: no plan.
+    for path in ("environment.atmosphere.temperature", "forces.0.thrust.2"):
+        plan, why = dispersion_plan(scenario, {path: Normal(0.1)}, "test")
+        assert plan is None
+        assert why == f"{path}: packed into the parameters through a formula the plan does not rebuild"

@@ -128,8 +128,7 @@ class DispersionPlan:
     def map(self, data: dict[str, Any], source: Any, values: Mapping[str, float]) -> MappedRun | None:
         """The run of the drawn ``values`` on nominal ``data``, or None when it must take the full path
         (a value outside its bounds, a failed physics check, a mass record of another length)."""
-        from ..compiled.twin import mass_record
-        from ..scenario.build import body_mass, initial_state
+        from ..scenario.build import initial_state
         from ..scenario.checks import check_semantics
 
         if not all(t.within(values[t.path]) for t in self.targets):
@@ -146,14 +145,23 @@ class DispersionPlan:
             state = np.array(list(initial_state(run_data)), dtype=np.float64)
         if self.mass_region is not None:
             offset, length, kind = self.mass_region
-            mass = body_mass(run_data, resources)
-            if not self.six_dof:
-                mass = mass.point_mass if hasattr(mass, "point_mass") else mass.mass
-            new_kind, record = mass_record(mass, self.six_dof)
+            new_kind, record = _mass_record(run_data, resources, self.six_dof)
             if new_kind != kind or len(record) != length:
                 return None
             params[offset : offset + length] = record
         return MappedRun(params, state, run_data, resources)
+
+
+def _mass_record(data: dict[str, Any], resources: dict[str, Any], six_dof: bool) -> tuple[float, list[float]]:
+    """The mass record of validated ``data``: the build's mass model, packed as ``compile_plan`` does."""
+    from ..compiled.twin import mass_record
+    from ..inertia import Inertia
+    from ..scenario.build import body_mass
+
+    mass = body_mass(data, resources)
+    if not six_dof:  # what a 3-DoF body is built with: its mass, or the mass model's point_mass
+        mass = mass.mass if isinstance(mass, Inertia) else mass.point_mass
+    return mass_record(mass, six_dof)
 
 
 def with_values(data: dict[str, Any], values: Mapping[str, float]) -> dict[str, Any]:
@@ -249,14 +257,21 @@ def dispersion_plan(scenario: Any, dispersions: Mapping[str, Dispersion],
     compilation (about 10 ms each), and all paths together, and keeps the plan only if
     it reproduces them bit for bit (see the module docstring).
     """
+    from ..compiled.scenario_model import H_M_DATA
+    from ..scenario.checks import check_semantics
+
     data, source = scenario.data, scenario.source
     paths = list(dispersions)
     base = _compiled(data, source, paths)
     if base is None:
         return None, "the scenario does not run on the compiled engine in one piece"
     plan0, key0 = base
+    mass_region = None
+    if any(_family(path) == "mass" for path in paths):
+        kind, record = _mass_record(data, check_semantics(data, source, set())[0], plan0.six_dof)
+        mass_region = (int(plan0.params[H_M_DATA]), len(record), kind)
     seen: set[tuple[str, ...]] = set()
-    targets, families, regions = [], set(), []
+    targets, families, probed = [], set(), {}
     for path in paths:
         segments = tuple(path.split("."))
         if segments in seen or any(s.isdigit() and s != str(int(s)) for s in segments):
@@ -269,42 +284,24 @@ def dispersion_plan(scenario: Any, dispersions: Mapping[str, Dispersion],
         key, below = _schema_key(data, path)
         if isinstance(nominal, bool) or not isinstance(nominal, float | int) or not _bounded(key, below):
             return None, f"{path}: its schema check is more than bounds"
-        found = _probe_path(data, source, paths, path, float(nominal), plan0, key0)
+        found = _probe_path(data, source, paths, path, nominal=float(nominal), base=base,
+                            mass_region=mass_region)  # fmt: skip
         if isinstance(found, str):
             return None, found
-        copies, family = found
+        copies, family, probed[path] = found
         families.add(family)
         targets.append(Target(path, float(nominal), key.above, key.minimum, key.maximum, copies))
-    mass_region = None
-    if "mass" in families:
-        offset = int(plan0.params[_mass_data_slot()])
-        from ..compiled.twin import mass_record
-        from ..scenario.build import body_mass
-        from ..scenario.checks import check_semantics
-
-        resources, _ = check_semantics(data, source, set())
-        mass = body_mass(data, resources)
-        if not plan0.six_dof:
-            mass = mass.point_mass if hasattr(mass, "point_mass") else mass.mass
-        kind, record = mass_record(mass, plan0.six_dof)
-        mass_region = (offset, len(record), kind)
-        regions.append(mass_region)
     rebuild = any(p.startswith(("environment.elevation", "environment.gravity")) for p in paths)
+    mass_region = mass_region if "mass" in families else None
     plan = DispersionPlan(token, tuple(targets), plan0.params, plan0.state, plan0.six_dof,
                           "state" in families, mass_region, rebuild)  # fmt: skip
     for k in range(2):  # every path at once, at its k-th probe, against the full build
-        values = {t.path: _probes(t.nominal)[k] for t in targets}
+        values = {path: probed[path][k] for path in paths}
         full = _compiled(with_values(data, values), source, paths)
         mapped = plan.map(data, source, values)
         if full is None or mapped is None or not _same(full, mapped, key0):
             return None, "the draws together compile differently than the plan maps them"
     return plan, "draws mapped to the compiled parameters"
-
-
-def _mass_data_slot() -> int:
-    from ..compiled.scenario_model import H_M_DATA
-
-    return H_M_DATA
 
 
 def _same(full: Any, mapped: MappedRun, key0: Any) -> bool:
@@ -313,9 +310,11 @@ def _same(full: Any, mapped: MappedRun, key0: Any) -> bool:
     return key == key0 and same_params and np.array_equal(plan.state, mapped.state)
 
 
-def _probe_path(data: dict[str, Any], source: Any, paths: list[str], path: str, nominal: float,
-                plan0: Any, key0: Any) -> tuple[tuple[int, ...], str] | str:  # fmt: skip
-    """``(copies, family)`` of ``path`` from two probe compilations, or why the plan cannot map it."""
+def _probe_path(data: dict[str, Any], source: Any, paths: list[str], path: str, *, nominal: float, base: Any,
+                mass_region: tuple[int, int, float] | None) -> tuple[Any, ...] | str:  # fmt: skip
+    """``(copies, family, probe values)`` of ``path`` from two probe compilations, or why the plan
+    cannot map it."""
+    plan0, key0 = base
     family = _family(path)
     probes = []
     for value in _probes(nominal):
@@ -336,15 +335,13 @@ def _probe_path(data: dict[str, Any], source: Any, paths: list[str], path: str, 
         changed = np.flatnonzero(plan.params != plan0.params)
         copies |= {int(k) for k in changed if plan.params[k] == value}
         others |= {int(k) for k in changed if plan.params[k] != value}
-    copies -= others
     for value, plan, _ in probes:  # a copy position holds the value at every probe
-        if any(plan.params[k] != value for k in copies):
-            others |= {k for k in copies if plan.params[k] != value}
+        others |= {k for k in copies if plan.params[k] != value}
     copies -= others
     if others and family != "mass":
         return f"{path}: packed into the parameters through a formula the plan does not rebuild"
-    if others:
-        offset = int(plan0.params[_mass_data_slot()])
-        if min(others) < offset:
+    if others and mass_region is not None:
+        offset, length, _ = mass_region
+        if not all(offset <= k < offset + length for k in others):
             return f"{path}: changes parameters outside the mass record"
-    return tuple(sorted(copies)), family if (others or family == "state") else ""
+    return tuple(sorted(copies)), family if (others or family == "state") else "", [v for v, _, _ in probes]
