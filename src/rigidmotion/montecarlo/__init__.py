@@ -22,6 +22,7 @@ from .dispersions import (
 from .ensemble import COLUMNS, run_ensemble, run_one
 from .executors import DaskExecutor, Executor, InProcessExecutor, ProcessExecutor, get_executor
 from .fingerprint import describe_changes, ensemble_fingerprint
+from .plan import DispersionPlan, dispersion_plan
 from .progress import EnsembleProgress
 from .statistics import dispersion_ellipse, plot_ensemble, summarize
 
@@ -30,6 +31,7 @@ __all__ = [
     "ChunkTask",
     "DaskExecutor",
     "Dispersion",
+    "DispersionPlan",
     "EnsembleLockedError",
     "EnsembleProgress",
     "Executor",
@@ -44,6 +46,7 @@ __all__ = [
     "describe_changes",
     "dispersion_ellipse",
     "dispersion_from_dict",
+    "dispersion_plan",
     "ensemble_fingerprint",
     "get_executor",
     "plot_ensemble",

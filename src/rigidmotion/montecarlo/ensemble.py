@@ -187,13 +187,16 @@ def run_ensemble(scenario: Scenario, dispersions: Mapping[str, Dispersion], runs
     executor : Executor, "inprocess", "processes" or None
         Where chunks execute (default: local processes, ``workers`` of them).
     chunk_size : int, optional
-        Runs per executor task (default: up to 8, so that every worker gets several).
+        Runs per executor task (default: up to 8, so that every worker gets several; with a
+        dispersion plan, up to 64 and smaller towards the end).
     progress : bool or callable, optional
         True shows progress on standard error (a bar on a terminal, plain lines
         otherwise), False nothing, None a bar only on a terminal; a callable is
         called with every finished row instead (in completion order).
     runner : callable
-        The batch runner of a chunk (see :mod:`rigidmotion.montecarlo.chunks`).
+        The batch runner of a chunk (see :mod:`rigidmotion.montecarlo.chunks`). With the
+        default, the draws of a compiled-capable scenario are mapped straight to the
+        compiled parameters (:mod:`rigidmotion.montecarlo.plan`), with the same rows.
 
     Returns
     -------

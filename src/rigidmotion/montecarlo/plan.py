@@ -1,8 +1,9 @@
 """A dispersion plan: an ensemble's draws mapped straight to the compiled engine's parameters.
 
-Validating, building and compiling a whole scenario for every run costs about 7 ms
-of Python, twice the integration of the sounding rocket. A :class:`DispersionPlan`
-does that work once per ensemble and, per run, only what the drawn values change:
+Validating, building and compiling a whole scenario for every run costs about 10 ms
+of Python, more than the compiled integration of the built-in sounding rocket (about
+8 ms of CPU). A :class:`DispersionPlan` does that work once per ensemble and, per run
+(about 0.5 ms), only what the drawn values change:
 
 * a value that the compiled twin copies into its parameter vector ``p`` (a wind
   vector, a drag coefficient, a reference area, an ignition time...) is written
@@ -254,8 +255,10 @@ def dispersion_plan(scenario: Any, dispersions: Mapping[str, Dispersion],
     """``(plan, why)``: the plan of an ensemble of ``scenario`` (its snapshot), or None and why not.
 
     Probes every dispersed path at two values through the full validation, build and
-    compilation (about 10 ms each), and all paths together, and keeps the plan only if
-    it reproduces them bit for bit (see the module docstring).
+    compilation, and all paths together (2 n + 3 full builds for n dispersions), and
+    keeps the plan only if it reproduces them bit for bit (see the module docstring).
+    ``token`` names the ensemble (its fingerprint's digest): a worker keeps the compiled
+    nominal run under it.
     """
     from ..compiled.scenario_model import H_M_DATA
     from ..scenario.checks import check_semantics
