@@ -148,8 +148,7 @@ def _blocks(data: dict, resources: dict, axes: aero.BodyAxes, indices: Any = Non
     """
     blocks, propellants, thrusts = [], [], []
     six_dof = data["body"]["kind"] == "6dof"
-    chosen = range(len(data["forces"])) if indices is None else sorted(indices)
-    for i in chosen:
+    for i in _indices(data, indices):
         spec = data["forces"][i]
         if spec["type"] == "parachute":
             deploy = (deployed or {}).get(i, data["initial"]["time"])
@@ -172,6 +171,11 @@ def _blocks(data: dict, resources: dict, axes: aero.BodyAxes, indices: Any = Non
         if grain is not None:
             propellants.append(grain)
     return blocks, propellants, thrusts
+
+
+def _indices(data: dict, indices: Any) -> Any:
+    """The forces ``indices`` in scenario order (default all)."""
+    return range(len(data["forces"])) if indices is None else sorted(indices)
 
 
 def _propellant(spec: dict, key: str, resources: dict) -> Propellant | None:
@@ -203,10 +207,8 @@ def body_mass(data: dict, resources: dict, propellants: list[Propellant] | None 
     the validation read (``resources["dry"]``, the propellant grains and curves).
     """
     if propellants is None:
-        forces = data["forces"]
-        chosen = chosen_forces(data)
-        indices = range(len(forces)) if chosen is None else sorted(chosen)
-        found = (_propellant(forces[i], f"forces[{i}]", resources) for i in indices
+        forces, chosen = data["forces"], _indices(data, chosen_forces(data))
+        found = (_propellant(forces[i], f"forces[{i}]", resources) for i in chosen
                  if forces[i]["type"] == "thrust")  # fmt: skip
         propellants = [grain for grain in found if grain is not None]
     dry = resources.get("dry") or Inertia(data["body"]["mass"], Vector(), (1.0, 1.0, 1.0))
