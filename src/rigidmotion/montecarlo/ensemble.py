@@ -47,18 +47,22 @@ from .chunks import COLUMNS, ChunkTask, run_chunk, run_scenarios, validated_scen
 from .dispersions import Dispersion
 from .executors import Executor, InProcessExecutor, get_executor
 from .fingerprint import ensemble_fingerprint, scenario_files
+from .plan import dispersion_plan
 from .progress import EnsembleProgress
 
 __all__ = ["COLUMNS", "run_ensemble", "run_one", "snapshot"]
 
 #: Largest default chunk: on the Python path a run takes about a second, and Ctrl-C
-#: drops the chunks in flight.
+#: drops the chunks in flight. With a dispersion plan a run takes milliseconds, and a
+#: bigger batch spreads the cost of a task (sending it, one batch call) over more runs.
 _DEFAULT_MAX_CHUNK = 8
+_DEFAULT_MAX_PLANNED_CHUNK = 64
 
 
 def _task(scenario: Scenario, dispersions: Mapping[str, Dispersion], seed: int, indices: Sequence[int],
-          runner: Callable[..., list[Any]]) -> ChunkTask:  # fmt: skip
-    return ChunkTask(scenario.data, scenario.source, dict(dispersions), int(seed), tuple(indices), runner)
+          runner: Callable[..., list[Any]], plan: Any = None) -> ChunkTask:  # fmt: skip
+    return ChunkTask(scenario.data, scenario.source, dict(dispersions), int(seed), tuple(indices), runner,
+                     plan)  # fmt: skip
 
 
 def snapshot(scenario: Scenario, files: Mapping[str, Any]) -> Scenario:
@@ -129,6 +133,18 @@ def _chunks(todo: list[int], size: int) -> list[list[int]]:
     return [todo[i : i + size] for i in range(0, len(todo), size)]
 
 
+def _guided_chunks(todo: list[int], largest: int, width: int) -> list[list[int]]:
+    """Chunks of at most ``largest`` runs, each a quarter of a worker's share of what is left once
+    that is smaller (but at least ``_DEFAULT_MAX_CHUNK``): big batches while there is much to do,
+    small ones at the end, so that the workers finish together."""
+    out, start = [], 0
+    while start < len(todo):
+        size = max(_DEFAULT_MAX_CHUNK, min(largest, math.ceil((len(todo) - start) / (4 * width))))
+        out.append(todo[start : start + size])
+        start += size
+    return out
+
+
 def _progress(progress: Any, total: int, already: int) -> tuple[Callable[[dict], Any] | None, Any]:
     """(row callback, reporter to close) for the ``progress`` argument."""
     if callable(progress):
@@ -171,13 +187,16 @@ def run_ensemble(scenario: Scenario, dispersions: Mapping[str, Dispersion], runs
     executor : Executor, "inprocess", "processes" or None
         Where chunks execute (default: local processes, ``workers`` of them).
     chunk_size : int, optional
-        Runs per executor task (default: up to 8, so that every worker gets several).
+        Runs per executor task (default: up to 8, so that every worker gets several; with a
+        dispersion plan, up to 64 and smaller towards the end).
     progress : bool or callable, optional
         True shows progress on standard error (a bar on a terminal, plain lines
         otherwise), False nothing, None a bar only on a terminal; a callable is
         called with every finished row instead (in completion order).
     runner : callable
-        The batch runner of a chunk (see :mod:`rigidmotion.montecarlo.chunks`).
+        The batch runner of a chunk (see :mod:`rigidmotion.montecarlo.chunks`). With the
+        default, the draws of a compiled-capable scenario are mapped straight to the
+        compiled parameters (:mod:`rigidmotion.montecarlo.plan`), with the same rows.
 
     Returns
     -------
@@ -202,8 +221,17 @@ def run_ensemble(scenario: Scenario, dispersions: Mapping[str, Dispersion], runs
     try:
         done = store.done()
         todo = [i for i in range(runs) if i not in done]
-        size = chunk_size or max(1, min(_DEFAULT_MAX_CHUNK, math.ceil(len(todo) / (4 * _width(runner_obj)))))
-        tasks = (_task(scenario, dispersions, seed, chunk, runner) for chunk in _chunks(todo, size))
+        plan = None
+        if runner is run_scenarios and todo:  # a custom runner gets the dispersed scenarios themselves
+            plan, _why = dispersion_plan(scenario, dispersions, fingerprint["sha256"])
+        if chunk_size is not None:
+            chunks = _chunks(todo, chunk_size)
+        elif plan is None:
+            size = max(1, min(_DEFAULT_MAX_CHUNK, math.ceil(len(todo) / (4 * _width(runner_obj)))))
+            chunks = _chunks(todo, size)
+        else:
+            chunks = _guided_chunks(todo, _DEFAULT_MAX_PLANNED_CHUNK, _width(runner_obj))
+        tasks = (_task(scenario, dispersions, seed, chunk, runner, plan) for chunk in chunks)
         callback, reporter = _progress(progress, runs, runs - len(todo))
         try:
             _stream(runner_obj.imap_unordered(run_chunk, tasks), store, flush_every, callback)
