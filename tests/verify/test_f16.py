@@ -15,7 +15,7 @@ from rigidmotion.daveml.f16 import PACKAGE_DIR
 from rigidmotion.earth import FT, NESC_WGS84_EARTH, SLUG
 from rigidmotion.earth.navigation import ned_to_eci_quaternion
 from rigidmotion.environment import StandardAtmosphere1976
-from rigidmotion.errors import InvalidValueError, UnknownNameError
+from rigidmotion.errors import InvalidTypeError, InvalidValueError, UnknownNameError
 from rigidmotion.vector import Vector
 from rigidmotion.verify.aircraft import KNOT, SEA_LEVEL_DENSITY, F16Flight
 from rigidmotion.verify.autopilot import F16ControlLaw, Step
@@ -272,6 +272,44 @@ def test_the_sample_at_a_command_time_holds_the_new_command() -> None:
     moment = compare_with_reference("13.1", columns, [4.0, 5.0], require_all=False)
     (m,) = [q for q in moment.quantities if q.quantity == "aero_bodyMoment_ftlbf_M"]
     assert m.passed, m.worst
+
+
+@needs_data
+def test_the_loads_recorded_at_t0_are_the_trims_and_the_flight_is_the_laws() -> None:
+    # sim_02 and sim_05 print at t = 0 of every 13.x the open-loop trim's loads of case 11 (sim_05:
+    # L = -0.099764, N = 0.388028 ft lbf), not their autopilot's. Our 13.1 record at t = 0 is case
+    # 11's (the same trim's controls) bit for bit, and the state after the first tenth of a second
+    # is that of the same law without initial_controls (the record alone changes).
+    columns = {}
+    for label in ("11", "13.1"):
+        flight = f16_check_case(label).flight()
+        columns[label] = study_columns(flight, flight.run(0.1, engine="python"))
+    for axis in ("L", "M", "N"):
+        name = f"aero_bodyMoment_ftlbf_{axis}"
+        assert columns["13.1"][name][0] == columns["11"][name][0]
+    # and inside the published envelope at t = 0 (the comparison's own rule)
+    at_start = compare_with_reference("13.1", columns["13.1"], [0.0], require_all=False)
+    moments = [q for q in at_start.quantities if q.quantity.startswith("aero_bodyMoment")]
+    assert len(moments) == 3 and all(q.passed for q in moments), [q.worst for q in moments]
+    case = f16_check_case("13.1")
+    trim = case.trim()
+    plain = F16Flight(case.earth, packaged_f16(), trim.initial, case.controller(trim))
+    with_record = case.flight()
+    a, b = plain.run(0.1, engine="python"), with_record.run(0.1, engine="python")
+    np.testing.assert_array_equal(a.angular_velocity, b.angular_velocity)
+    np.testing.assert_array_equal(a.position, b.position)
+    # the law's own loads at t = 0 (rb = -1.4e-5 rad/s of transport rate) differ from the record's
+    law_l = plain.forces.aerodynamic_loads(0.0, plain.initial_state()).moment
+    rec_l = with_record.forces.aerodynamic_loads(0.0, with_record.initial_state()).moment
+    assert law_l != rec_l
+
+
+def test_initial_controls_must_be_f16_controls() -> None:
+    case = f16_check_case("13.1")
+    trim = case.trim()
+    with pytest.raises(InvalidTypeError, match="initial_controls"):
+        F16Flight(case.earth, packaged_f16(), trim.initial, case.controller(trim),
+                  initial_controls=(0.0, 0.0))  # fmt: skip
 
 
 def test_the_compiled_and_the_plain_generated_code_fly_the_same_bits() -> None:

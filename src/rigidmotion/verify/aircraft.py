@@ -146,18 +146,36 @@ class F16Forces:
     controller : F16Controller
     cg_pct_mac : float
         CG position, % of the mean aerodynamic chord (the study: 25).
+    initial_controls : F16Controls, optional
+        The controls held when the flight starts, before the controller's first output (the
+        trim's): the *recorded* aerodynamic loads at t = 0 (:meth:`aerodynamic_loads`) are
+        theirs, as the published simulators record them; the integration (:meth:`__call__`)
+        uses the controller from t = 0 on. Evidence, check-cases 13.1-13.4: ``sim_02`` and
+        ``sim_05`` print at t = 0 the loads of the open-loop trim of case 11 to every digit
+        (roll moment -0.099764 ft lbf, yaw 0.388028 in ``sim_05``), where the control law,
+        fed the transport rate of a body turning with NED (r = -1.4e-5 rad/s), commands
+        -1.2e-4 deg of aileron and -3.6e-4 deg of rudder (0.234 and 2.01 ft lbf). Their
+        trajectories take the law from within the first step: ``sim_05`` at 0.1 s (roll and
+        yaw rates, yawing moment) lies 42-59 % of the way from ours with the law from t = 0 to
+        ours with the first 0.01-s step flown at the trim's controls, so neither is its
+        dynamics exactly and the integration keeps the law from t = 0. Default None: the
+        controller's loads at every time.
     """
 
-    __slots__ = ("_omega", "cg_pct_mac", "controller", "earth", "environment", "f16")
+    __slots__ = ("_omega", "cg_pct_mac", "controller", "earth", "environment", "f16", "initial_controls")
 
     def __init__(self, f16: F16, environment: Any, earth: EarthModel, controller: F16Controller,
-                 cg_pct_mac: float = 25.0) -> None:  # fmt: skip
+                 cg_pct_mac: float = 25.0, *,
+                 initial_controls: F16Controls | None = None) -> None:  # fmt: skip
         if not isinstance(f16, F16):
             raise InvalidTypeError(f"f16 must be an F16 model, got {f16!r}")
         if not callable(getattr(controller, "controls", None)):
             raise InvalidTypeError(f"controller must have a controls(t, condition) method: {controller!r}")
+        if initial_controls is not None and not isinstance(initial_controls, F16Controls):
+            raise InvalidTypeError(f"initial_controls must be F16Controls or None, got {initial_controls!r}")
         self.f16, self.environment, self.earth, self.controller = f16, environment, earth, controller
         self.cg_pct_mac = finite_float(cg_pct_mac, "cg_pct_mac")
+        self.initial_controls = initial_controls
         self._omega = earth.rotation_rate
 
     def conditions(self, t: float, state: Any) -> Any:
@@ -221,13 +239,20 @@ class F16Forces:
         return _system(loads.force_body_lbf, loads.moment_cg_ftlbf)
 
     def aerodynamic_loads(self, t: float, state: Any) -> ForceMomentSystem:
-        """The aerodynamic part alone (no thrust), at the CG: the study's ``aero_body*`` columns."""
-        _, _, loads = self.evaluate(t, state)
+        """The aerodynamic part alone (no thrust), at the CG: the study's ``aero_body*`` columns.
+
+        At t = 0 with ``initial_controls``, the loads of those controls (the class notes).
+        """
+        if t == 0.0 and self.initial_controls is not None:
+            loads = self.f16_loads(self.condition(t, state), self.initial_controls)
+        else:
+            _, _, loads = self.evaluate(t, state)
         return _system(loads.aero_force_lbf, loads.aero_moment_cg_ftlbf)
 
     def with_controller(self, controller: F16Controller) -> F16Forces:
         """The same forces flown by another controller (a segment's, :meth:`F16Flight.run`)."""
-        return F16Forces(self.f16, self.environment, self.earth, controller, self.cg_pct_mac)
+        return F16Forces(self.f16, self.environment, self.earth, controller, self.cg_pct_mac,
+                         initial_controls=self.initial_controls)  # fmt: skip
 
     def __repr__(self) -> str:
         return f"F16Forces(cg_pct_mac={self.cg_pct_mac!r}, controller={self.controller!r})"
@@ -252,6 +277,9 @@ class F16Flight(EciFlight):
     controller : F16Controller
     cg_pct_mac : float
         CG position, % MAC (default 25, the study's).
+    initial_controls : F16Controls, optional
+        The controls before the controller's first output, whose loads are recorded at t = 0
+        (:class:`F16Forces`; the check-cases give the trim's).
     atmosphere : Atmosphere, optional
         Default USSA76.
     method : str
@@ -264,13 +292,14 @@ class F16Flight(EciFlight):
 
     def __init__(self, earth: EarthModel, f16: F16, initial: GeodeticInitialState, controller: F16Controller,
                  cg_pct_mac: float = 25.0, atmosphere: Atmosphere | None = None, method: str = "RK4",
-                 **options: Any) -> None:  # fmt: skip
+                 *, initial_controls: F16Controls | None = None, **options: Any) -> None:  # fmt: skip
         if method == "RK4":
             options = {"first_step": STUDY_STEP, **options}
         vehicle = EciVehicle("F-16", f16_inertia(f16, cg_pct_mac))
         super().__init__(earth, vehicle, initial, atmosphere=atmosphere, method=method, **options)
         self.f16 = f16
-        self.forces = F16Forces(f16, self.environment, self.earth, controller, cg_pct_mac)  # type: ignore[assignment]
+        self.forces = F16Forces(f16, self.environment, self.earth, controller, cg_pct_mac,  # type: ignore[assignment]
+                                initial_controls=initial_controls)
 
     def segments(self, duration: float) -> tuple[tuple[float, float], ...]:
         """The time intervals flown with constant commands: cut at the controller's ``switch_times``."""

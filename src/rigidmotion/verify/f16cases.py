@@ -166,9 +166,14 @@ class F16CheckCase:
         return F16ControlLaw(model, commands, line)
 
     def flight(self, damping_rates: str = "air", **options: Any) -> F16Flight:
-        """The :class:`~rigidmotion.verify.aircraft.F16Flight` of this case (``damping_rates`` unused)."""
+        """The :class:`~rigidmotion.verify.aircraft.F16Flight` of this case (``damping_rates`` unused).
+
+        Its loads recorded at t = 0 are the trim's, as the published simulators print them
+        (``initial_controls``: :class:`~rigidmotion.verify.aircraft.F16Forces`).
+        """
         trim = self.trim()
-        return F16Flight(self.earth, packaged_f16(), trim.initial, self.controller(trim), **options)
+        return F16Flight(self.earth, packaged_f16(), trim.initial, self.controller(trim),
+                         initial_controls=trim.controls, **options)  # fmt: skip
 
 
 _TRIMS: dict[tuple[Any, ...], F16Trim] = {}
