@@ -3,7 +3,8 @@
 1. One 6-DoF body (uniform gravity, constant-Cd drag in body axes, damping
    moments), fixed-step RK4, through ``simulate_compiled`` with the standard
    model, against a hand-written minimal numba RK4 loop of the same equations (the
-   same attitude chart, no generality, no recording) compiled in this run; the
+   same attitude chart, no generality, no recording, the state in scalar locals that
+   the compiler keeps in registers: the strongest such loop) compiled in this run; the
    same body with adaptive RK45 (ns per derivative evaluation against the minimal
    loop's, a proxy: the minimal loop has no step control).
 2. The same for a 3-DoF point mass (uniform gravity, constant-Cd drag).
@@ -56,8 +57,36 @@ STATE = RigidBodyState(Vector(0, 0, 10.0), Vector(50.0, 1.0, 200.0),
                        Vector(2.0, 0.3, -0.4))  # fmt: skip
 
 
-@njit(cache=True)
-def _minimal_rhs(y, q0, j_inv, dy):
+@njit(inline="always")
+def _axpy(y, a, k):
+    """``y + a k`` of two 12-tuples."""
+    return (y[0] + a * k[0], y[1] + a * k[1], y[2] + a * k[2], y[3] + a * k[3], y[4] + a * k[4],
+            y[5] + a * k[5], y[6] + a * k[6], y[7] + a * k[7], y[8] + a * k[8], y[9] + a * k[9],
+            y[10] + a * k[10], y[11] + a * k[11])  # fmt: skip
+
+
+@njit(inline="always")
+def _rk4_sum(y, s, k1, k2, k3, k4):
+    """``y + s (k1 + 2 k2 + 2 k3 + k4)`` of 12-tuples."""
+    return (
+        y[0] + s * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+        y[1] + s * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+        y[2] + s * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]),
+        y[3] + s * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]),
+        y[4] + s * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4]),
+        y[5] + s * (k1[5] + 2.0 * k2[5] + 2.0 * k3[5] + k4[5]),
+        y[6] + s * (k1[6] + 2.0 * k2[6] + 2.0 * k3[6] + k4[6]),
+        y[7] + s * (k1[7] + 2.0 * k2[7] + 2.0 * k3[7] + k4[7]),
+        y[8] + s * (k1[8] + 2.0 * k2[8] + 2.0 * k3[8] + k4[8]),
+        y[9] + s * (k1[9] + 2.0 * k2[9] + 2.0 * k3[9] + k4[9]),
+        y[10] + s * (k1[10] + 2.0 * k2[10] + 2.0 * k3[10] + k4[10]),
+        y[11] + s * (k1[11] + 2.0 * k2[11] + 2.0 * k3[11] + k4[11]),
+    )
+
+
+@njit(inline="always")
+def _minimal_rhs(q0, y, j_inv):
+    """The 6-DoF derivative of the integration state ``y`` (12-tuple) in the chart of ``q0``."""
     qw, qx, qy, qz = chart_attitude(q0[0], q0[1], q0[2], q0[3], y[6], y[7], y[8])
     bx, by, bz = rotate_inverse(qw, qx, qy, qz, -y[3], -y[4], -y[5])
     fx, fy, fz = drag_force(RHO, bx, by, bz, CD * AREA)
@@ -69,72 +98,60 @@ def _minimal_rhs(y, q0, j_inv, dy):
     gx, gy, gz = rotate(qw, qx, qy, qz, fx, fy, fz)
     ax, ay, az = angular_acceleration(J6, j_inv, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), wx, wy, wz, mx, my, mz)
     tx, ty, tz = chart_rate(y[6], y[7], y[8], wx, wy, wz)
-    dy[0], dy[1], dy[2] = y[3], y[4], y[5]
-    dy[3], dy[4], dy[5] = gx / MASS + G[0], gy / MASS + G[1], gz / MASS + G[2]
-    dy[6], dy[7], dy[8] = tx, ty, tz
-    dy[9], dy[10], dy[11] = ax, ay, az
+    return (y[3], y[4], y[5], gx / MASS + G[0], gy / MASS + G[1], gz / MASS + G[2], tx, ty, tz, ax, ay, az)
 
 
 @njit(cache=True)
 def minimal_rk4(state, dt, steps):
-    """A minimal fixed-step RK4 loop of the same equations, returning the final 13-state."""
+    """A minimal fixed-step RK4 loop of the same equations, returning the final 13-state.
+
+    The state lives in scalar locals (tuples), so the compiler keeps it in registers: no
+    array, no generality, no recording; the strongest loop of these equations (faster than
+    the same loop on arrays, and bit-identical to it).
+    """
     j_inv = inverse_symmetric(J6[0], J6[1], J6[2], J6[3], J6[4], J6[5])
-    y = np.zeros(12)
-    y[0:6] = state[0:6]
-    y[9:12] = state[10:13]
-    q0 = state[6:10].copy()
-    k = np.zeros((4, 12))
-    tmp = np.zeros(12)
+    y = (state[0], state[1], state[2], state[3], state[4], state[5], 0.0, 0.0, 0.0,
+         state[10], state[11], state[12])  # fmt: skip
+    q0 = (state[6], state[7], state[8], state[9])
     for _ in range(steps):
-        q0[0], q0[1], q0[2], q0[3] = chart_attitude(q0[0], q0[1], q0[2], q0[3], y[6], y[7], y[8])
-        y[6] = y[7] = y[8] = 0.0
-        _minimal_rhs(y, q0, j_inv, k[0])
-        for i in range(12):
-            tmp[i] = y[i] + 0.5 * dt * k[0, i]
-        _minimal_rhs(tmp, q0, j_inv, k[1])
-        for i in range(12):
-            tmp[i] = y[i] + 0.5 * dt * k[1, i]
-        _minimal_rhs(tmp, q0, j_inv, k[2])
-        for i in range(12):
-            tmp[i] = y[i] + dt * k[2, i]
-        _minimal_rhs(tmp, q0, j_inv, k[3])
-        for i in range(12):
-            y[i] += dt / 6.0 * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
+        q0 = chart_attitude(q0[0], q0[1], q0[2], q0[3], y[6], y[7], y[8])
+        y = (y[0], y[1], y[2], y[3], y[4], y[5], 0.0, 0.0, 0.0, y[9], y[10], y[11])
+        k1 = _minimal_rhs(q0, y, j_inv)
+        k2 = _minimal_rhs(q0, _axpy(y, 0.5 * dt, k1), j_inv)
+        k3 = _minimal_rhs(q0, _axpy(y, 0.5 * dt, k2), j_inv)
+        k4 = _minimal_rhs(q0, _axpy(y, dt, k3), j_inv)
+        y = _rk4_sum(y, dt / 6.0, k1, k2, k3, k4)
     qw, qx, qy, qz = chart_attitude(q0[0], q0[1], q0[2], q0[3], y[6], y[7], y[8])
-    out = np.zeros(13)
-    out[0:6] = y[0:6]
-    out[6], out[7], out[8], out[9] = qw, qx, qy, qz
-    out[10:13] = y[9:12]
-    return out
+    return np.array([y[0], y[1], y[2], y[3], y[4], y[5], qw, qx, qy, qz, y[9], y[10], y[11]])
 
 
-@njit(cache=True)
-def _minimal_rhs3(y, dy):
-    fx, fy, fz = drag_force(RHO, -y[3], -y[4], -y[5], CD * AREA)
-    dy[0], dy[1], dy[2] = y[3], y[4], y[5]
-    dy[3], dy[4], dy[5] = fx / MASS + G[0], fy / MASS + G[1], fz / MASS + G[2]
+@njit(inline="always")
+def _minimal_rhs3(vx, vy, vz):
+    """The 3-DoF acceleration at velocity ``v`` (still air)."""
+    fx, fy, fz = drag_force(RHO, -vx, -vy, -vz, CD * AREA)
+    return fx / MASS + G[0], fy / MASS + G[1], fz / MASS + G[2]
 
 
 @njit(cache=True)
 def minimal_rk4_3dof(state, dt, steps):
-    """A minimal fixed-step RK4 loop of the 3-DoF point mass, returning the final 6-state."""
-    y = state.copy()
-    k = np.zeros((4, 6))
-    tmp = np.zeros(6)
+    """A minimal fixed-step RK4 loop of the 3-DoF point mass in scalar locals, returning the final 6-state."""
+    x, y, z, vx, vy, vz = state[0], state[1], state[2], state[3], state[4], state[5]
+    half, sixth = 0.5 * dt, dt / 6.0
     for _ in range(steps):
-        _minimal_rhs3(y, k[0])
-        for i in range(6):
-            tmp[i] = y[i] + 0.5 * dt * k[0, i]
-        _minimal_rhs3(tmp, k[1])
-        for i in range(6):
-            tmp[i] = y[i] + 0.5 * dt * k[1, i]
-        _minimal_rhs3(tmp, k[2])
-        for i in range(6):
-            tmp[i] = y[i] + dt * k[2, i]
-        _minimal_rhs3(tmp, k[3])
-        for i in range(6):
-            y[i] += dt / 6.0 * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
-    return y
+        a1x, a1y, a1z = _minimal_rhs3(vx, vy, vz)
+        ux, uy, uz = vx + half * a1x, vy + half * a1y, vz + half * a1z
+        a2x, a2y, a2z = _minimal_rhs3(ux, uy, uz)
+        wx, wy, wz = vx + half * a2x, vy + half * a2y, vz + half * a2z
+        a3x, a3y, a3z = _minimal_rhs3(wx, wy, wz)
+        sx, sy, sz = vx + dt * a3x, vy + dt * a3y, vz + dt * a3z
+        a4x, a4y, a4z = _minimal_rhs3(sx, sy, sz)
+        x += sixth * (vx + 2.0 * ux + 2.0 * wx + sx)
+        y += sixth * (vy + 2.0 * uy + 2.0 * wy + sy)
+        z += sixth * (vz + 2.0 * uz + 2.0 * wz + sz)
+        vx += sixth * (a1x + 2.0 * a2x + 2.0 * a3x + a4x)
+        vy += sixth * (a1y + 2.0 * a2y + 2.0 * a3y + a4y)
+        vz += sixth * (a1z + 2.0 * a2z + 2.0 * a3z + a4z)
+    return np.array([x, y, z, vx, vy, vz])
 
 
 def _params() -> np.ndarray:

@@ -19,8 +19,11 @@ from ..integrate.control import _LOW_WEIGHT, NORM_MAX
 from ._jit import HAVE_NUMBA, njit
 
 if HAVE_NUMBA:
+    from llvmlite import ir
     from numba import carray, types
+    from numba.core import cgutils
     from numba.extending import intrinsic
+    from numba.np.arrayobj import populate_array
 
 __all__ = [
     "EVENT_COLUMNS",
@@ -32,8 +35,10 @@ __all__ = [
     "crossing",
     "error_norm_into",
     "grow",
+    "inlined",
     "keep_alive",
     "part",
+    "scratch",
 ]
 
 #: Columns of an event table row: kind, index, value, direction, terminal count.
@@ -189,8 +194,62 @@ if HAVE_NUMBA:
         """A borrowed C-contiguous view of ``shape`` into the flat ``store`` from ``offset``."""
         return carray(_data_pointer(store, offset), shape)
 
+    @intrinsic
+    def scratch(typingctx, size):
+        """A zeroed float64 array of the literal ``size`` on the stack of the function it is
+        used in (which must not return it): a buffer the compiler can keep in registers.
+
+        Numba has no stack arrays; this one is an LLVM ``alloca`` in the entry block of the
+        function that calls it (once per call site, zeroed there once, like ``np.zeros``),
+        wrapped as an array without a reference count. When every access to it has a
+        constant index, as in the stage loop once the model is inlined and its loops
+        unrolled, LLVM turns its entries into registers: the state the model reads and the
+        outputs it writes no longer go through memory.
+        """
+        if not isinstance(size, types.IntegerLiteral):
+            return None
+        n = size.literal_value
+        array_type = types.Array(types.float64, 1, "C")
+
+        def codegen(context, builder, signature, args):
+            element = context.get_value_type(types.float64)
+            storage = cgutils.alloca_once(builder, ir.ArrayType(element, n))  # zeroed at the entry
+            array = context.make_array(array_type)(context, builder)
+            intp = context.get_value_type(types.intp)
+            populate_array(array, data=builder.bitcast(storage, element.as_pointer()),
+                           shape=[ir.Constant(intp, n)], strides=[ir.Constant(intp, 8)],
+                           itemsize=ir.Constant(intp, 8), meminfo=None)  # fmt: skip
+            return array._getvalue()
+
+        return array_type(size), codegen
+
 
 @njit
 def keep_alive(owner):
     """Uses ``owner``, so that it lives (and its borrowed views stay valid) up to this call."""
     return owner.shape[0]
+
+
+# Options of a jitted function under which its inlined copy computes what its own compiled
+# code computes: numba's IR inlining compiles the copy with the caller's options (nopython,
+# error_model "numpy", no fastmath), so a function compiled otherwise is called, not inlined.
+_INLINE_SAFE = {"nopython": True, "error_model": "numpy", "boundscheck": None, "cache": True, "nogil": False}
+
+
+def inlined(function):
+    """``function`` (a numba dispatcher) as a copy that numba inlines into its callers.
+
+    A jitted call passes every array as a struct and increments and decrements its
+    reference count on entry and exit (~20 ns per call with three arrays, measured in
+    the step loop); inlined into the stage loop, the model's body is part of the loop
+    and those counts cancel. Numba's ``inline="always"`` inlines the Python source at
+    the call site and compiles it with the caller's options, so a function whose own
+    options differ (``fastmath``, ``parallel``, another ``error_model``) is returned as it
+    is and called.
+    """
+    options = dict(getattr(function, "targetoptions", {"parallel": True}))
+    options.pop("inline", None)
+    unsafe = options.get("error_model") != "numpy"  # numba's default is "python" (raises on x / 0)
+    if unsafe or any(_INLINE_SAFE.get(key, "unsafe") != value for key, value in options.items()):
+        return function
+    return njit(inline="always", cache=False)(function.py_func)

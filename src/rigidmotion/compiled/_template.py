@@ -30,8 +30,10 @@ from rigidmotion.compiled._loop import (
     crossing,
     error_norm_into,
     grow,
+    inlined,
     keep_alive,
     part,
+    scratch,
 )
 from rigidmotion.compiled.models import no_probes as probes  # @probes
 from rigidmotion.compiled.models import standard_model as model  # @model
@@ -51,6 +53,7 @@ from rigidmotion.integrate.control import (
     retry_step,
 )
 
+model, probes = inlined(model), inlined(probes)  # their bodies in the loop: no call, no counts
 six_dof = True  # @six_dof
 N = 12 if six_dof else 6  # integration array
 NP = 13 if six_dof else 6  # physical state
@@ -60,12 +63,16 @@ _EPS = float(np.finfo(np.float64).eps)
 
 
 @njit(inline="always")
-def rhs(t, y, q0, p, s, out, k, row):
+def rhs(t, y, q0, p, k, row):
     """``k[row] = f(t, y)`` in the chart of ``q0``; returns the model's fault code (0: none).
 
     Inlined (into :func:`evaluate` and the stage loop only); it writes a row of ``k``
     by index rather than through a view, so the hot loop passes no array to a call.
+    The physical state ``s`` and the model's outputs ``out`` are :func:`scratch` buffers
+    of this call site (zeroed once per run, then reused as ``out`` always was): with the
+    model inlined, the compiler keeps them in registers.
     """
+    s, out = scratch(NP), scratch(MODEL_OUTPUTS)
     if six_dof:
         physical_from_chart(y, q0, s)
         model(t, s, p, out)
@@ -92,9 +99,9 @@ def rhs(t, y, q0, p, s, out, k, row):
 
 
 @njit
-def evaluate(t, y, q0, p, s, out, k, row):
+def evaluate(t, y, q0, p, k, row):
     """:func:`rhs` as a called function, for the evaluations outside the stage loop."""
-    return rhs(t, y, q0, p, s, out, k, row)
+    return rhs(t, y, q0, p, k, row)
 
 
 @njit
@@ -108,18 +115,20 @@ def physical(y, q0, s):
 
 
 @njit(inline="always")
-def stages(t, h, y, q0, p, s, out, k, a, c, first, last, ytmp):
+def stages(t, h, y, q0, p, k, a, c, first, last, ytmp):
     """Stages ``first .. last - 1`` of a step of ``h`` from ``(t, y)`` into ``k``; returns
     ``(fault, t_fault, stage)`` (``stage`` the faulting one, -1: none). The stage sums
-    ``y + sum_{l<i} (h a[i, l]) k[l]`` are scalar loops (stage 0: ``y`` itself at ``t + 0 h``)."""
+    ``y + sum_{l<i} (h a[i, l]) k[l]`` are scalar loops (stage 0: ``y`` itself at ``t + 0 h``),
+    one term at a time over the whole row, so that the loop over the row is a vector loop."""
     for i in range(first, last):
         for j in range(N):
-            acc = y[j]
-            for col in range(i):
-                acc += (h * a[i, col]) * k[col, j]
-            ytmp[j] = acc
+            ytmp[j] = y[j]
+        for col in range(i):
+            w = h * a[i, col]
+            for j in range(N):
+                ytmp[j] += w * k[col, j]
         t_stage = t + c[i] * h
-        fault = rhs(t_stage, ytmp, q0, p, s, out, k, i)
+        fault = rhs(t_stage, ytmp, q0, p, k, i)
         if fault != 0.0:
             return fault, t_stage, i
     return 0.0, t, -1
@@ -127,12 +136,13 @@ def stages(t, h, y, q0, p, s, out, k, a, c, first, last, ytmp):
 
 @njit(inline="always")
 def combine(start, h, weights, k, m, out):
-    """``out = start + sum_{l<m} (h weights[l]) k[l]``, a scalar loop."""
+    """``out = start + sum_{l<m} (h weights[l]) k[l]``, term by term (as :func:`stages`)."""
     for j in range(N):
-        acc = start[j]
-        for col in range(m):
-            acc += (h * weights[col]) * k[col, j]
-        out[j] = acc
+        out[j] = start[j]
+    for col in range(m):
+        w = h * weights[col]
+        for j in range(N):
+            out[j] += w * k[col, j]
 
 
 @njit(inline="always")
@@ -140,21 +150,22 @@ def estimate(h, weights, k, m, out):
     """``out = sum_{l<m} (h weights[l]) k[l]`` (the error estimate; ``0 + x == x``, so this equals
     summing onto an array of zeros)."""
     for j in range(N):
-        acc = 0.0
-        for col in range(m):
-            acc += (h * weights[col]) * k[col, j]
-        out[j] = acc
+        out[j] = 0.0
+    for col in range(m):
+        w = h * weights[col]
+        for j in range(N):
+            out[j] += w * k[col, j]
 
 
 @njit(inline="always")
-def try_step(t, h, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first, counts):
+def try_step(t, h, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first, counts):
     """One attempt of ``h``: ``(err, fault, t_fault, finite)``; ``ynew`` the new integration array.
 
     ``work`` (2, N) holds the error norm's buffers. Evaluates stages ``first ..``
     (``first = 0``: ``f(t, y)`` too, which a retry reuses);
     ``counts[1]`` (nfev) counts ``f(t, y)`` and the other ``stages - 1``, as before the fold.
     """
-    fault, t_fault, stage = stages(t, h, y, q0, p, s, out, k, tab.a, tab.c, first, tab.stages, ytmp)
+    fault, t_fault, stage = stages(t, h, y, q0, p, k, tab.a, tab.c, first, tab.stages, ytmp)
     counts[1] += (1 - first) + (tab.stages - 1 if stage != 0 else 0)
     if fault != 0.0:
         return math.inf, fault, t_fault, True
@@ -178,7 +189,7 @@ def try_step(t, h, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, work, 
 
 
 @njit(inline="always")
-def take_step(t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first,
+def take_step(t, h, t_end, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first,
               counts):  # fmt: skip
     """One accepted step from ``t`` trying ``h`` first: ``(h, h_try, t_new, err, rejected, status, t_fault)``
     with ``h`` the last proposal (``h_try`` is it clipped at ``t_end``).
@@ -195,7 +206,7 @@ def take_step(t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec
         h_try, t_new = clip_step(t, h, t_end)
         if t_new == t:
             return h, h_try, t_new, 0.0, rejected, int(Status.STALLED.value), t
-        err, fault, t_fault, finite = try_step(t, h_try, y, q0, p, s, out, k, tab, config, ytmp, ynew,
+        err, fault, t_fault, finite = try_step(t, h_try, y, q0, p, k, tab, config, ytmp, ynew,
                                                err_vec, work, adaptive, first, counts)  # fmt: skip
         first = 1
         if fault != 0.0:
@@ -213,7 +224,7 @@ def take_step(t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec
 
 
 @njit
-def start_step(t, t_end, y, q0, p, s, out, k, config, ytmp, spec, counts):
+def start_step(t, t_end, y, q0, p, k, config, ytmp, spec, counts):
     """The signed first step: ``spec.first_step`` or the core's automatic first step."""
     direction = 1.0 if t_end > t else -1.0
     if spec.first_step > 0.0:
@@ -222,7 +233,7 @@ def start_step(t, t_end, y, q0, p, s, out, k, config, ytmp, spec, counts):
     h0 = first_step_trial(y, k[0], config, span)
     for i in range(N):
         ytmp[i] = y[i] + (h0 * direction) * k[0, i]
-    evaluate(t + h0 * direction, ytmp, q0, p, s, out, k, 1)  # adaptive methods have >= 2 stages
+    evaluate(t + h0 * direction, ytmp, q0, p, k, 1)  # adaptive methods have >= 2 stages
     counts[1] += 1
     return math.copysign(first_step(y, k[0], k[1], h0, config, span), direction)
 
@@ -252,9 +263,9 @@ def push(rows, n, lead, t, s, vals, n_probes):
 
 
 @njit
-def dense_stages(t, h, y, q0, p, s, out, k, tab, counts):
+def dense_stages(t, h, y, q0, p, k, tab, counts):
     """The step's continuous extension: extra stages, then the coefficients ``Q`` (core)."""
-    fault, _, _ = stages(t, h, y, q0, p, s, out, k, tab.a, tab.c, tab.stages, tab.total_stages, np.empty(N))
+    fault, _, _ = stages(t, h, y, q0, p, k, tab.a, tab.c, tab.stages, tab.total_stages, np.empty(N))
     counts[1] += tab.total_stages - tab.stages
     if fault != 0.0:
         counts[2] = fault
@@ -396,7 +407,7 @@ def needs_dense(t_old, t_new, spec, pending):
 
 
 @njit
-def after_step(t_old, t_new, h, y, ynew, q0, p, s, out, vals, k, tab, spec, g, hits, rows, ev, cnt,
+def after_step(t_old, t_new, h, y, ynew, q0, p, s, vals, k, tab, spec, g, hits, rows, ev, cnt,
                counts):  # fmt: skip
     """Events, output times and the record of an accepted step; returns ``(rows, ev, t_stop, status)``.
 
@@ -406,7 +417,7 @@ def after_step(t_old, t_new, h, y, ynew, q0, p, s, out, vals, k, tab, spec, g, h
     t_stop, status = t_new, 0
     cnt[3] = 0
     if crossed or needs_dense(t_old, t_new, spec, cnt[2]):
-        coef = dense_stages(t_old, h, y, q0, p, s, out, k, tab, counts)
+        coef = dense_stages(t_old, h, y, q0, p, k, tab, counts)
         if counts[2] != 0.0:
             return rows, ev, t_old, int(Status.MODEL_FAULT.value)
         cnt[3] = 1
@@ -424,7 +435,7 @@ def after_step(t_old, t_new, h, y, ynew, q0, p, s, out, vals, k, tab, spec, g, h
 
 
 @njit
-def start(state0, p, spec, tab, k, y, q0, s, out, vals, g):
+def start(state0, p, spec, tab, k, y, q0, s, vals, g):
     """Set up the run at ``t0``: chart, first record, event values, ``f(t0, y0)``; returns
     ``(rows, fault)``."""
     if six_dof:
@@ -437,7 +448,7 @@ def start(state0, p, spec, tab, k, y, q0, s, out, vals, g):
     sample(spec.t0, y, q0, p, s, vals, spec.n_probes)
     rows = push(rows, 0, -1.0, spec.t0, s, vals, spec.n_probes)
     g_values(spec.events, spec.t0, s, vals, g[0])
-    return rows, evaluate(spec.t0, y, q0, p, s, out, k, 0)
+    return rows, evaluate(spec.t0, y, q0, p, k, 0)
 
 
 @njit
@@ -459,13 +470,13 @@ def local_records(p, spec, config, tab):
 @njit
 def work_size(n_stages, n_probes, n_events):
     """Entries of the store that holds a run's work arrays (see :func:`work_arrays`)."""
-    return n_stages * N + 6 * N + 4 + NP + MODEL_OUTPUTS + n_probes + 3 * n_events + 3
+    return n_stages * N + 6 * N + 4 + NP + n_probes + 3 * n_events + 3
 
 
 @njit
 def work_arrays(store, n_stages, n_probes, n_events):
     """The run's work arrays as borrowed views of ``store`` (which the caller keeps alive):
-    ``k, y, ytmp, ynew, err_vec, work (2, N), q0, s, out, vals, g (2, n_events), hits, counts``."""
+    ``k, y, ytmp, ynew, err_vec, work (2, N), q0, s, vals, g (2, n_events), hits, counts``."""
     base = n_stages * N
     k = part(store, 0, (n_stages, N))
     y, ytmp = part(store, base, (N,)), part(store, base + N, (N,))
@@ -474,11 +485,11 @@ def work_arrays(store, n_stages, n_probes, n_events):
     base += 6 * N
     q0, s = part(store, base, (4,)), part(store, base + 4, (NP,))
     base += 4 + NP
-    out, vals = part(store, base, (MODEL_OUTPUTS,)), part(store, base + MODEL_OUTPUTS, (n_probes,))
-    base += MODEL_OUTPUTS + n_probes
+    vals = part(store, base, (n_probes,))
+    base += n_probes
     g, hits = part(store, base, (2, n_events)), part(store, base + 2 * n_events, (n_events,))
     counts = part(store, base + 3 * n_events, (3,))
-    return k, y, ytmp, ynew, err_vec, work, q0, s, out, vals, g, hits, counts
+    return k, y, ytmp, ynew, err_vec, work, q0, s, vals, g, hits, counts
 
 
 @njit(inline="always")
@@ -501,18 +512,18 @@ def integrate(state0, p, spec, config, tab):
     """
     p, spec, config, tab = local_records(p, spec, config, tab)
     store = np.zeros(work_size(tab.total_stages, spec.n_probes, spec.events.shape[0]))
-    k, y, ytmp, ynew, err_vec, work, q0, s, out, vals, g, hits, counts = work_arrays(
+    k, y, ytmp, ynew, err_vec, work, q0, s, vals, g, hits, counts = work_arrays(
         store, tab.total_stages, spec.n_probes, spec.events.shape[0]
     )
     ev = np.empty((2, 2 + NP + spec.n_probes))
     cnt = np.zeros(4, dtype=np.int64)
     cnt[0] = 1
-    rows, counts[2] = start(state0, p, spec, tab, k, y, q0, s, out, vals, g)
+    rows, counts[2] = start(state0, p, spec, tab, k, y, q0, s, vals, g)
     counts[1] = 1
     t, t_end = spec.t0, spec.t_end
     status = int(Status.MODEL_FAULT.value) if counts[2] != 0.0 else 0
     if status == 0:
-        h = start_step(t, t_end, y, q0, p, s, out, k, config, ytmp, spec, counts)
+        h = start_step(t, t_end, y, q0, p, k, config, ytmp, spec, counts)
     err1 = err2 = 1.0
     n_acc = 0
     f_valid = True
@@ -523,7 +534,7 @@ def integrate(state0, p, spec, config, tab):
         if six_dof:
             begin_step(y, q0, k[0], f_valid)
         h, h_try, t_new, err, rejected, status, t_fail = take_step(
-            t, h, t_end, y, q0, p, s, out, k, tab, config, ytmp, ynew, err_vec, work, spec.adaptive,
+            t, h, t_end, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, spec.adaptive,
             1 if f_valid else 0, counts,
         )  # fmt: skip
         if status:
@@ -536,7 +547,7 @@ def integrate(state0, p, spec, config, tab):
         t_stop = t_new
         cnt[3] = 0
         if not quiet_step(t, t_new, spec, cnt[2]):
-            rows, ev, t_stop, status = after_step(t, t_new, h_try, y, ynew, q0, p, s, out, vals, k, tab, spec,
+            rows, ev, t_stop, status = after_step(t, t_new, h_try, y, ynew, q0, p, s, vals, k, tab, spec,
                                                   g, hits, rows, ev, cnt, counts)  # fmt: skip
             if status == int(Status.MODEL_FAULT.value):
                 break
