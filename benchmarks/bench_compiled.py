@@ -18,8 +18,10 @@
    ``cache=True`` function already in its disk cache (numba initializes its compiler
    target on the first call of any dispatcher, even one loaded from the cache).
 
-Timings are medians of interleaved repeats (the machines are shared and loaded).
-Run: ``python benchmarks/bench_compiled.py [--steps N] [--repeats R] [--no-start]``.
+Timings are medians of interleaved repeats (the machines are shared and loaded), in CPU
+time of this thread by default: time the process spent waiting for a core is not counted
+against whichever variant was running (``--clock wall`` measures wall time instead).
+Run: ``python benchmarks/bench_compiled.py [--steps N] [--repeats R] [--no-start] [--clock cpu|wall]``.
 """
 
 from __future__ import annotations
@@ -167,14 +169,17 @@ def _python_forces(t: float, s: tuple) -> ForceMomentSystem:
     return ForceMomentSystem(Vector(fx, fy, fz), moment=Vector(*m))
 
 
+_clock = time.thread_time  # set by main() from --clock
+
+
 def interleaved(variants: dict, repeats: int) -> dict:
-    """Median wall time (s) of each variant, the variants timed in turn ``repeats`` times."""
+    """Median time (s) of each variant, the variants timed in turn ``repeats`` times."""
     times: dict = {name: [] for name in variants}
     for _ in range(repeats):
         for name, function in variants.items():
-            start = time.perf_counter()
+            start = _clock()
             function()
-            times[name].append(time.perf_counter() - start)
+            times[name].append(_clock() - start)
     return {name: statistics.median(values) for name, values in times.items()}
 
 
@@ -199,7 +204,9 @@ def single_body(steps: int, repeats: int) -> None:
                      "rk4_3": rk4_3, "min3": lambda: minimal_rk4_3dof(s3, dt, steps)}, repeats)  # fmt: skip
     ns = {name: value / steps * 1e9 for name, value in t.items()}
     per_fev = t["rk45"] / res45.nfev * 1e9
-    print(f"single body, {steps} steps of {dt} s (medians of {repeats} interleaved repeats):")
+    clock = "wall" if _clock is time.perf_counter else "thread CPU"
+    print(f"single body, {steps} steps of {dt} s (medians of {repeats} interleaved repeats, {clock} time; "
+          f"load average {os.getloadavg()[0]:.2f}):")  # fmt: skip
     print(f"  6-DoF RK4, compiled engine (standard model): {ns['rk4']:8.1f} ns/step")
     print(f"  6-DoF RK4, minimal hand-written numba loop:  {ns['min6']:8.1f} ns/step")
     print(f"  6-DoF RK4, engine / minimal:                 {ns['rk4'] / ns['min6']:8.2f}  (target <= 2; "
@@ -215,9 +222,9 @@ def single_body(steps: int, repeats: int) -> None:
     inertia = Inertia(MASS, Vector(0, 0, 0), ((J6[0], 0, 0), (0, J6[3], 0), (0, 0, J6[5])))
     n_py = max(steps // 100, 200)
     body = RigidBody(STATE, _python_forces, inertia, method="RK4", gravity=Vector(*G), first_step=dt)
-    start = time.perf_counter()
+    start = _clock()
     body.advance_to(n_py * dt)
-    python = (time.perf_counter() - start) / n_py * 1e9
+    python = (_clock() - start) / n_py * 1e9
     print(f"  6-DoF RK4, Python-callback path (RigidBody): {python:8.1f} ns/step  -> compiled is "
           f"{python / ns['rk4']:.0f}x faster")  # fmt: skip
 
@@ -309,7 +316,12 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=50_000)
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--no-start", action="store_true", help="skip the cold/warm start measurement")
+    parser.add_argument(
+        "--clock", choices=("cpu", "wall"), default="cpu", help="thread CPU time or wall time"
+    )
     args = parser.parse_args()
+    global _clock
+    _clock = time.thread_time if args.clock == "cpu" else time.perf_counter
     single_body(args.steps, args.repeats)
     fixed_cost(args.repeats)
     if not args.no_start:
