@@ -196,3 +196,30 @@ def test_a_constant_named_as_an_input_is_an_argument() -> None:
     assert scalar_function(model, ["x"], ["y"])(3.0) == (6.0,)  # not named: the literal
     with pytest.raises(DaveMLError, match="'y' is a calculation, not an input or a constant"):
         model_source(model, ["x", "y"], ["y"])
+
+
+def test_an_edit_to_a_module_the_generated_code_calls_changes_its_file(tmp_path, monkeypatch) -> None:
+    # numba's cache checks only the generated file: the code it calls (here through `extra`)
+    # must be part of the file's name, or an edited kernel would keep its old machine code.
+    pytest.importorskip("numba")
+    import importlib
+    import sys
+
+    from rigidmotion.daveml.codegen import cached_module
+
+    kernel = tmp_path / "kernel.py"
+    kernel.write_text("def g(x):\n    return x\n")
+    spec = importlib.util.spec_from_file_location("rigidmotion._extra_kernel_test", kernel)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    monkeypatch.setitem(sys.modules, "rigidmotion._extra_kernel_test", module)
+    model = parse_model(
+        '<DAVEfunc><variableDef name="x" varID="x" units="ft"><isInput/></variableDef>'
+        '<variableDef name="y" varID="y" units="ft"><calculation><math><apply><plus/><ci>x</ci>'
+        "<cn>1</cn></apply></math></calculation></variableDef></DAVEfunc>"
+    )
+    extra = "from rigidmotion._extra_kernel_test import g\n"
+    first = Path(cached_module([(model, ["x"], ["y"])], extra=extra).__file__)
+    kernel.write_text("def g(x):\n    return 2.0 * x\n")
+    second = Path(cached_module([(model, ["x"], ["y"])], extra=extra).__file__)
+    assert first.read_text() == second.read_text() and first != second

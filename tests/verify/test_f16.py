@@ -334,3 +334,50 @@ def test_the_compiled_engine_flies_the_python_paths_f16(label: str, duration: fl
     signs = np.sign(np.sum(compiled.quaternion * python.quaternion, axis=1))[:, None]
     angle = 2.0 * np.max(np.linalg.norm(compiled.quaternion - signs * python.quaternion, axis=1))
     assert np.degrees(angle) < FLOORS["attitude"]
+
+
+@pytest.mark.parametrize("change", ["wind", "clamp", "forces subclass", "law subclass"])
+def test_a_flight_the_generated_model_would_not_reproduce_is_not_compiled(change: str) -> None:
+    # The generated model has no wind, holds USSA76 to its range by a fault, and is F16Forces
+    # with F16ControlLaw as written: any other flight must be refused (NotCompilable), and
+    # engine="auto" then flies the Python path (checked on a short flight).
+    pytest.importorskip("numba")
+    from rigidmotion.errors import NotCompilable
+    from rigidmotion.verify.aircraft import F16Forces
+    from rigidmotion.verify.compiled_f16 import compiled_model
+
+    case = f16_check_case("13.1")
+    trim = case.trim()
+    law = case.controller(trim)
+    options = {}
+    if change == "wind":
+        options["wind_ned"] = Vector(0.0, 6.0, 0.0)
+    if change == "clamp":
+        options["atmosphere"] = StandardAtmosphere1976(outside="clamp")
+    if change == "law subclass":
+        law = type("ScaledLaw", (F16ControlLaw,), {})(law.model, law.commands, law.course_line)
+    flight = F16Flight(case.earth, packaged_f16(), trim.initial, law, **options)
+    if change == "forces subclass":
+        subclass = type("Heavier", (F16Forces,), {})
+        f = flight.forces
+        flight.forces = subclass(f.f16, f.environment, f.earth, f.controller, f.cg_pct_mac)
+    with pytest.raises(NotCompilable):
+        compiled_model(flight)
+    assert flight.run(0.2, engine="auto").metadata["engine"] == "python"
+
+
+def test_an_unwritable_cache_folder_gives_the_plain_code_or_a_clear_error(tmp_path, monkeypatch) -> None:
+    # The default (jit=None) needs a cache folder numba can cache into; without one the models
+    # run their plain generated code. Asking for jit=True there is a library error naming it.
+    from rigidmotion.daveml.codegen import cached_module, use_jit
+    from rigidmotion.errors import RigidMotionError
+
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    monkeypatch.setenv("RIGIDMOTION_CACHE_DIR", str(blocker / "engines"))
+    assert use_jit(None) is False
+    f16 = F16.packaged()
+    assert f16.jit is False
+    if use_jit(True):
+        with pytest.raises(RigidMotionError, match="cache folder"):
+            cached_module([(f16.aero, ("vt", "alpha", "beta", "p", "q", "r", "el", "ail", "rdr"), ("cx",))])

@@ -28,6 +28,7 @@ import hashlib
 import importlib.util
 import os
 import sys
+from collections.abc import Iterable
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -36,8 +37,8 @@ from ..errors import InvalidTypeError, InvalidValueError, RigidMotionError
 from ._jit import plain_modules, require_numba
 
 __all__ = [
-    "MODEL_OUTPUTS", "STATUS", "cache_folder", "engine_source", "forget_engines", "make_engine",
-    "write_checked",
+    "MODEL_OUTPUTS", "STATUS", "cache_folder", "compiled_dependencies", "engine_source",
+    "forget_engines", "make_engine", "source_key", "write_checked",
 ]  # fmt: skip
 
 #: Length of the model's output buffer: force (3), moment about the CG (3), gravity
@@ -118,6 +119,27 @@ def _substitute(template: str, replacements: dict[str, str]) -> str:
     return template
 
 
+def compiled_dependencies(*module_names: str) -> set[str]:
+    """Every module whose source compiled code importing ``module_names`` can run: the
+    plain-float modules numba inlines, the jit helpers and the loop, and each named module
+    with the modules of its package it uses (recursively; they must be imported)."""
+    modules = set(plain_modules()) | {"rigidmotion.compiled._jit", "rigidmotion.compiled._loop"}
+    for name in module_names:
+        modules |= _closure(name)
+    return modules
+
+
+def source_key(text: str, modules: Iterable[str]) -> str:
+    """SHA-256 of ``text`` and of the source of every module in ``modules``: the key of a
+    generated module whose machine code numba caches (numba checks only the file itself)."""
+    digest = hashlib.sha256(text.encode())
+    for dependency in sorted(modules):
+        path = getattr(sys.modules.get(dependency), "__file__", None)
+        if path is not None:
+            digest.update(dependency.encode() + b"\0" + Path(path).read_bytes())
+    return digest.hexdigest()
+
+
 def engine_source(model: Any, six_dof: bool, probes: Any = None) -> tuple[str, str]:
     """``(stem, text)`` of the engine module of ``model`` and ``probes``; the text starts with its key."""
     module, name = _origin(model, "model", "model(t, s, p, out)")
@@ -129,14 +151,7 @@ def engine_source(model: Any, six_dof: bool, probes: Any = None) -> tuple[str, s
         "probes": f"from {p_module} import {p_name} as probes",
         "six_dof": f"six_dof = {bool(six_dof)}",
     })  # fmt: skip
-    digest = hashlib.sha256(text.encode())
-    modules = set(plain_modules()) | {"rigidmotion.compiled._jit", "rigidmotion.compiled._loop"}
-    modules |= _closure(module) | _closure(p_module)
-    for dependency in sorted(modules):
-        path = getattr(sys.modules.get(dependency), "__file__", None)
-        if path is not None:
-            digest.update(dependency.encode() + b"\0" + Path(path).read_bytes())
-    key = digest.hexdigest()
+    key = source_key(text, compiled_dependencies(module, p_module))
     stem = f"rm_engine_{name}_{p_name}_{'6' if six_dof else '3'}_{key[:16]}"
     return stem, f"{_KEY_LINE}{key}\n{text}"
 

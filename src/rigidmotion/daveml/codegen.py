@@ -37,16 +37,16 @@ refuses them with :class:`~rigidmotion.errors.NotCompilable`.
 
 from __future__ import annotations
 
-import hashlib
 import importlib.util
 import math
+import os
+import re
 import sys
 from collections.abc import Callable, Sequence
-from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from ..errors import InvalidTypeError, NotCompilable
+from ..errors import InvalidTypeError, NotCompilable, RigidMotionError
 from . import scalar
 from .errors import DaveMLError
 from .mathml import SCALAR_HELPERS, float_literal, identifier, math_source
@@ -54,6 +54,8 @@ from .model import DaveModel
 from .tables import GriddedTable, grid_lookup
 
 __all__ = ["cached_module", "model_source", "scalar_function", "use_jit"]
+
+_IMPORTS = re.compile(r"^from (rigidmotion(?:\.\w+)+) import ", re.MULTILINE)
 
 
 def _needed(model: DaveModel, outputs: Sequence[str]) -> set[str]:
@@ -174,22 +176,33 @@ def cached_module(functions: Sequence[tuple[DaveModel, Sequence[str], Sequence[s
     ``extra`` is source appended to the module (for code that calls the functions: the
     compiled F-16 model of :mod:`rigidmotion.verify.compiled_f16`).
 
-    The module lives in the compiled engine's cache folder, named by the digest of its text
-    and of the kernel sources it calls (:mod:`~rigidmotion.daveml.tables`,
-    :mod:`~rigidmotion.daveml.scalar`), which numba's own cache does not see; numba caches
-    its machine code beside it, so only the first process compiles.
+    The module lives in the compiled engine's cache folder, named by the key
+    (:func:`~rigidmotion.compiled.engine.source_key`) of its text and of the source of every
+    module its compiled code can call: those it imports and their closures, and the
+    plain-float modules numba inlines (:func:`~rigidmotion.compiled.engine.compiled_dependencies`,
+    as for an engine). numba's own cache checks only this file, so an edit to a kernel it
+    calls must change the name. numba caches the machine code beside it, so only the first
+    process compiles. A cache folder that cannot be written raises
+    :class:`~rigidmotion.errors.RigidMotionError` naming it.
     """
-    from ..compiled.engine import cache_folder, write_checked  # the compiled engine's cache folder
+    from ..compiled.engine import cache_folder, compiled_dependencies, source_key, write_checked
 
     text = _module_text([model_source(m, i, o) for m, i, o in functions], extra)
-    digest = hashlib.sha256(text.encode())
-    for module in (scalar, sys.modules[grid_lookup.__module__]):
-        digest.update(Path(module.__file__).read_bytes())  # type: ignore[arg-type]
-    stem = f"rm_daveml_{digest.hexdigest()[:20]}"
+    imported = sorted(set(_IMPORTS.findall(text)))
+    for name in imported:
+        importlib.import_module(name)  # so that their closures (and edits to them) are seen
+    stem = f"rm_daveml_{source_key(text, compiled_dependencies(*imported))[:20]}"
     loaded = sys.modules.get(stem)
     if loaded is not None:
         return loaded
-    path = write_checked(cache_folder(), stem, text)
+    folder = cache_folder()
+    try:
+        path = write_checked(folder, stem, text)
+    except OSError as exc:
+        raise RigidMotionError(
+            f"cannot write the compiled DAVE-ML module into the cache folder {str(folder)!r} ({exc}); "
+            "set RIGIDMOTION_CACHE_DIR to a writable folder, or pass jit=False"
+        ) from exc
     spec = importlib.util.spec_from_file_location(stem, path)
     module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
     sys.modules[stem] = module
@@ -198,9 +211,21 @@ def cached_module(functions: Sequence[tuple[DaveModel, Sequence[str], Sequence[s
 
 
 def use_jit(jit: bool | None) -> bool:
-    """``jit`` as given, or (None) whether numba is installed: the default of the F-16's models."""
+    """``jit`` as given, or (None) whether the compiled code can run here: numba importable
+    (:func:`~rigidmotion.simulation.engines.compiled_unavailable`) and the cache folder writable.
+    The default of the F-16's models."""
     if jit is None:
-        return importlib.util.find_spec("numba") is not None
+        from ..compiled.engine import cache_folder
+        from ..simulation.engines import compiled_unavailable
+
+        if compiled_unavailable() is not None:
+            return False
+        folder = cache_folder()
+        try:  # the generated module must be written there for numba to cache it
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            return False
+        return os.access(folder, os.W_OK)
     if not isinstance(jit, bool):
         raise InvalidTypeError(f"jit must be True, False or None, got {jit!r}")
     return jit

@@ -31,6 +31,7 @@ the CG.
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import math
 from dataclasses import dataclass
@@ -274,7 +275,7 @@ class F16Flight(EciFlight):
 
     def segments(self, duration: float) -> tuple[tuple[float, float], ...]:
         """The time intervals flown with constant commands: cut at the controller's ``switch_times``."""
-        switches = getattr(self.forces.controller, "switch_times", None)
+        switches = getattr(getattr(self.forces, "controller", None), "switch_times", None)
         cuts = [t for t in (switches() if switches is not None else ()) if 0.0 < t < duration]
         bounds = [0.0, *cuts, duration]
         return tuple(itertools.pairwise(bounds))
@@ -283,10 +284,12 @@ class F16Flight(EciFlight):
         """Fly for ``duration`` s from t = 0, recording every ``sample_interval`` s (and at the end).
 
         ``engine``: ``"compiled"`` (:func:`~rigidmotion.verify.compiled_f16.run_compiled`: the
-        generated model on the compiled engine; 0.4 s for 180 s once compiled, a cold compile
-        takes minutes), ``"python"`` (this method's own loop below), or ``"auto"`` (the default:
-        compiled when numba is installed, else Python); ``metadata["engine"]`` says which ran.
-        The two agree to round-off (a test: to 1e-3 of the published spreads).
+        generated model on the compiled engine, the same forces bit for bit per evaluation; under
+        1 s for 180 s once compiled (``benchmarks/bench_f16.py``), a cold compile takes minutes),
+        ``"python"`` (this method's own loop below), or ``"auto"`` (the default: compiled when
+        numba is installed and the flight is one the generated model reproduces, else Python);
+        ``metadata["engine"]`` says which ran. The two loops round differently, so their paths
+        agree to well below the published data's print resolution (a test), not bit for bit.
 
         The flight is integrated in :meth:`segments`: each from the state where the previous
         one ended, by the controller's commands inside it (``controller.during(start, end)``),
@@ -320,7 +323,7 @@ class F16Flight(EciFlight):
             inside = [t for t in times if start <= t <= end]
             part = Simulation(body, end, output_times=inside, record_steps=False).run()
             for i, t in enumerate(part.t.tolist()):
-                if (not t_all or t > t_all[-1]) and _sampled(t, times):
+                if (not t_all or t > t_all[-1]) and is_sample_time(t, times):
                     t_all.append(t)
                     rows.append(part.state_at(i))
             if abs(body.time - end) > 1e-9 * max(1.0, end):
@@ -330,8 +333,11 @@ class F16Flight(EciFlight):
                                                              "segments": [list(s) for s in segments]})
 
 
-def _sampled(t: float, times: list[float]) -> bool:
-    return any(abs(t - s) <= 1e-9 * max(1.0, abs(s)) for s in times)
+def is_sample_time(t: float, times: list[float]) -> bool:
+    """Whether ``t`` is one of the ascending sample ``times`` (to 1e-9 relative: the integrator
+    reaches an output time by a step that ends there, which may round it by a few ulps)."""
+    i = bisect.bisect_left(times, t)
+    return any(abs(t - times[j]) <= 1e-9 * max(1.0, abs(times[j])) for j in (i - 1, i) if 0 <= j < len(times))
 
 
 def run_times(duration: float, sample_interval: float) -> tuple[float, list[float]]:

@@ -21,10 +21,16 @@ module in the engine cache folder holding the code generated from ``F16_aero.dml
   a :class:`~rigidmotion.verify.autopilot.CourseLine`), the loads of :meth:`F16.loads
   <rigidmotion.daveml.F16.loads>` and J2 gravity.
 
-The formulas are those of the Python path, not its objects, so the two agree to round-off
-(a test checks 13.1 and 13.4 to 1e-3 of the published spread), not bit for bit.
-A case whose Earth is not an ellipsoid with J2 gravity, or whose atmosphere is not USSA76,
-raises :class:`~rigidmotion.errors.NotCompilable`.
+The model returns the Python path's forces bit for bit per evaluation (a test); the two RK4
+loops round differently, so the paths agree to well below the published print resolution
+(a test), not bit for bit. A flight the generated model would not reproduce raises
+:class:`~rigidmotion.errors.NotCompilable` (``engine="auto"`` then flies the Python path):
+an Earth that is not an ellipsoid with J2 gravity, an atmosphere other than USSA76 with
+``outside="raise"``, a wind, or a subclass of ``F16Forces`` or ``F16ControlLaw``.
+
+Left: the formulas are written here in plain floats beside their Python objects (Euler
+angles, the NED-to-ECI rotation, air data, the course-line deviation) rather than shared
+as one plain-float definition, as :mod:`rigidmotion.bodies.kernels` does.
 """
 
 from __future__ import annotations
@@ -39,10 +45,10 @@ import numpy as np
 from ..daveml.codegen import cached_module
 from ..earth import geodetic
 from ..earth.constants import FT, LBF
-from ..environment import J2Gravity, StandardAtmosphere1976
+from ..environment import ConstantWind, J2Gravity, StandardAtmosphere1976
 from ..errors import NotCompilable
 from ..simulation.trajectory import Trajectory
-from .aircraft import KNOT, SEA_LEVEL_DENSITY, F16Flight, run_times
+from .aircraft import KNOT, SEA_LEVEL_DENSITY, F16Flight, F16Forces, is_sample_time, run_times
 from .autopilot import F16ControlLaw
 
 __all__ = ["compiled_model", "parameters", "run_compiled"]
@@ -209,9 +215,22 @@ def _header() -> str:
 
 
 def _law(flight: F16Flight) -> F16ControlLaw:
-    law = flight.forces.controller
-    if not isinstance(law, F16ControlLaw):
-        raise NotCompilable(f"the controller {law!r} is not an F16ControlLaw")
+    """The flight's control law, refused unless the generated model is exactly what the Python
+    path flies: the F16Forces and F16ControlLaw classes themselves (a subclass may override
+    what the generated code cannot see), still air turning with the Earth (the model has no
+    wind), and USSA76 that refuses altitudes outside its range (the model's fault)."""
+    forces = flight.forces
+    if type(forces) is not F16Forces:
+        raise NotCompilable(f"the compiled F-16 flies F16Forces itself, not {type(forces).__name__}")
+    law = forces.controller
+    if type(law) is not F16ControlLaw:
+        raise NotCompilable(f"the controller {law!r} is not an F16ControlLaw (a subclass is not compiled)")
+    wind = getattr(forces.environment.wind, "wind_ned", None)
+    if type(wind) is not ConstantWind or any(wind.vector):
+        raise NotCompilable(f"the compiled F-16 flies in still air, not in the wind {wind!r}")
+    atmosphere = forces.environment.atmosphere
+    if type(atmosphere) is not StandardAtmosphere1976 or atmosphere.outside != "raise":
+        raise NotCompilable(f"the compiled F-16 flies in USSA76 with outside='raise', not {atmosphere!r}")
     return law
 
 
@@ -225,7 +244,7 @@ def _constants(law: F16ControlLaw) -> tuple[str, ...]:
 def compiled_model(flight: F16Flight) -> Any:
     """The jitted ``f16_model(t, s, p, out)`` of ``flight`` (its F-16 and its control law)."""
     law = _law(flight)
-    f16 = flight.f16
+    f16 = flight.forces.f16
     fed = law.fed_back()
     names = law.argument_names
     arguments = [_FEED[name] if name in fed else f"p[{P_INPUTS + i}]" for i, name in enumerate(names)]
@@ -241,15 +260,14 @@ def compiled_model(flight: F16Flight) -> Any:
 
 def parameters(flight: F16Flight, start: float, end: float) -> np.ndarray:
     """The parameter vector of ``flight``'s model for the segment ``(start, end)``."""
-    earth = flight.earth
+    earth = flight.forces.earth
     ellipsoid = getattr(earth, "ellipsoid", None)
     gravity = earth.gravity
     if ellipsoid is None or type(gravity) is not J2Gravity:
         raise NotCompilable(f"the compiled F-16 flies over an ellipsoid with J2 gravity, not {earth!r}")
-    if type(flight.environment.atmosphere) is not StandardAtmosphere1976:
-        raise NotCompilable(f"the compiled F-16 flies in USSA76, not {flight.environment.atmosphere!r}")
     law = _law(flight).during(start, end)
-    m = flight.f16.mass_properties(flight.forces.cg_pct_mac)
+    f16 = flight.forces.f16
+    m = f16.mass_properties(flight.forces.cg_pct_mac)
     t = flight.vehicle.inertia.tensor_tuple
     constants = _constants(law)
     p = np.zeros(P_INPUTS + len(law.argument_names) + len(constants))
@@ -260,7 +278,7 @@ def parameters(flight: F16Flight, start: float, end: float) -> np.ndarray:
     p[P_MASS] = flight.vehicle.inertia.mass
     p[P_TENSOR : P_TENSOR + 6] = t[0], t[1], t[2], t[4], t[5], t[8]
     p[P_MRC : P_MRC + 3] = -m["cg_forward_of_mrc_ft"], -m["cg_right_of_mrc_ft"], -m["cg_below_mrc_ft"]
-    p[P_SREF], p[P_SPAN], p[P_CHORD] = flight.f16.wing_area_ft2, flight.f16.span_ft, flight.f16.chord_ft
+    p[P_SREF], p[P_SPAN], p[P_CHORD] = f16.wing_area_ft2, f16.span_ft, f16.chord_ft
     line = law.course_line
     if line is not None and line.engaged_at is None:
         p[P_LINE : P_LINE + 7] = (1.0, line.latitude_deg, line.longitude_deg, *line.radii,
@@ -292,7 +310,7 @@ def run_compiled(flight: F16Flight, duration: float, sample_interval: float = 0.
                                    dt=flight.options["first_step"], output_times=inside or None,
                                    record_steps=False)  # fmt: skip
         for t, row in zip(result.t.tolist(), result.states, strict=True):
-            if (not t_all or t > t_all[-1] + 1e-9) and any(abs(t - u) <= 1e-9 * max(1.0, u) for u in times):
+            if (not t_all or t > t_all[-1] + 1e-9) and is_sample_time(t, times):
                 t_all.append(t)
                 rows.append(row)
         state = result.states[-1].copy()
