@@ -67,7 +67,7 @@ sim_def.setValue("SimControl.loggingLevel", "0")
 for key, value in overrides.items():
     sim_def.setValue(key, value)
 sim = Simulation(simDefinition=sim_def, silent=True)
-start = time.perf_counter()
+start, cpu_start = time.perf_counter(), time.process_time()
 if profile_path:
     import cProfile
     profiler = cProfile.Profile()
@@ -76,7 +76,7 @@ paths, _ = sim.run()
 if profile_path:
     profiler.disable()
     profiler.dump_stats(profile_path)
-wall = time.perf_counter() - start
+wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
 stage0 = paths[0]
 positions = [s.position for s in stage0.rigidBodyStates]
 end = positions[-1]
@@ -87,6 +87,7 @@ sys.__stdout__.write("RESULT " + json.dumps({
     "flight_time": stage0.times[-1],
     "steps": len(stage0.times),
     "wall": wall,
+    "cpu": cpu,
 }) + "\n")
 """
 
@@ -107,12 +108,13 @@ state = RigidBodyState(Vector(0, 0, 0), Vector(0, 0, 1), Quaternion(1, 0, 0, 0),
 sim_def = SimDefinition(dictionary={"SimControl.TimeStepAdaptation.controller": "PID"}, silent=True)
 body = RigidBody(state, lambda t, s: force, lambda t, s: inertia, method, simDefinition=sim_def)
 dt = 0.01
-start = time.perf_counter()
+start, cpu_start = time.perf_counter(), time.process_time()
 for _ in range(steps):
     result = body.timeStep(dt)
     dt = result.dt * result.timeStepAdaptationFactor
-wall = time.perf_counter() - start
-sys.__stdout__.write("RESULT " + json.dumps({"wall": wall, "per_step_us": wall / steps * 1e6}) + "\n")
+wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
+record = {"per_step_us": wall / steps * 1e6, "cpu_us": cpu / steps * 1e6}
+sys.__stdout__.write("RESULT " + json.dumps(record) + "\n")
 """
 
 
@@ -121,9 +123,14 @@ def timestep_ratios(python: Path, repeats: int, layer_src: Path | None = None) -
     env = dict(os.environ)
     if layer_src is not None:
         env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(layer_src), env.get("PYTHONPATH")]))
-    rows = ["| RigidBody.timeStep | MAPLEAF us/step | layer us/step | ratio |", "|---|---|---|---|"]
+    rows = [
+        "| RigidBody.timeStep | MAPLEAF us/step | layer us/step | ratio | CPU us/step (MAPLEAF / layer) "
+        "| CPU ratio |",
+        "|---|---|---|---|---|---|",
+    ]
     for method in ("RK4", "RK45Adaptive"):
         costs: dict[str, list[float]] = {"mapleaf": [], "layer": []}
+        cpu: dict[str, list[float]] = {"mapleaf": [], "layer": []}
         for _ in range(repeats):
             for mode in costs:
                 done = subprocess.run(
@@ -134,12 +141,16 @@ def timestep_ratios(python: Path, repeats: int, layer_src: Path | None = None) -
                 if line is None:
                     print(done.stderr[-2000:], file=sys.stderr)
                     continue
-                costs[mode].append(json.loads(line[len("RESULT ") :])["per_step_us"])
+                record = json.loads(line[len("RESULT ") :])
+                costs[mode].append(record["per_step_us"])
+                cpu[mode].append(record["cpu_us"])
         if all(costs.values()):
             m, layer = statistics.median(costs["mapleaf"]), statistics.median(costs["layer"])
-            rows.append(f"| {method} | {m:.1f} | {layer:.1f} | {layer / m:.2f}x |")
+            cm, cl = statistics.median(cpu["mapleaf"]), statistics.median(cpu["layer"])
+            cells = f"{m:.1f} | {layer:.1f} | {layer / m:.2f}x | {cm:.1f} / {cl:.1f} | {cl / cm:.2f}x"
+            rows.append(f"| {method} | {cells} |")
         else:
-            rows.append(f"| {method} | failed | failed | n/a |")
+            rows.append(f"| {method} | failed | failed | n/a | failed | n/a |")
         print(rows[-1], flush=True)
     return rows
 
@@ -260,8 +271,8 @@ def compare(
     """Interleaved repeats (MAPLEAF, layer, MAPLEAF, ...) of each example; the table rows."""
     rows = [
         "| example | apogee m (MAPLEAF / layer) | end point m (MAPLEAF / layer) | flight time s "
-        "(MAPLEAF / layer) | steps | wall s (MAPLEAF / layer, median) | ratio |",
-        "|---|---|---|---|---|---|---|",
+        "(MAPLEAF / layer) | steps | wall s (MAPLEAF / layer, median) | ratio | CPU s (median) | CPU ratio |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for name in names:
         simulation = examples_dir / EXAMPLES[name]
@@ -273,18 +284,21 @@ def compare(
                 if "error" in record:
                     print(record["error"], file=sys.stderr)
         first = {mode: records[0] for mode, records in runs.items()}
-        walls = {
-            mode: statistics.median(r["wall"] for r in records) if all("wall" in r for r in records) else None
-            for mode, records in runs.items()
-        }
-        ratio = f"{walls['layer'] / walls['mapleaf']:.2f}x" if None not in walls.values() else "n/a"
-        wall_cell = " / ".join("failed" if w is None else f"{w:.2f}" for w in walls.values())
+        timing_cells = []
+        for key in ("wall", "cpu"):
+            medians = {
+                mode: statistics.median(r[key] for r in records) if all(key in r for r in records) else None
+                for mode, records in runs.items()
+            }
+            both = None not in medians.values()
+            timing_cells.append(" / ".join("failed" if m is None else f"{m:.2f}" for m in medians.values()))
+            timing_cells.append(f"{medians['layer'] / medians['mapleaf']:.2f}x" if both else "n/a")
         steps = " / ".join("-" if "error" in r else str(r["steps"]) for r in first.values())
         cells = [
             " / ".join(_cell(first[m], key) for m in ("mapleaf", "layer"))
             for key in ("apogee", "end", "flight_time")
         ]
-        rows.append(f"| {name} | {' | '.join(cells)} | {steps} | {wall_cell} | {ratio} |")
+        rows.append(f"| {name} | {' | '.join(cells)} | {steps} | {' | '.join(timing_cells)} |")
         print(rows[-1], flush=True)
     return rows
 
@@ -326,7 +340,7 @@ def main() -> None:
     print()
     print(
         f"MAPLEAF {MAPLEAF_VERSION} on its own Motion vs on rigidmotion.mapleaf "
-        f"({args.repeats} interleaved repeats, median wall time; ratio = layer / MAPLEAF)"
+        f"({args.repeats} interleaved repeats, median wall and CPU time; ratio = layer / MAPLEAF)"
     )
     print("\n".join(rows))
     print()
