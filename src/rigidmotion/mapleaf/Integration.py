@@ -39,7 +39,7 @@ import numpy as np
 from .._validation import finite_float
 from ..errors import InvalidTypeError, InvalidValueError, UnknownNameError
 from ..integrate import ConstantController, IController, Integrator, PIDController, get_tableau
-from ._layout import layout_for
+from ._layout import _State6DoF, layout_for
 from ._settings import PREFIX, read_adaptive_settings
 
 __all__ = ["AdaptiveIntegrator", "ClassicalIntegrator", "IntegrationResult", "integratorFactory"]
@@ -120,13 +120,14 @@ class _CompatIntegrator:
     def _factors(self, result: Any) -> tuple[float, float]:
         return 1.0, 0.0
 
-    def _engine(self, layout: Any, t0: float, y0: list[float]) -> Integrator:
+    def _engine(self, layout: Any, t0: float, y0: list[float], fused: bool) -> Integrator:
         """The core Integrator for this layout and these settings (reused while they stay)."""
-        key = (layout.groups, self._settings())
+        key = (layout.groups, fused, self._settings())
         if self._integrator is not None and key == self._key:
             self._integrator.reset(t0, np.array(y0))
             return self._integrator
-        self._integrator = Integrator(self._rhs, t0, y0, self.tableau, **self._engine_options(layout.groups))
+        rhs = self._rhsFused if fused else self._rhs
+        self._integrator = Integrator(rhs, t0, y0, self.tableau, **self._engine_options(layout.groups))
         self._key = key
         return self._integrator
 
@@ -137,6 +138,11 @@ class _CompatIntegrator:
         out: list[float] = []
         layout.rate(derivative, values, 0, out)
         return out
+
+    def _rhsFused(self, t: float, y: np.ndarray) -> Any:
+        """The chart rates straight from a 6-DoF body's ``_chartRates`` (no derivative object)."""
+        layout, chart_rates = self._active
+        return chart_rates(t, y.tolist(), layout.q0)
 
     def __call__(self, initVal: Any, initTime: float, derivativeFunc: Any, dt: float) -> IntegrationResult:
         """Advance ``initVal`` from ``initTime`` by ``dt`` with rates ``derivativeFunc(time, value)``."""
@@ -151,8 +157,12 @@ class _CompatIntegrator:
         layout.flatten(initVal, y0)
         if step == 0.0:
             return IntegrationResult(layout.build(y0, 0), 0.0, derivativeFunc(t0, initVal))
-        integrator = self._engine(layout, t0, y0)
-        self._active = (layout, derivativeFunc)
+        # A layer RigidBody's own derivative offers its chart rates: the 6-DoF chart array
+        # is then integrated with them directly (the same rates, without the derivative
+        # object and its round trip through the global frame).
+        chart_rates = getattr(derivativeFunc, "_chartRates", None) if type(layout) is _State6DoF else None
+        integrator = self._engine(layout, t0, y0, chart_rates is not None)
+        self._active = (layout, derivativeFunc if chart_rates is None else chart_rates)
         try:
             result = integrator.step(step, t_bound=t0 + step if self._adaptive else None)
         finally:

@@ -30,9 +30,11 @@ from typing import Any
 
 from .._validation import finite_float
 from ..bodies import SixDoFEquations, ThreeDoFEquations, callback_name
-from ..bodies.kernels import rotate
+from ..bodies.kernels import chart_attitude, chart_rate, rotate
 from ..errors import CallbackError, InvalidTypeError
 from ..forces import ForceMomentSystem as _CoreForceMomentSystem
+from ..inertia import Inertia as _CoreInertia
+from ..inertia_rate import InertiaRate as _CoreInertiaRate
 from ..states import RigidBodyState as _CoreState
 from ..vector import Vector as _CoreVector
 from ._statelist import StateList
@@ -40,7 +42,12 @@ from .forceMomentSystem import ForceMomentSystem, coreAtCG
 from .inertia import Inertia
 from .Integration import integratorFactory
 from .quaternion import Quaternion
-from .RigidBodyStates import RigidBodyStateDerivative, RigidBodyStateDerivative_3DoF, core_state
+from .RigidBodyStates import (
+    RigidBodyState,
+    RigidBodyStateDerivative,
+    RigidBodyStateDerivative_3DoF,
+    core_state,
+)
 from .vectors import AngularVelocity, Vector
 
 __all__ = ["RigidBody", "RigidBody_3DoF", "StatefulRigidBody"]
@@ -48,6 +55,15 @@ __all__ = ["RigidBody", "RigidBody_3DoF", "StatefulRigidBody"]
 
 def _evaluate(function: Any, time: float, state: Any) -> Any:
     return function(time, state) if callable(function) else function
+
+
+def _isInertiaPair(value: Any) -> bool:
+    return (
+        type(value) is tuple
+        and len(value) == 2
+        and isinstance(value[0], _CoreInertia)
+        and isinstance(value[1], _CoreInertiaRate)
+    )
 
 
 def _flat6(state: Any) -> tuple[float, ...]:
@@ -189,17 +205,26 @@ class RigidBody(RigidBody_3DoF):
         )
 
     def _makeEquations(self) -> Any:
-        self._inertiaKey: Any = None
-        self._inertiaCore: Any = None
-        self._lastCG: Any = _CoreVector(0.0, 0.0, 0.0)
-        return SixDoFEquations(self._coreForce, self._coreInertia)
+        body = self
 
-    def _coreForce(self, time: float, state: Any) -> Any:
-        value = _evaluate(self.forceFunc, time, state)
+        def forces(time: float, state: Any) -> Any:  # a plain function: its signature is checked in ~1 us
+            function = body.forceFunc
+            value = function(time, state) if callable(function) else function
+            if type(value) is ForceMomentSystem:  # the common case of _coreSystem, inline
+                return coreAtCG(value, body._lastCG, body.honourForceLocation)
+            return body._coreSystem(value)
+
+        self._forces = forces
+        self._atInertia: tuple[Any, Any] = (None, None)
+        self._lastCG: Any = _CoreVector(0.0, 0.0, 0.0)
+        return None  # the equations depend on each evaluation's inertia: see _equationsAt
+
+    def _coreSystem(self, value: Any) -> Any:
+        """The core system for the force callback's result ``value`` (see :func:`coreAtCG`)."""
         if isinstance(value, ForceMomentSystem):
             # MAPLEAF's meaning: force and moment act at the CG whatever the location says
-            # (its launch rail's ForceMomentSystem(F) "has no moment"). The core equations
-            # evaluate the inertia, which records the CG, before the forces.
+            # (its launch rail's ForceMomentSystem(F) "has no moment"). _equationsAt
+            # evaluates the inertia, which records the CG, before the forces.
             return coreAtCG(value, self._lastCG, self.honourForceLocation)
         if isinstance(value, _CoreForceMomentSystem):
             return value
@@ -208,29 +233,93 @@ class RigidBody(RigidBody_3DoF):
             f"({type(value).__name__})"
         )
 
-    def _coreInertia(self, time: float, state: Any) -> Any:
-        value = _evaluate(self.inertiaFunc, time, state)
-        if not isinstance(value, Inertia):
-            self._lastCG = (value[0] if isinstance(value, tuple) else value).cg
-            return value
-        # Converting (and validating) costs more than the rest of an evaluation; the last
-        # conversion is reused while the mass properties are the same.
-        key = value._cacheKey()
-        if key != self._inertiaKey:
-            self._inertiaKey, self._inertiaCore = key, value._core()
-        self._lastCG = self._inertiaCore.cg
-        return self._inertiaCore
+    def _equationsAt(self, time: float, state: Any) -> SixDoFEquations:
+        """The core equations with this evaluation's mass properties as constants.
+
+        Calls the inertia callback (once per evaluation, before the forces, whose CG it
+        records). Converting and validating an inertia, and inverting its tensor, cost
+        more than the rest of an evaluation, so the equations are reused while the mass
+        properties stay the same (a layer Inertia's :meth:`~Inertia._cacheKey`, or the
+        core value itself).
+        """
+        function = self.inertiaFunc
+        value = function(time, state) if callable(function) else function
+        if type(value) is Inertia or isinstance(value, Inertia):
+            key = value._cacheKey()
+        elif isinstance(value, _CoreInertia) or _isInertiaPair(value):
+            key = value
+        else:
+            raise CallbackError(
+                f"{callback_name(self.inertiaFunc)} must return an Inertia (or a rigidmotion Inertia, or an "
+                f"(Inertia, InertiaRate) pair), got {value!r} ({type(value).__name__})"
+            )
+        last, equations = self._atInertia
+        if equations is not None and (key is last or key == last):
+            return equations
+        core = value._core() if isinstance(value, Inertia) else value
+        if isinstance(core, _CoreInertia):
+            cg, constant = core.cg, core
+        else:
+            cg, constant = core[0].cg, lambda t, s: core
+        equations = SixDoFEquations(self._forces, constant)
+        self._atInertia, self._lastCG = (key, equations), cg
+        return equations
 
     def getRigidBodyStateDerivative(self, time: float, state: Any) -> RigidBodyStateDerivative:
         """The derivative at ``(time, state)``; its ``angularVelocity`` is in the global frame."""
         flat = _flat6(state)
-        rates = self._equations.rates(time, flat, state)
+        rates = self._equationsAt(time, state).rates(time, flat, state)
         return RigidBodyStateDerivative(
             Vector._fromCore(rates[0:3]),
             Vector._fromCore(rates[3:6]),
             AngularVelocity._fromCore(rotate(*flat[6:10], *rates[6:9])),
             AngularVelocity._fromCore(rates[9:12]),
         )
+
+    def _chartRates(self, time: float, y: Any, q0: Any) -> tuple[float, ...]:
+        """The 12 rates of the attitude-chart array ``y`` (chart centre ``q0``), for the layer's integrators.
+
+        What :meth:`getRigidBodyStateDerivative` and the 6-DoF layout of
+        :mod:`rigidmotion.mapleaf._layout` compute together, without the derivative
+        object in between (the core body's fast right-hand side, for this layer's
+        callbacks): the attitude ``q0 exp(theta)`` (``chart_attitude``), the state the
+        callbacks see, the core equations' accelerations (:meth:`_equationsAt`) and
+        the chart rate ``Jr(theta)^-1 w`` (``chart_rate``; ``w`` itself at ``theta = 0``,
+        every step's first stage, exactly).
+        """
+        rx, ry, rz, vx, vy, vz, tx, ty, tz, wx, wy, wz = y
+        if tx == 0.0 and ty == 0.0 and tz == 0.0:
+            qw, qx, qy, qz = q0
+            dtx, dty, dtz = wx, wy, wz
+        else:
+            qw, qx, qy, qz = chart_attitude(q0[0], q0[1], q0[2], q0[3], tx, ty, tz)
+            dtx, dty, dtz = chart_rate(tx, ty, tz, wx, wy, wz)
+        s = (rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz)
+        state = RigidBodyState._fromFlat(s)
+        ax, ay, az, dwx, dwy, dwz = self._equationsAt(time, state).accelerations(time, s, state)
+        return (vx, vy, vz, ax, ay, az, dtx, dty, dtz, dwx, dwy, dwz)
+
+    def _derivativeFunction(self) -> Any:
+        if type(self).getRigidBodyStateDerivative is not RigidBody.getRigidBodyStateDerivative:
+            return self.getRigidBodyStateDerivative  # a subclass's own derivative: used as it is
+        return _BodyDerivative(self)
+
+
+class _BodyDerivative:
+    """``body.getRigidBodyStateDerivative`` that also offers the body's ``_chartRates``.
+
+    Any MAPLEAF-style integrator calls it as ``f(time, state)``; this layer's
+    integrators see ``_chartRates`` and integrate the 6-DoF chart array with it directly.
+    """
+
+    __slots__ = ("_chartRates", "body")
+
+    def __init__(self, body: RigidBody) -> None:
+        self.body = body
+        self._chartRates = body._chartRates
+
+    def __call__(self, time: float, state: Any) -> RigidBodyStateDerivative:
+        return self.body.getRigidBodyStateDerivative(time, state)
 
 
 class StatefulRigidBody(RigidBody):

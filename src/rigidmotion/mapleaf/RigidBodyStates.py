@@ -39,6 +39,8 @@ __all__ = [
     "interpolateRigidBodyStates",
 ]
 
+_new_object = object.__new__
+
 
 def _vector(value: Any, name: str, kind: type = Vector) -> Any:
     if type(value) is kind:
@@ -107,6 +109,23 @@ class RigidBodyState(_Fields):
             if angularVelocity is None
             else _vector(angularVelocity, "angularVelocity", AngularVelocity)
         )
+
+    @classmethod
+    def _fromFlat(cls, s: Any) -> RigidBodyState:
+        """The state of 13 floats ``(r, v, q, w)`` (the core's flat layout), without checks.
+
+        For the layer's own integration path, whose floats come from a checked state.
+        """
+        result = _new_object(cls)
+        position = result.position = _new_object(Vector)
+        position.X, position.Y, position.Z = s[0], s[1], s[2]
+        velocity = result.velocity = _new_object(Vector)
+        velocity.X, velocity.Y, velocity.Z = s[3], s[4], s[5]
+        orientation = result.orientation = _new_object(Quaternion)
+        orientation.Q0, orientation.Q1, orientation.Q2, orientation.Q3 = s[6], s[7], s[8], s[9]
+        rates = result.angularVelocity = _new_object(AngularVelocity)
+        rates.X, rates.Y, rates.Z = s[10], s[11], s[12]
+        return result
 
     def __add__(self, other: Any) -> RigidBodyState:
         """``state + increment`` (the increment's rotation is applied on the left)."""

@@ -149,7 +149,14 @@ class _State6DoF:
         self.q0 = [1.0, 0.0, 0.0, 0.0]
 
     def flatten(self, value: Any, out: list[float]) -> None:
-        orientation = value.orientation
+        p, v, orientation, w = value.position, value.velocity, value.orientation, value.angularVelocity
+        if type(p) is type(v) is Vector and type(orientation) is Quaternion and isinstance(w, Vector):
+            # the common case: this layer's values (finite floats), read directly
+            physical = [p.X, p.Y, p.Z, v.X, v.Y, v.Z, *orientation._core().unit(), w.X, w.Y, w.Z]
+            chart = [0.0] * CHART_SIZE_SIX_DOF
+            chart_from_physical(physical, chart, self.q0)
+            out.extend(chart)
+            return
         if isinstance(orientation, Quaternion):
             orientation = orientation._core()
         if not isinstance(orientation, _CoreQuaternion):

@@ -155,8 +155,8 @@ def coreAtCG(value: Any, CG: Any, honourLocation: bool = False) -> _CoreForceMom
         return value
     force, moment = value.force, value.moment
     point = value.location if honourLocation else CG
+    if type(point) is not _CoreVector:  # the bodies pass the core inertia's CG, a core Vector
+        point = core_vector(point, "location" if honourLocation else "CG")
     return _CoreForceMomentSystem(
-        _CoreVector(force.X, force.Y, force.Z),
-        _CoreVector(point.X, point.Y, point.Z) if isinstance(point, Vector) else core_vector(point, "CG"),
-        _CoreVector(moment.X, moment.Y, moment.Z),
+        _CoreVector(force.X, force.Y, force.Z), point, _CoreVector(moment.X, moment.Y, moment.Z)
     )

@@ -86,7 +86,12 @@ class Inertia:
 
     # ------------------------------------------------------------------ conversion
     def _snapshot(self) -> tuple[Any, ...]:
-        return (tuple(self.MOI), tuple(self.CG), self.mass, tuple(self.MOICentroidLocation))
+        """The values of the (mutable) attributes, flat: equal snapshots, equal mass properties."""
+        moi, cg, point = self.MOI, self.CG, self.MOICentroidLocation
+        try:
+            return (moi.X, moi.Y, moi.Z, cg.X, cg.Y, cg.Z, self.mass, point.X, point.Y, point.Z)
+        except AttributeError:  # an attribute replaced by a non-Vector (converted when used)
+            return (*moi, *cg, self.mass, *point)
 
     def _tensorAboutCentroid(self) -> _Tensor:
         """The tensor about ``MOICentroidLocation`` (diagonal unless from a combination)."""
