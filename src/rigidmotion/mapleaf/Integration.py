@@ -71,7 +71,7 @@ class IntegrationResult:
         Error estimate of the accepted step in units of ``targetError`` (0 for fixed steps).
     """
 
-    __slots__ = ("derivativeEstimate", "dt", "errorMagEstimate", "newValue", "timeStepAdaptationFactor")
+    __slots__ = ("_derivative", "_pending", "dt", "errorMagEstimate", "newValue", "timeStepAdaptationFactor")
 
     def __init__(
         self,
@@ -83,9 +83,35 @@ class IntegrationResult:
     ) -> None:
         self.newValue = newValue
         self.dt = dt
-        self.derivativeEstimate = derivativeEstimate
+        self._derivative = derivativeEstimate
+        self._pending: Any = None
         self.timeStepAdaptationFactor = timeStepAdaptationFactor
         self.errorMagEstimate = errorMagEstimate
+
+    @classmethod
+    def _deferred(
+        cls, newValue: Any, dt: float, derivative: Any, factors: tuple[float, float]
+    ) -> IntegrationResult:
+        """A result whose ``derivativeEstimate`` is ``derivative()``, built on first access.
+
+        MAPLEAF's simulator never reads it, and building it costs as much as the rest of
+        a step's bookkeeping.
+        """
+        result = cls(newValue, dt, None, *factors)
+        result._pending = derivative
+        return result
+
+    @property
+    def derivativeEstimate(self) -> Any:
+        """The mean rate over the step (see the class docstring)."""
+        pending = self._pending
+        if pending is not None:
+            self._derivative, self._pending = pending(), None
+        return self._derivative
+
+    @derivativeEstimate.setter
+    def derivativeEstimate(self, value: Any) -> None:
+        self._derivative, self._pending = value, None
 
     def __repr__(self) -> str:
         return (
@@ -167,14 +193,13 @@ class _CompatIntegrator:
             result = integrator.step(step, t_bound=t0 + step if self._adaptive else None)
         finally:
             self._active = None
-        y_new = result.y  # the whole state array
-        average = ((y_new - np.array(y0)) / result.h).tolist()
-        return IntegrationResult(
-            layout.build(y_new.tolist(), 0),
-            result.h,
-            layout.derivative(average, 0),
-            *self._factors(result),
-        )
+        y_new, h = result.y, result.h  # y: a fresh array, safe to keep
+
+        def derivative() -> Any:
+            return layout.derivative(((y_new - np.array(y0)) / h).tolist(), 0)
+
+        new_value = layout.build(y_new.tolist(), 0)
+        return IntegrationResult._deferred(new_value, h, derivative, self._factors(result))
 
 
 class ClassicalIntegrator(_CompatIntegrator):

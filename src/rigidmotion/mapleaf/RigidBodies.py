@@ -40,7 +40,7 @@ from ..vector import Vector as _CoreVector
 from ._statelist import StateList
 from .forceMomentSystem import ForceMomentSystem, coreAtCG
 from .inertia import Inertia
-from .Integration import integratorFactory
+from .Integration import IntegrationResult, integratorFactory
 from .quaternion import Quaternion
 from .RigidBodyStates import (
     RigidBodyState,
@@ -156,8 +156,18 @@ class RigidBody_3DoF:
         result = self.integrate(self.state, self.time, self._derivativeFunction(), deltaT)
         self.time += result.dt
         self.state = result.newValue
-        self.lastStateDerivative = result.derivativeEstimate
+        self._lastDerivative = result  # read on access: the layer's results build it lazily
         return result
+
+    @property
+    def lastStateDerivative(self) -> Any:
+        """The last step's ``derivativeEstimate`` (or the one set; initially the state's rates)."""
+        value = self._lastDerivative
+        return value.derivativeEstimate if isinstance(value, IntegrationResult) else value
+
+    @lastStateDerivative.setter
+    def lastStateDerivative(self, value: Any) -> None:
+        self._lastDerivative = value
 
 
 class RigidBody(RigidBody_3DoF):
