@@ -64,8 +64,8 @@ def _tensor_from(value: Any) -> tuple[float, ...]:
     return tuple(array.ravel().tolist())
 
 
-def _check_realizable(t: tuple[float, ...]) -> None:
-    """Raise unless ``t`` is a symmetric, positive definite, physical inertia tensor."""
+def _check_realizable(t: tuple[float, ...], physical: bool = True) -> None:
+    """Raise unless ``t`` is a symmetric, positive definite (and, if ``physical``, physical) tensor."""
     xx, xy, xz, yx, yy, yz, zx, zy, zz = t
     scale = abs(xx) + abs(yy) + abs(zz)
     tol = _REALIZABILITY_TOLERANCE * scale
@@ -83,6 +83,8 @@ def _check_realizable(t: tuple[float, ...]) -> None:
             "the inertia tensor must be positive definite, got eigenvalues "
             f"({eig[0]:.6g}, {eig[1]:.6g}, {eig[2]:.6g})"
         )
+    if not physical:
+        return
     # Triangle inequalities: S = tr(J)/2 I - J = integral(r r^T dm) must be positive
     # semi-definite; in principal axes this is I1 + I2 >= I3 for every ordering.
     eig = _symmetric_eigenvalues(xx, yy, zz, xy, xz, yz)
@@ -143,6 +145,13 @@ class Inertia:
         Either a 3x3 symmetric positive-definite matrix (kg m^2, about the CG, body
         axes; off-diagonals are negated products of inertia), or three principal
         moments ``(Ixx, Iyy, Izz)`` for a diagonal tensor.
+    physical : bool, keyword-only
+        True (default): the tensor must also be that of a real mass distribution, its
+        principal moments obeying the triangle inequality ``I1 + I2 >= I3``. False
+        skips that check only (for models that tabulate moments without a mass
+        distribution, as MAPLEAF does); the tensor must still be symmetric positive
+        definite, which the equations of motion need. Combinations are physical
+        when every part is.
 
     Examples
     --------
@@ -155,15 +164,25 @@ class Inertia:
     (1.0, 6.0, 6.0)
     """
 
-    __slots__ = ("_cg", "_mass", "_tensor")
+    __slots__ = ("_cg", "_mass", "_physical", "_tensor")
 
-    def __init__(self, mass: float, cg: Vector = Vector(0.0, 0.0, 0.0), tensor: Any = (1.0, 1.0, 1.0)):
+    def __init__(
+        self,
+        mass: float,
+        cg: Vector = Vector(0.0, 0.0, 0.0),
+        tensor: Any = (1.0, 1.0, 1.0),
+        *,
+        physical: bool = True,
+    ):
+        if type(physical) is not bool:
+            raise InvalidTypeError(f"physical must be True or False, got {physical!r}")
         t = _tensor_from(tensor)
         mass = _mass(mass, "mass")
-        _check_realizable(t)
+        _check_realizable(t, physical)
         object.__setattr__(self, "_mass", mass)
         object.__setattr__(self, "_cg", as_vector(cg, "cg"))
         object.__setattr__(self, "_tensor", t)
+        object.__setattr__(self, "_physical", physical)
 
     @classmethod
     def from_products(
@@ -221,6 +240,11 @@ class Inertia:
     def cg(self) -> Vector:
         """Centre of gravity in body coordinates, m."""
         return self._cg
+
+    @property
+    def physical(self) -> bool:
+        """Whether the triangle inequality was required (see the ``physical`` parameter)."""
+        return self._physical
 
     @property
     def tensor(self) -> np.ndarray:
@@ -288,7 +312,8 @@ class Inertia:
         mass = math.fsum(p._mass for p in parts)
         cg = Vector(*(math.fsum(p._mass * p._cg[i] for p in parts) / mass for i in range(3)))
         columns = zip(*(p.about(cg).ravel().tolist() for p in parts), strict=True)
-        return Inertia(mass, cg, np.array([math.fsum(c) for c in columns]).reshape(3, 3))
+        tensor = np.array([math.fsum(c) for c in columns]).reshape(3, 3)
+        return Inertia(mass, cg, tensor, physical=all(p._physical for p in parts))
 
     def __add__(self, other: Inertia) -> Inertia:
         if not isinstance(other, Inertia):
@@ -310,7 +335,15 @@ class Inertia:
             tensor = f"({t[0]!r}, {t[4]!r}, {t[8]!r})"
         else:
             tensor = f"[{list(t[0:3])!r}, {list(t[3:6])!r}, {list(t[6:9])!r}]"
-        return f"Inertia({self._mass!r}, {self._cg!r}, {tensor})"
+        flag = "" if self._physical else ", physical=False"
+        return f"Inertia({self._mass!r}, {self._cg!r}, {tensor}{flag})"
 
     def __reduce__(self) -> tuple[Any, ...]:
-        return (Inertia, (self._mass, self._cg, self.tensor.tolist()))
+        if self._physical:
+            return (Inertia, (self._mass, self._cg, self.tensor.tolist()))
+        return (_unchecked, (self._mass, self._cg, self.tensor.tolist()))
+
+
+def _unchecked(mass: float, cg: Vector, tensor: Any) -> Inertia:
+    """Unpickle an ``Inertia(..., physical=False)`` (``__reduce__`` passes no keywords)."""
+    return Inertia(mass, cg, tensor, physical=False)

@@ -8,7 +8,7 @@ documented defaults and the layer's documented mapping (reference, sections 9 an
 
 The value types (:data:`FLOAT_MODULES`) are the exception, for speed (issue 15): they
 do their frequent operations on plain floats, with the core's formulas in the core's
-order; ``test_mapleaf_float_values.py`` checks them bit for bit against the core.
+order; ``test_mapleaf_client_behaviour.py`` checks them bit for bit against the core.
 """
 
 from __future__ import annotations
@@ -193,3 +193,11 @@ def test_importing_the_layer_does_not_import_matplotlib():
     code = "import sys, rigidmotion.mapleaf; print('matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+def test_the_test_files_this_module_names_exist():
+    import re
+
+    here = pathlib.Path(__file__).parent
+    named = set(re.findall(r"test_\w+\.py", __doc__ or ""))
+    assert named and all((here / name).exists() for name in named), named

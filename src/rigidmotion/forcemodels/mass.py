@@ -77,6 +77,7 @@ def _trusted_inertia(mass: float, cg: tuple[float, ...], j: tuple[float, ...]) -
     object.__setattr__(inertia, "_mass", mass)
     object.__setattr__(inertia, "_cg", _new(Vector, cg))
     object.__setattr__(inertia, "_tensor", _full9(j))
+    object.__setattr__(inertia, "_physical", True)
     return inertia
 
 

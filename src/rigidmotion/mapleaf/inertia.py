@@ -65,6 +65,13 @@ class Inertia:
         kg.
     MOICentroidLocation : Vector, optional
         The point the moments are about (default: the CG, the same object).
+    physical : bool, keyword-only
+        False (default, MAPLEAF's behaviour): any positive-definite tensor is accepted,
+        also moments that violate the triangle inequality ``I1 + I2 >= I3`` (no real
+        mass distribution has them). True: the core's check of a real mass
+        distribution applies when the inertia is used (a
+        :class:`~rigidmotion.errors.MassPropertiesError` otherwise). A combination is
+        physical when every part is.
 
     Examples
     --------
@@ -73,7 +80,12 @@ class Inertia:
     MOI=(2.0 2.0 1.0) calculated about CG=(0.0 0.0 0.0); Mass=5.0
     """
 
-    def __init__(self, MOI: Any, CG: Any, mass: float, MOICentroidLocation: Any = None) -> None:
+    def __init__(
+        self, MOI: Any, CG: Any, mass: float, MOICentroidLocation: Any = None, *, physical: bool = False
+    ) -> None:
+        if type(physical) is not bool:
+            raise InvalidTypeError(f"physical must be True or False, got {physical!r}")
+        self.physical = physical
         self.MOI = _compat_vector(MOI, "MOI")
         self.CG = _compat_vector(CG, "CG")
         self.mass = finite_float(mass, "mass")
@@ -106,25 +118,27 @@ class Inertia:
         full = self._full
         snapshot = self._snapshot()
         if full is not None and full[0] == snapshot:
-            return (*snapshot, full[1])
-        return snapshot
+            return (*snapshot, self.physical, full[1])
+        return (*snapshot, self.physical)
 
     def _core(self) -> _CoreInertia:
         """The core :class:`~rigidmotion.inertia.Inertia` (tensor moved to the CG, validated)."""
         cg = core_vector(self.CG, "CG")
         point = core_vector(self.MOICentroidLocation, "MOICentroidLocation")
         full = self._full
+        physical = self.physical
         if point == cg and (full is None or full[0] != self._snapshot()):
-            return _CoreInertia(self.mass, cg, tuple(core_vector(self.MOI, "MOI")))
+            return _CoreInertia(self.mass, cg, tuple(core_vector(self.MOI, "MOI")), physical=physical)
         tensor = self._tensorAboutCentroid()
         if point != cg:
             shift = parallel_axis(self.mass, *(point - cg))
             tensor = tuple(a - b for a, b in zip(tensor, shift, strict=True))
-        return _CoreInertia(self.mass, cg, _matrix(tensor))
+        return _CoreInertia(self.mass, cg, _matrix(tensor), physical=physical)
 
     @classmethod
     def _fromCore(cls, core: _CoreInertia) -> Inertia:
-        result = cls(Vector._fromCore(core.moments), Vector._fromCore(core.cg), core.mass)
+        moments, cg = Vector._fromCore(core.moments), Vector._fromCore(core.cg)
+        result = cls(moments, cg, core.mass, physical=core.physical)
         t = core.tensor_tuple
         result._full = (result._snapshot(), (t[0], t[1], t[2], t[4], t[5], t[8]))
         return result
@@ -184,9 +198,10 @@ class Inertia:
         )
 
     def __repr__(self) -> str:
+        flag = ", physical=True" if self.physical else ""
         return (
             f"Inertia({self.MOI!r}, {self.CG!r}, {self.mass!r}, "
-            f"MOICentroidLocation={self.MOICentroidLocation!r})"
+            f"MOICentroidLocation={self.MOICentroidLocation!r}{flag})"
         )
 
     def __eq__(self, other: object) -> bool:
@@ -235,6 +250,7 @@ def _combined(parts: list[Inertia], point: Vector | None) -> Inertia:
         tyy += oyy + syy
         tyz += oyz + syz
         tzz += ozz + szz
-    result = Inertia(Vector(txx, tyy, tzz), cg, total, None if point is None else point)
+    physical = all(part.physical for part in parts)
+    result = Inertia(Vector(txx, tyy, tzz), cg, total, None if point is None else point, physical=physical)
     result._full = (result._snapshot(), (txx, txy, txz, tyy, tyz, tzz))
     return result

@@ -101,18 +101,23 @@ class Vector:
     __slots__ = ("X", "Y", "Z")
 
     def __init__(self, X: Any, Y: Any = None, Z: Any = None) -> None:
-        try:  # the fast path: three numbers (``+ 0.0`` turns ints into floats)
-            x, y, z = X + 0.0, Y + 0.0, Z + 0.0
-        except TypeError:
-            x = y = z = None
-        if type(x) is float and type(y) is float and type(z) is float:
-            total = x + y + z
-            if total - total == 0.0:  # all finite (else checked one by one below)
-                self.X = x
-                self.Y = y
-                self.Z = z
+        if type(X) is float and type(Y) is float and type(Z) is float:  # the fastest path
+            x, y, z = X, Y, Z
+        else:
+            try:  # other numbers (``+ 0.0`` turns ints into floats)
+                x, y, z = X + 0.0, Y + 0.0, Z + 0.0
+            except TypeError:
+                x = None
+            if not (type(x) is float and type(y) is float and type(z) is float):
+                self._initSlow(X, Y, Z)
                 return
-        self._initSlow(X, Y, Z)
+        total = x + y + z
+        if total - total != 0.0:  # a non-finite component (found and named one by one)
+            self._initSlow(X, Y, Z)
+            return
+        self.X = x
+        self.Y = y
+        self.Z = z
 
     def _initSlow(self, X: Any, Y: Any, Z: Any) -> None:
         if Z is not None and Y is not None:
@@ -173,14 +178,17 @@ class Vector:
 
     # ------------------------------------------------------------------ arithmetic
     def __add__(self, other: Any) -> Any:
-        result = _new_object(type(self))
         if isinstance(other, Vector):
-            result.X, result.Y, result.Z = self.X + other.X, self.Y + other.Y, self.Z + other.Z
-        elif _is_number(other):
-            k = float(other)
-            result.X, result.Y, result.Z = self.X + k, self.Y + k, self.Z + k
-        else:
+            result = _new_object(type(self))
+            result.X = self.X + other.X
+            result.Y = self.Y + other.Y
+            result.Z = self.Z + other.Z
+            return result
+        if not _is_number(other):
             return NotImplemented
+        k = float(other)
+        result = _new_object(type(self))
+        result.X, result.Y, result.Z = self.X + k, self.Y + k, self.Z + k
         return result
 
     def __radd__(self, other: Any) -> Any:
@@ -192,14 +200,17 @@ class Vector:
         return result
 
     def __sub__(self, other: Any) -> Any:
-        result = _new_object(type(self))
         if isinstance(other, Vector):
-            result.X, result.Y, result.Z = self.X - other.X, self.Y - other.Y, self.Z - other.Z
-        elif _is_number(other):
-            k = float(other)
-            result.X, result.Y, result.Z = self.X - k, self.Y - k, self.Z - k
-        else:
+            result = _new_object(type(self))
+            result.X = self.X - other.X
+            result.Y = self.Y - other.Y
+            result.Z = self.Z - other.Z
+            return result
+        if not _is_number(other):
             return NotImplemented
+        k = float(other)
+        result = _new_object(type(self))
+        result.X, result.Y, result.Z = self.X - k, self.Y - k, self.Z - k
         return result
 
     def __rsub__(self, other: Any) -> Any:
@@ -212,10 +223,18 @@ class Vector:
 
     def __neg__(self) -> Any:
         result = _new_object(type(self))
-        result.X, result.Y, result.Z = -self.X, -self.Y, -self.Z
+        result.X = -self.X
+        result.Y = -self.Y
+        result.Z = -self.Z
         return result
 
     def __mul__(self, other: Any) -> Any:
+        if type(other) is float:  # the common case: a scaling by a float
+            result = _new_object(type(self))
+            result.X = self.X * other
+            result.Y = self.Y * other
+            result.Z = self.Z * other
+            return result
         if isinstance(other, Vector):
             return self.X * other.X + self.Y * other.Y + self.Z * other.Z
         if not _is_number(other):
@@ -226,11 +245,16 @@ class Vector:
         return result
 
     def __rmul__(self, other: Any) -> Any:
-        if not _is_number(other):
+        if type(other) is float:
+            k = other
+        elif _is_number(other):
+            k = float(other)
+        else:
             return NotImplemented
-        k = float(other)
         result = _new_object(type(self))
-        result.X, result.Y, result.Z = self.X * k, self.Y * k, self.Z * k
+        result.X = self.X * k
+        result.Y = self.Y * k
+        result.Z = self.Z * k
         return result
 
     def __truediv__(self, other: Any) -> Any:
@@ -279,16 +303,22 @@ class Vector:
         Vector(1.0, 0.0, 0.0)
         """
         try:
-            bx, by, bz = other.X, other.Y, other.Z
+            bx = other.X
+            by = other.Y
+            bz = other.Z
         except AttributeError:
             if not isinstance(other, _CoreVector):
                 raise InvalidTypeError(
                     f"crossProduct needs a Vector, got {other!r} ({type(other).__name__})"
                 ) from None
             bx, by, bz = other
-        ax, ay, az = self.X, self.Y, self.Z
+        ax = self.X
+        ay = self.Y
+        az = self.Z
         result = _new_object(Vector)
-        result.X, result.Y, result.Z = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        result.X = ay * bz - az * by
+        result.Y = az * bx - ax * bz
+        result.Z = ax * by - ay * bx
         return result
 
     def angle(self, other: Vector) -> float:
