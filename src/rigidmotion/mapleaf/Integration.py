@@ -39,7 +39,7 @@ import numpy as np
 from .._validation import finite_float
 from ..errors import InvalidTypeError, InvalidValueError, UnknownNameError
 from ..integrate import ConstantController, IController, Integrator, PIDController, get_tableau
-from ._layout import layout_for
+from ._layout import _State6DoF, layout_for
 from ._settings import PREFIX, read_adaptive_settings
 
 __all__ = ["AdaptiveIntegrator", "ClassicalIntegrator", "IntegrationResult", "integratorFactory"]
@@ -71,7 +71,7 @@ class IntegrationResult:
         Error estimate of the accepted step in units of ``targetError`` (0 for fixed steps).
     """
 
-    __slots__ = ("derivativeEstimate", "dt", "errorMagEstimate", "newValue", "timeStepAdaptationFactor")
+    __slots__ = ("_derivative", "_pending", "dt", "errorMagEstimate", "newValue", "timeStepAdaptationFactor")
 
     def __init__(
         self,
@@ -83,9 +83,35 @@ class IntegrationResult:
     ) -> None:
         self.newValue = newValue
         self.dt = dt
-        self.derivativeEstimate = derivativeEstimate
+        self._derivative = derivativeEstimate
+        self._pending: Any = None
         self.timeStepAdaptationFactor = timeStepAdaptationFactor
         self.errorMagEstimate = errorMagEstimate
+
+    @classmethod
+    def _deferred(
+        cls, newValue: Any, dt: float, derivative: Any, factors: tuple[float, float]
+    ) -> IntegrationResult:
+        """A result whose ``derivativeEstimate`` is ``derivative()``, built on first access.
+
+        MAPLEAF's simulator never reads it, and building it costs as much as the rest of
+        a step's bookkeeping.
+        """
+        result = cls(newValue, dt, None, *factors)
+        result._pending = derivative
+        return result
+
+    @property
+    def derivativeEstimate(self) -> Any:
+        """The mean rate over the step (see the class docstring)."""
+        pending = self._pending
+        if pending is not None:
+            self._derivative, self._pending = pending(), None
+        return self._derivative
+
+    @derivativeEstimate.setter
+    def derivativeEstimate(self, value: Any) -> None:
+        self._derivative, self._pending = value, None
 
     def __repr__(self) -> str:
         return (
@@ -120,13 +146,14 @@ class _CompatIntegrator:
     def _factors(self, result: Any) -> tuple[float, float]:
         return 1.0, 0.0
 
-    def _engine(self, layout: Any, t0: float, y0: list[float]) -> Integrator:
+    def _engine(self, layout: Any, t0: float, y0: list[float], fused: bool) -> Integrator:
         """The core Integrator for this layout and these settings (reused while they stay)."""
-        key = (layout.groups, self._settings())
+        key = (layout.groups, fused, self._settings())
         if self._integrator is not None and key == self._key:
             self._integrator.reset(t0, np.array(y0))
             return self._integrator
-        self._integrator = Integrator(self._rhs, t0, y0, self.tableau, **self._engine_options(layout.groups))
+        rhs = self._rhsFused if fused else self._rhs
+        self._integrator = Integrator(rhs, t0, y0, self.tableau, **self._engine_options(layout.groups))
         self._key = key
         return self._integrator
 
@@ -137,6 +164,11 @@ class _CompatIntegrator:
         out: list[float] = []
         layout.rate(derivative, values, 0, out)
         return out
+
+    def _rhsFused(self, t: float, y: np.ndarray) -> Any:
+        """The chart rates straight from a 6-DoF body's ``_chartRates`` (no derivative object)."""
+        layout, chart_rates = self._active
+        return chart_rates(t, y.tolist(), layout.q0)
 
     def __call__(self, initVal: Any, initTime: float, derivativeFunc: Any, dt: float) -> IntegrationResult:
         """Advance ``initVal`` from ``initTime`` by ``dt`` with rates ``derivativeFunc(time, value)``."""
@@ -151,20 +183,23 @@ class _CompatIntegrator:
         layout.flatten(initVal, y0)
         if step == 0.0:
             return IntegrationResult(layout.build(y0, 0), 0.0, derivativeFunc(t0, initVal))
-        integrator = self._engine(layout, t0, y0)
-        self._active = (layout, derivativeFunc)
+        # A layer RigidBody's own derivative offers its chart rates: the 6-DoF chart array
+        # is then integrated with them directly (the same rates, without the derivative
+        # object and its round trip through the global frame).
+        chart_rates = getattr(derivativeFunc, "_chartRates", None) if type(layout) is _State6DoF else None
+        integrator = self._engine(layout, t0, y0, chart_rates is not None)
+        self._active = (layout, derivativeFunc if chart_rates is None else chart_rates)
         try:
             result = integrator.step(step, t_bound=t0 + step if self._adaptive else None)
         finally:
             self._active = None
-        y_new = result.y  # the whole state array
-        average = ((y_new - np.array(y0)) / result.h).tolist()
-        return IntegrationResult(
-            layout.build(y_new.tolist(), 0),
-            result.h,
-            layout.derivative(average, 0),
-            *self._factors(result),
-        )
+        y_new, h = result.y, result.h  # y: a fresh array, safe to keep
+
+        def derivative() -> Any:
+            return layout.derivative(((y_new - np.array(y0)) / h).tolist(), 0)
+
+        new_value = layout.build(y_new.tolist(), 0)
+        return IntegrationResult._deferred(new_value, h, derivative, self._factors(result))
 
 
 class ClassicalIntegrator(_CompatIntegrator):
