@@ -10,20 +10,29 @@
 3. The same 6-DoF body through the Python path (``RigidBody`` with a Python force
    callback written with the same formulas), per step, as a ratio.
 4. The fixed cost of a warm 1-step ``simulate_compiled`` run.
-5. Cold compile: each of the standard model's two engines (6-DoF, 3-DoF) and the
-   two minimal loops, each in a fresh process with fresh, empty cache folders; then
+5. Cold compile: each of the standard model's two engines (6-DoF, 3-DoF), the
+   engine of the first ``rigidmotion run`` of the built-in example (the scenario
+   model, loaded as the command line loads it) and the two minimal loops, each in a
+   fresh process with fresh, empty cache folders, in wall time and in the child's
+   CPU time (the machines are shared: CPU time is the steadier figure); then
    the warm start of a fresh process (``import + first runs``) on the filled caches,
    against numba's own floor: the first call, in a fresh process, of a trivial
    ``cache=True`` function already in its disk cache (numba initializes its compiler
    target on the first call of any dispatcher, even one loaded from the cache).
 
+6. With ``--cold-profile``: where a cold compile's time goes, from numba's compile
+   events (:mod:`numba.core.event`): CPU seconds per phase (type inference, lowering
+   to LLVM IR, LLVM optimization and machine code, ...) and per compiled function,
+   each exclusive of the functions it compiles in turn.
+
 Timings are medians of interleaved repeats (the machines are shared and loaded).
-Run: ``python benchmarks/bench_compiled.py [--steps N] [--repeats R] [--no-start]``.
+Run: ``python benchmarks/bench_compiled.py [--steps N] [--repeats R] [--no-start] [--cold-profile]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import statistics
@@ -218,50 +227,131 @@ def fixed_cost(repeats: int) -> None:
           "target <= 50 us)")  # fmt: skip
 
 
-_IMPORTS = ("import sys, time; sys.path.insert(0, {here!r}); import numpy as np;"
+# -- cold and warm start (the cold-start section; the per-step sections are above) -------------
+
+_IMPORTS = ("import json, sys, time; sys.path.insert(0, {here!r}); import numpy as np;"
             "from rigidmotion.compiled import StandardModel, simulate_compiled, standard_model;"
-            "import bench_compiled as b; p = b._params(); s = np.array(list(b.STATE));"
-            "t = time.perf_counter();")  # fmt: skip
+            "import bench_compiled as b; p = b._params(); s = np.array(list(b.STATE));")  # fmt: skip
+_RUN_SETUP = ("from rigidmotion.examples import DEFAULT_EXAMPLE, load_example;"
+              "from rigidmotion.simulation.engines import load_engine;"
+              "run = load_example(DEFAULT_EXAMPLE).build();"
+              "plan = run.simulation.choose_engine()[1];")  # fmt: skip
+# name: (set-up, timed code); the timed code is the first call after the imports.
 _COMPILE = {
-    "engine, 6-DoF": "simulate_compiled(standard_model, s, p, 1e-3, method='RK4', dt=1e-4, progress=False)",
-    "engine, 3-DoF": (
-        "simulate_compiled(standard_model, s[:6], p, 1e-3, six_dof=False, method='RK4', dt=1e-4, "
-        "progress=False)"
-    ),
-    "minimal loop, 6-DoF": "b.minimal_rk4(s, 1e-4, 10)",
-    "minimal loop, 3-DoF": "b.minimal_rk4_3dof(s[:6].copy(), 1e-4, 10)",
-}
-_START = ("simulate_compiled(standard_model, s, p, 1.0, method='RK45');"
-          "simulate_compiled(standard_model, s[:6], p, 1.0, six_dof=False, method='RK4',"
-          " dt=0.01)")  # fmt: skip
+    "engine, 6-DoF": ("", "simulate_compiled(standard_model, s, p, 1e-3, method='RK4', dt=1e-4, "
+                          "progress=False)"),
+    "engine, 3-DoF": ("", "simulate_compiled(standard_model, s[:6], p, 1e-3, six_dof=False, method='RK4', "
+                          "dt=1e-4, progress=False)"),
+    # What the first `rigidmotion run` compiles: the CLI's load_engine, then the run itself.
+    "rigidmotion run": (_RUN_SETUP, "load_engine(plan); run.run()"),
+    "minimal loop, 6-DoF": ("", "b.minimal_rk4(s, 1e-4, 10)"),
+    "minimal loop, 3-DoF": ("", "b.minimal_rk4_3dof(s[:6].copy(), 1e-4, 10)"),
+}  # fmt: skip
+_START = ("", "simulate_compiled(standard_model, s, p, 1.0, method='RK45');"
+              "simulate_compiled(standard_model, s[:6], p, 1.0, six_dof=False, method='RK4',"
+              " dt=0.01)")  # fmt: skip
 
 
-def _in_fresh_process(code: str, folder: str) -> float:
+class CompileProfile:
+    """CPU seconds of numba's compile work by phase and by compiled function (``--cold-profile``).
+
+    Listens to numba's compile events (:mod:`numba.core.event`): ``numba:compile``
+    (one dispatcher's compile, nested when compiling a caller compiles a callee),
+    ``numba:run_pass`` (one compiler pass) and ``numba:llvm_lock`` (any LLVM work:
+    parsing IR, optimizing, emitting machine code). Each frame's time excludes the
+    frames nested in it, so the figures add up to the compile time.
+    """
+
+    def __init__(self) -> None:
+        from numba.core import event
+
+        self.stack: list = []
+        self.phase: dict = {}
+        self.function: dict = {}
+        profile = self
+
+        class Frame(event.Listener):
+            def __init__(self, kind: str) -> None:
+                self.kind = kind
+
+            def on_start(self, ev: object) -> None:
+                data = ev.data or {}
+                if self.kind == "compile":
+                    func = getattr(data.get("dispatcher"), "py_func", None)
+                    name = f"{getattr(func, '__module__', '?')}.{getattr(func, '__qualname__', '?')}"
+                else:
+                    name = "LLVM" if self.kind == "llvm" else data.get("name", "?").split(" [")[0]
+                profile.stack.append([self.kind, name, time.process_time(), 0.0])
+
+            def on_end(self, ev: object) -> None:
+                profile._close()
+
+        events = {"compile": "numba:compile", "pass": "numba:run_pass", "llvm": "numba:llvm_lock"}
+        for kind, name in events.items():
+            event.register(name, Frame(kind))
+
+    def _close(self) -> None:
+        kind, name, start, nested = self.stack.pop()
+        spent = time.process_time() - start
+        if self.stack:
+            self.stack[-1][3] += spent
+        own = spent - nested
+        owner = next((f[1] for f in reversed(self.stack) if f[0] == "compile"), name)
+        if kind == "compile":
+            owner, name = name, "numba (other)"
+        self.phase[name] = self.phase.get(name, 0.0) + own
+        self.function[owner] = self.function.get(owner, 0.0) + own
+
+    def summary(self, top: int = 12) -> dict:
+        """The phases and the ``top`` functions, largest first, and the number of functions compiled."""
+        largest = lambda d: sorted(d.items(), key=lambda kv: -kv[1])  # noqa: E731
+        return {"phases": largest(self.phase)[:top], "functions": largest(self.function)[:top],
+                "compiled": len(self.function)}  # fmt: skip
+
+
+def _in_fresh_process(code: tuple, folder: str, profile: bool = False) -> dict:
+    """``{"wall", "cpu"[, "profile"]}`` of ``code`` (set-up, timed) run in a fresh process with the
+    caches in ``folder``."""
     env = dict(os.environ, NUMBA_CACHE_DIR=folder, RIGIDMOTION_CACHE_DIR=folder)
     here = str(Path(__file__).resolve().parent)
-    script = _IMPORTS.format(here=here) + code + "; print(time.perf_counter() - t)"
+    setup, timed = code
+    script = (_IMPORTS.format(here=here) + setup + ("prof = b.CompileProfile();" if profile else "")
+              + "t = time.perf_counter(); c = time.process_time();" + timed
+              + "; out = {'wall': time.perf_counter() - t, 'cpu': time.process_time() - c}"
+              + ("; out['profile'] = prof.summary()" if profile else "")
+              + "; print(json.dumps(out))")  # fmt: skip
     done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
-    return float(done.stdout.split()[-1])
+    return json.loads(done.stdout.splitlines()[-1])
 
 
-def start_times() -> None:
+def start_times(profile: bool = False) -> None:
     """Cold compile of each engine and minimal loop in its own fresh cache; then a warm start."""
     cold = {}
     for name, code in _COMPILE.items():
         with tempfile.TemporaryDirectory() as folder:
-            cold[name] = _in_fresh_process(code, folder)
-    print("cold compile, each in a fresh process with empty caches (first call after the imports):")
+            cold[name] = _in_fresh_process(code, folder, profile=profile)
+    print(f"cold compile, each in a fresh process with empty caches (first call after the imports; "
+          f"load {os.getloadavg()[0]:.1f}):")  # fmt: skip
     for name, seconds in cold.items():
-        print(f"  {name:20s} {seconds:7.2f} s")
-    for kind in ("6-DoF", "3-DoF"):
-        ratio = cold[f"engine, {kind}"] / cold[f"minimal loop, {kind}"]
-        print(f"  {kind} engine / minimal loop: {ratio:6.1f}  (target <= 2)")
+        print(f"  {name:20s} {seconds['wall']:7.2f} s wall {seconds['cpu']:7.2f} s CPU")
+    pairs = {"engine, 6-DoF": "minimal loop, 6-DoF", "engine, 3-DoF": "minimal loop, 3-DoF",
+             "rigidmotion run": "minimal loop, 6-DoF"}  # fmt: skip
+    for engine, minimal in pairs.items():
+        wall, cpu = (cold[engine][k] / cold[minimal][k] for k in ("wall", "cpu"))
+        print(f"  {engine} / {minimal}: {wall:6.1f} wall, {cpu:6.1f} CPU  (target <= 2)")
+    if profile:
+        for name, seconds in cold.items():
+            summary = seconds["profile"]
+            print(f"  where the CPU time of '{name}' goes ({summary['compiled']} functions compiled):")
+            print("    phases:    " + ", ".join(f"{k} {v:.2f}" for k, v in summary["phases"][:6]))
+            functions = ", ".join(f"{k.split('.')[-1]} {v:.2f}" for k, v in summary["functions"][:6])
+            print(f"    functions: {functions}")
     with tempfile.TemporaryDirectory() as folder:
-        first = _in_fresh_process(_START, folder)
+        first = _in_fresh_process(_START, folder)["wall"]
         warm, floor = [], []
         _numba_floor(folder)  # fills the trivial function's cache
         for _ in range(3):  # interleaved: the load of the machine changes between processes
-            warm.append(_in_fresh_process(_START, folder))
+            warm.append(_in_fresh_process(_START, folder)["wall"])
             floor.append(_numba_floor(folder))
     warm_s, floor_s = statistics.median(warm), statistics.median(floor)
     print("start of a fresh process (first 6-DoF RK45 and 3-DoF RK4 runs, after the imports):")
@@ -292,11 +382,13 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=50_000)
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--no-start", action="store_true", help="skip the cold/warm start measurement")
+    parser.add_argument("--cold-profile", action="store_true",
+                        help="say where each cold compile's CPU time goes (numba's events)")  # fmt: skip
     args = parser.parse_args()
     single_body(args.steps, args.repeats)
     fixed_cost(args.repeats)
     if not args.no_start:
-        start_times()
+        start_times(profile=args.cold_profile)
 
 
 if __name__ == "__main__":

@@ -15,8 +15,11 @@ file of the *compiled* function changes, not when a function it inlines does.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import inspect
 import math
+from collections.abc import Iterator
 from typing import Any
 
 from ..errors import RigidMotionError
@@ -24,11 +27,14 @@ from ..errors import RigidMotionError
 try:
     import numba
     import numpy as np
+    from numba.core import types
+    from numba.core.errors import TypingError
+    from numba.core.registry import CPUDispatcher
     from numba.extending import overload, register_jitable
 except ImportError:  # pragma: no cover - exercised only without numba
     numba = None
 
-__all__ = ["HAVE_NUMBA", "njit", "plain_modules", "require_numba"]
+__all__ = ["HAVE_NUMBA", "engine_module", "njit", "plain_modules", "require_numba"]
 
 HAVE_NUMBA = numba is not None
 
@@ -39,12 +45,89 @@ def require_numba() -> None:
         raise RigidMotionError("the compiled engine needs numba: pip install 'rigidmotion[compiled]'")
 
 
-def njit(*args: Any, **kwargs: Any) -> Any:
-    """``numba.njit`` with ``cache=True`` (and ``error_model='numpy'``: no ZeroDivision checks)."""
+if HAVE_NUMBA:
+
+    class _Dispatcher(CPUDispatcher):
+        """numba's CPU dispatcher, except that a call from compiled code is typed on plain types first.
+
+        numba types a constant argument of a call between jitted functions as its value
+        (``Literal[int](27)``) and compiles one copy of the callee per value: measured
+        on the standard model's cold compile, 11 copies of ``models._table`` (one per
+        table slot and column) and two of ``evaluate``, ``push`` and ``grow`` (row 0 or
+        1), about 3 of its 40 CPU seconds. Typed as ``int64``, each is compiled once;
+        a callee that needs the value (a literal tuple index, ``numba.literally``)
+        fails to type on the plain types and is typed on the literals, as numba does.
+        """
+
+        def get_call_template(self, args: Any, kws: Any) -> Any:
+            plain = tuple(types.unliteral(a) for a in args)
+            plain_kws = {k: types.unliteral(v) for k, v in kws.items()}
+            if plain != tuple(args) or plain_kws != kws:
+                try:
+                    return super().get_call_template(plain, plain_kws)
+                except TypingError:
+                    pass
+            return super().get_call_template(args, kws)
+
+    class _InternalDispatcher(_Dispatcher):
+        """A dispatcher compiled without entry wrappers: compiled code calls it, Python cannot."""
+
+        def __call__(self, *args: Any, **kwargs: Any) -> Any:
+            raise RigidMotionError(
+                f"{self.py_func.__module__}.{self.py_func.__qualname__} has no Python entry (only compiled "
+                "code calls it); call the engine's entry points"
+            )
+
+
+# (module name, entry point names) of the engine module being imported (see engine_module).
+_ENGINE: contextvars.ContextVar[tuple[str, frozenset[str]] | None] = contextvars.ContextVar(
+    "rigidmotion_engine_module", default=None
+)
+
+
+@contextlib.contextmanager
+def engine_module(name: str, entry_points: Any) -> Iterator[None]:
+    """While importing the module ``name``, its functions other than ``entry_points`` get no entry wrappers.
+
+    numba builds a Python and a C entry wrapper for every function it compiles
+    (boxing and unboxing each argument, records of arrays included), and then
+    optimizes and emits them again inside every caller they are linked into; the
+    functions of an engine module other than its entry points are called only from
+    compiled code, so :func:`njit` compiles them without (a call from Python raises
+    instead of reaching the missing wrapper).
+    """
+    token = _ENGINE.set((name, frozenset(entry_points)))
+    try:
+        yield
+    finally:
+        _ENGINE.reset(token)
+
+
+def njit(function: Any = None, **options: Any) -> Any:
+    """``numba.njit`` with ``cache=True`` and ``error_model='numpy'`` (no ZeroDivision checks).
+
+    The dispatcher compiles one copy of a callee per argument type, not per constant
+    value (see :class:`_Dispatcher`); inside :func:`engine_module`, the module's
+    internal functions get no entry wrappers.
+    """
     require_numba()
-    kwargs.setdefault("cache", True)
-    kwargs.setdefault("error_model", "numpy")
-    return numba.njit(*args, **kwargs)
+    cache = options.pop("cache", True)
+    options.setdefault("error_model", "numpy")
+    options["nopython"] = True
+
+    def decorate(func: Any) -> Any:
+        if numba.config.DISABLE_JIT:
+            return func
+        engine = _ENGINE.get()
+        internal = engine is not None and func.__module__ == engine[0] and func.__name__ not in engine[1]
+        kind = _InternalDispatcher if internal else _Dispatcher
+        targetoptions = dict(options, no_cpython_wrapper=True, no_cfunc_wrapper=True) if internal else options
+        dispatcher = kind(py_func=func, locals={}, targetoptions=targetoptions)
+        if cache:
+            dispatcher.enable_caching()
+        return dispatcher
+
+    return decorate if function is None else decorate(function)
 
 
 # The plain-float functions compiled into models: (module, names). A module with no

@@ -33,7 +33,7 @@ from types import ModuleType
 from typing import Any
 
 from ..errors import InvalidTypeError, InvalidValueError, RigidMotionError
-from ._jit import plain_modules, require_numba
+from ._jit import engine_module, plain_modules, require_numba
 
 __all__ = [
     "MODEL_OUTPUTS", "STATUS", "cache_folder", "engine_source", "forget_engines", "make_engine",
@@ -56,6 +56,8 @@ _MARKERS = {
     "six_dof": "six_dof = True  # @six_dof",
 }
 _KEY_LINE = "# rigidmotion engine key: "
+#: The engine module's functions that Python calls; the others are compiled without entry wrappers.
+ENTRY_POINTS = ("integrate", "integrate_batch")
 _ENGINES: dict[tuple[Any, Any, bool], ModuleType] = {}
 _READY: set[tuple[tuple[Any, Any, bool], str]] = set()  # (memo, entry) announced or known compiled
 # Seconds a cold compile of one engine takes on the reference machine (benchmarks/bench_compiled.py:
@@ -172,7 +174,7 @@ def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool
     if engine is None:
         engine = _load(model, six_dof, probes)
         _ENGINES[memo] = engine
-    if entry not in ("integrate", "integrate_batch"):
+    if entry not in ENTRY_POINTS:
         raise InvalidValueError(f"entry must be 'integrate' or 'integrate_batch', got {entry!r}")
     dispatcher = getattr(engine, entry)
     if progress and not dispatcher.overloads and not _on_disk(dispatcher, engine.__name__, cache_folder()):
@@ -194,7 +196,8 @@ def _load(model: Any, six_dof: bool, probes: Any) -> ModuleType:
     spec = importlib.util.spec_from_file_location(stem, path)
     engine = importlib.util.module_from_spec(spec)
     sys.modules[stem] = engine
-    spec.loader.exec_module(engine)
+    with engine_module(stem, ENTRY_POINTS):  # the loop's other functions get no Python entry wrappers
+        spec.loader.exec_module(engine)
     return engine
 
 

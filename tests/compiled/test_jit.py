@@ -1,0 +1,90 @@
+"""The compiled engine's dispatchers: one copy of a callee per argument type, not per constant
+value; an engine module's internal functions have no Python entry and say so when called."""
+
+from __future__ import annotations
+
+import sys
+import types
+
+import pytest
+
+pytest.importorskip("numba")
+
+from rigidmotion.compiled import engine
+from rigidmotion.compiled._jit import engine_module, njit
+from rigidmotion.errors import RigidMotionError
+
+from .user_models import spring
+
+# cache=False throughout: these small functions are compiled in memory, never into a cache folder.
+
+
+@njit(cache=False)
+def _scaled(x, k):
+    return x * k
+
+
+@njit(cache=False)
+def _two_constants(x):
+    return _scaled(x, 2) + _scaled(x, 3)
+
+
+@njit(cache=False)
+def _item(pair, k):
+    return pair[k]  # a heterogeneous tuple: the index must be a compile-time literal
+
+
+@njit(cache=False)
+def _both_items(x):
+    return _item((x, 2), 0) + _item((x, 2), 1)
+
+
+def test_constant_arguments_compile_one_copy() -> None:
+    # numba alone types the constants 2 and 3 as Literal[int](2) and Literal[int](3): two copies.
+    assert _two_constants(1.5) == 1.5 * 2 + 1.5 * 3
+    assert [str(sig) for sig in _scaled.signatures] == ["(float64, int64)"]
+
+
+def test_a_callee_that_needs_the_literal_still_gets_it() -> None:
+    assert _both_items(1.5) == 3.5
+    assert len(_item.signatures) == 2  # one per literal index, as numba types it
+
+
+_FAKE_ENGINE = """
+from rigidmotion.compiled._jit import njit
+
+
+@njit(cache=False)
+def helper(x):
+    return x + 1.0
+
+
+@njit(cache=False)
+def entry(x):
+    return 2.0 * helper(x)
+"""
+
+
+def test_internal_functions_have_no_python_entry() -> None:
+    name = "rm_test_fake_engine"
+    module = types.ModuleType(name)
+    sys.modules[name] = module
+    try:
+        with engine_module(name, ("entry",)):
+            exec(compile(_FAKE_ENGINE, name, "exec"), module.__dict__)  # our own source, as the engine loader
+        assert module.entry(1.0) == 4.0  # compiled code calls the helper
+        assert module.helper.targetoptions["no_cpython_wrapper"] is True
+        assert "no_cpython_wrapper" not in module.entry.targetoptions
+        with pytest.raises(RigidMotionError, match=r"rm_test_fake_engine\.helper has no Python entry"):
+            module.helper(1.0)  # without the guard, numba would jump into the missing wrapper
+    finally:
+        del sys.modules[name]
+
+
+def test_engine_internals_have_no_python_entry() -> None:
+    module = engine.make_engine(spring, False, progress=False)
+    for name in engine.ENTRY_POINTS:
+        assert "no_cpython_wrapper" not in getattr(module, name).targetoptions
+    assert module.after_step.targetoptions["no_cpython_wrapper"] is True
+    with pytest.raises(RigidMotionError, match="has no Python entry"):
+        module.after_step()
