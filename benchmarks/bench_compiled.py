@@ -26,7 +26,8 @@
    each exclusive of the functions it compiles in turn.
 
 Timings are medians of interleaved repeats (the machines are shared and loaded).
-Run: ``python benchmarks/bench_compiled.py [--steps N] [--repeats R] [--no-start] [--cold-profile]``.
+Run: ``python benchmarks/bench_compiled.py [--steps N] [--repeats R] [--no-start | --start-only]
+[--cold-profile]``.
 """
 
 from __future__ import annotations
@@ -384,9 +385,11 @@ def main() -> None:
     parser.add_argument("--no-start", action="store_true", help="skip the cold/warm start measurement")
     parser.add_argument("--cold-profile", action="store_true",
                         help="say where each cold compile's CPU time goes (numba's events)")  # fmt: skip
+    parser.add_argument("--start-only", action="store_true", help="only the cold/warm start measurement")
     args = parser.parse_args()
-    single_body(args.steps, args.repeats)
-    fixed_cost(args.repeats)
+    if not args.start_only:
+        single_body(args.steps, args.repeats)
+        fixed_cost(args.repeats)
     if not args.no_start:
         start_times(profile=args.cold_profile)
 
