@@ -10,7 +10,7 @@ pytest.importorskip("pyarrow")
 
 from rigidmotion.examples import load_example
 from rigidmotion.montecarlo import ChunkTask, Normal, Uniform, read_results, run_chunk, run_ensemble
-from rigidmotion.montecarlo.chunks import run_scenarios
+from rigidmotion.montecarlo.chunks import run_scenarios, validated_scenario
 from rigidmotion.montecarlo.ensemble import snapshot
 from rigidmotion.montecarlo.fingerprint import scenario_files
 from rigidmotion.montecarlo.plan import dispersion_plan
@@ -52,7 +52,7 @@ def _rows(scenario: Scenario, dispersions: dict, indices: range, plan) -> list[d
 
 def test_planned_rows_are_the_full_paths_rows_bit_for_bit() -> None:
     scenario = _snapshot()
-    plan, why = dispersion_plan(scenario, DISPERSIONS, "test")
+    plan, why = dispersion_plan(scenario, DISPERSIONS, "test-1")
     assert plan is not None, why
     assert plan.state_from_initial and plan.mass_region is not None and plan.rebuild_environment
     assert {t.path for t in plan.targets if t.copies} >= {"environment.wind.velocities.2.0", "forces.3.cmq"}
@@ -70,7 +70,7 @@ def test_out_of_range_and_unphysical_draws_get_the_full_validations_error() -> N
         "body.inertia.2": Uniform(12.0, 12.8),  # I1 + I2 >= I3 = 12.4 (physics check): half fail it
         "initial.position.2": Uniform(-0.5, 1.5),  # a start below the ground (physics check)
     }
-    plan, why = dispersion_plan(scenario, dispersions, "test")
+    plan, why = dispersion_plan(scenario, dispersions, "test-2")
     assert plan is not None, why
     planned = _rows(scenario, dispersions, range(24), plan)
     full = _rows(scenario, dispersions, range(24), None)
@@ -85,7 +85,7 @@ def test_out_of_range_and_unphysical_draws_get_the_full_validations_error() -> N
 def test_draws_the_plan_cannot_map_take_the_full_path(path, tmp_path) -> None:
     scenario = _snapshot()
     dispersions = {"body.mass": Normal(0.1), path: Normal(0.0)}  # the nominal value itself
-    plan, why = dispersion_plan(scenario, dispersions, "test")
+    plan, why = dispersion_plan(scenario, dispersions, "test-3")
     assert plan is None and why.startswith(f"{path}: ")  # the loop options, t0; an integer key
     out = run_ensemble(scenario, dispersions, 2, 0, tmp_path / "mc.parquet", executor="inprocess")
     rows = read_results(out)
@@ -141,11 +141,47 @@ def test_a_3dof_burning_mass_is_mapped_and_other_formulas_are_not() -> None:
     scenario = parse_scenario(BOOSTED_THROW, "boost.toml")
     dispersions = {"body.mass": Normal(0.1), "forces.0.propellant_mass": Normal(0.02),
                    "forces.0.ignition_time": Uniform(0.0, 0.5), "forces.1.cd": Normal(0.05)}  # fmt: skip
-    plan, why = dispersion_plan(scenario, dispersions, "test")
+    plan, why = dispersion_plan(scenario, dispersions, "test-4")
     assert plan is not None and plan.mass_region is not None, why  # the point mass of a burning motor
     assert _rows(scenario, dispersions, range(6), plan) == _rows(scenario, dispersions, range(6), None)
     # The gas constants give the density (p / (R T)) and a thrust entry the impulse table: no plan.
     for path in ("environment.atmosphere.temperature", "forces.0.thrust.2"):
-        plan, why = dispersion_plan(scenario, {path: Normal(0.1)}, "test")
+        plan, why = dispersion_plan(scenario, {path: Normal(0.1)}, "test-5")
         assert plan is None
         assert why == f"{path}: packed into the parameters through a formula the plan does not rebuild"
+
+
+def test_a_worker_does_not_reuse_another_scenarios_nominal_run_under_the_same_token() -> None:
+    # The token is the caller's: two plans that share one (here the rocket, and the rocket
+    # stopped at 20 s) must each fly their own nominal loop options and events, not the first's.
+    scenario = _snapshot()
+    data = copy.deepcopy(scenario.data)
+    data["end"]["t_end"] = 20.0
+    short = validated_scenario(data, scenario.source)
+    dispersions = {"body.mass": Normal(0.1)}
+    first, why = dispersion_plan(scenario, dispersions, "shared")
+    second, why2 = dispersion_plan(short, dispersions, "shared")
+    assert first is not None and second is not None, (why, why2)
+    assert {r["status"] for r in _rows(scenario, dispersions, range(2), first)} == {"ok"}
+    planned = _rows(short, dispersions, range(2), second)
+    assert planned == _rows(short, dispersions, range(2), None)
+    assert {r["reason"] for r in planned} == {"end_time"}
+
+
+def test_a_custom_samplers_non_float_draw_gets_the_full_paths_verdict() -> None:
+    # The schema wants a number: the full path refuses an np.int64 draw ("expected a number"),
+    # so the plan must not map it (rows equal, whatever the verdict).
+    import numpy as np
+
+    from rigidmotion.montecarlo.dispersions import Dispersion
+
+    class IntegerDraw(Normal):
+        def sample(self, rng, nominal):  # type: ignore[no-untyped-def]
+            return np.int64(round(super().sample(rng, nominal)))
+
+    scenario = _snapshot()
+    dispersions = {"body.mass": IntegerDraw(1.0)}
+    assert issubclass(IntegerDraw, Dispersion)
+    plan, why = dispersion_plan(scenario, dispersions, "integer-draw")
+    assert plan is not None, why
+    assert _rows(scenario, dispersions, range(3), plan) == _rows(scenario, dispersions, range(3), None)

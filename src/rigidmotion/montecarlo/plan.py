@@ -132,7 +132,9 @@ class DispersionPlan:
         from ..scenario.build import initial_state
         from ..scenario.checks import check_semantics
 
-        if not all(t.within(values[t.path]) for t in self.targets):
+        # A custom sampler's non-float (np.int64, Fraction ...) or non-finite value goes to
+        # the full path, whose schema check decides it, as it would for a run alone.
+        if not all(type(v := values[t.path]) is float and v - v == 0.0 and t.within(v) for t in self.targets):
             return None
         run_data = with_values(data, values)
         resources, problems = check_semantics(run_data, source, set())

@@ -12,6 +12,7 @@ on the Python path as a single run does.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 from typing import Any
 
@@ -30,6 +31,13 @@ class _Nominal:
     arguments: dict[str, Any]
     t_end: float
     altitude: Any
+    data: dict[str, Any]  # the nominal scenario data and parameters it was built from
+    params: np.ndarray
+
+    def serves(self, task: Any) -> bool:
+        """Whether this nominal run is ``task``'s: its data (the loop options, events, end)
+        and its plan's parameters (the files read), not only a token that a caller chose."""
+        return self.data == task.data and np.array_equal(self.params, task.plan.params)
 
 
 _NOMINAL: dict[str, _Nominal] = {}
@@ -40,13 +48,14 @@ def _nominal(task: Any) -> _Nominal:
     from .chunks import validated_scenario
 
     found = _NOMINAL.get(task.plan.token)
-    if found is None:
+    if found is None or not found.serves(task):
         scenario = validated_scenario(task.data, task.source, list(task.dispersions))
         run = scenario.build()
         run.simulation.record_steps = False  # a row uses the located events and the end only
         _, plan = run.simulation.choose_engine()
         found = _Nominal(plan, compiled_arguments(run.simulation, plan), run.simulation.t_end,
-                         scenario.environment().altitude)  # fmt: skip
+                         scenario.environment().altitude, copy.deepcopy(task.data),
+                         task.plan.params.copy())  # fmt: skip
         _NOMINAL.clear()  # a worker serves one ensemble at a time
         _NOMINAL[task.plan.token] = found
     return found
