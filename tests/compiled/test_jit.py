@@ -10,6 +10,8 @@ import pytest
 
 pytest.importorskip("numba")
 
+from numba import literally
+
 from rigidmotion.compiled import engine
 from rigidmotion.compiled._jit import engine_module, njit
 from rigidmotion.errors import RigidMotionError
@@ -48,6 +50,21 @@ def test_constant_arguments_compile_one_copy() -> None:
 def test_a_callee_that_needs_the_literal_still_gets_it() -> None:
     assert _both_items(1.5) == 3.5
     assert len(_item.signatures) == 2  # one per literal index, as numba types it
+
+
+@njit(cache=False)
+def _wants_literal(n):
+    return literally(n)
+
+
+@njit(cache=False)
+def _calls_literally():
+    return _wants_literal(3)
+
+
+def test_a_callee_that_asks_for_the_literal_with_literally_gets_it() -> None:
+    # numba.literally raises ForceLiteralArg on the plain types: the literal typing follows.
+    assert _calls_literally() == 3
 
 
 _FAKE_ENGINE = """

@@ -28,7 +28,7 @@ try:
     import numba
     import numpy as np
     from numba.core import types
-    from numba.core.errors import TypingError
+    from numba.core.errors import ForceLiteralArg, TypingError
     from numba.core.registry import CPUDispatcher
     from numba.extending import overload, register_jitable
 except ImportError:  # pragma: no cover - exercised only without numba
@@ -65,7 +65,7 @@ if HAVE_NUMBA:
             if plain != tuple(args) or plain_kws != kws:
                 try:
                     return super().get_call_template(plain, plain_kws)
-                except TypingError:
+                except (TypingError, ForceLiteralArg):  # numba.literally asks for the literal
                     pass
             return super().get_call_template(args, kws)
 
