@@ -51,7 +51,10 @@ cross-flow::
 ``f = +x``, ``p = -z``, ``s = -y``, which gives ``alpha = atan2(w, u)`` and
 ``beta = atan2(v, u)`` for body velocity components ``(u, v, w)`` relative to the
 air. (This sideslip is the planar angle; it equals ``asin(v/V)`` only at zero
-angle of attack.)
+angle of attack.) :func:`aircraft_angles` gives the aircraft data's own pair,
+``alpha = atan2(w, u)`` and ``beta = asin(v / V)``, and :func:`equivalent_airspeed`
+``V sqrt(rho / rho0)``: plain floats, for the F-16 of :mod:`rigidmotion.verify` on both
+engines.
 
 Registry
 --------
@@ -78,17 +81,20 @@ __all__ = [
     "AERO_PARAMETERS",
     "AIRCRAFT_AXES",
     "MAPLEAF_AXES",
+    "SEA_LEVEL_DENSITY",
     "BodyAxes",
     "aero_parameter",
     "aero_parameters",
     "air_speed",
     "air_velocity_body",
     "air_velocity_global",
+    "aircraft_angles",
     "airspeed",
     "altitude",
     "angle_of_attack",
     "dynamic_pressure",
     "dynamic_pressure_of",
+    "equivalent_airspeed",
     "mach_number",
     "plane_angle",
     "prandtl_glauert_factor",
@@ -149,6 +155,9 @@ class BodyAxes:
                     f"orthogonal (|cos| = {abs(units[i].dot(units[j])):.3g})"
                 )
 
+
+SEA_LEVEL_DENSITY = 1.225
+"""USSA76 sea-level density, kg/m^3 (the reference of the equivalent airspeed)."""
 
 MAPLEAF_AXES = BodyAxes(Vector(0.0, 0.0, 1.0), Vector(1.0, 0.0, 0.0), Vector(0.0, -1.0, 0.0))
 """Rocket axes as in MAPLEAF: nose along body +z; AOA from +x, sideslip from -y."""
@@ -228,6 +237,28 @@ def air_speed(vx: float, vy: float, vz: float, wx: float, wy: float, wz: float) 
 def dynamic_pressure_of(density: float, speed: float) -> float:
     """``rho V^2 / 2``, Pa (plain floats; the formula of :func:`dynamic_pressure`)."""
     return 0.5 * density * speed * speed
+
+
+def aircraft_angles(u: float, v: float, w: float, speed: float) -> tuple[float, float]:
+    """``(alpha, beta) = (atan2(w, u), asin(v / V))``, rad (plain floats), of the body's velocity
+    ``(u, v, w)`` relative to the air in aircraft axes (x forward, y right, z down), ``V = speed``.
+
+    Stevens & Lewis, *Aircraft Control and Simulation*, 2nd ed., eq. 2.3-6 (the angles of the
+    F-16 data), AIAA S-119's ``angleOfSideslip``; ``v / V`` is clamped to [-1, 1] against the
+    rounding of ``V``. Zero airspeed gives ``(0, 0)``, as every angle of this module.
+
+    >>> [round(math.degrees(a), 12) for a in aircraft_angles(1.0, 1.0, 0.0, math.sqrt(2.0))]
+    [0.0, 45.0]
+    """
+    if speed == 0.0:
+        return 0.0, 0.0
+    return _atan2(w, u), math.asin(max(-1.0, min(1.0, v / speed)))
+
+
+def equivalent_airspeed(speed: float, density: float) -> float:
+    """``V sqrt(rho / rho0)`` (m/s, plain floats) with USSA76's sea-level density ``rho0``
+    (:data:`SEA_LEVEL_DENSITY`): the airspeed at sea level of the same dynamic pressure."""
+    return speed * math.sqrt(density / SEA_LEVEL_DENSITY)
 
 
 def plane_angle(u_forward: float, u_axis: float) -> float:

@@ -91,7 +91,16 @@ class MaxStepsError(IntegrationError):
 
 
 class ModelFaultError(IntegrationError):
-    """A compiled model reported a fault (e.g. a state outside a table whose policy is "raise")."""
+    """A compiled model reported a fault (e.g. a state outside a table whose policy is "raise").
+
+    ``code`` is the model's fault code and ``t`` the time of the stage that reported it (s),
+    when known (None otherwise), so that a caller can raise its own error for a code it defines.
+    """
+
+    def __init__(self, *args: object, code: float | None = None, t: float | None = None) -> None:
+        super().__init__(*args)
+        self.code = code
+        self.t = t
 
 
 class StiffnessError(MaxStepsError):

@@ -19,7 +19,7 @@ from ._validation import finite_float
 from .errors import InvalidTypeError, InvalidValueError, NonFiniteError
 from .vector import Vector, as_vector
 
-__all__ = ["Quaternion"]
+__all__ = ["Quaternion", "quaternion_multiply", "quaternion_rotate", "quaternion_to_euler"]
 
 _new = tuple.__new__
 _sqrt = math.sqrt
@@ -86,6 +86,59 @@ def quaternion_rotate(
         vy + k * (w * cy + z * cx - x * cz),
         vz + k * (w * cz + x * cy - y * cx),
     )
+
+
+def quaternion_multiply(
+    aw: float, ax: float, ay: float, az: float, bw: float, bx: float, by: float, bz: float
+) -> tuple[float, float, float, float]:
+    """The Hamilton product ``a * b`` (``b`` acts on vectors first), plain floats (``Quaternion.__mul__``)."""
+    return (
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    )
+
+
+def quaternion_to_euler(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:
+    """``(roll, pitch, yaw)`` (rad) of ``q = Rz(yaw) Ry(pitch) Rx(roll)``, plain floats (the formula of
+    :meth:`Quaternion.to_euler`).
+
+    Pitch is in [-pi/2, pi/2], roll and yaw in (-pi, pi]. At gimbal lock (pitch = +-pi/2)
+    roll is set to 0 and yaw carries the whole rotation about the vertical: within
+    ``4 eps`` of it the sum (or difference) of roll and yaw is round-off noise, and
+    setting roll to 0 changes the rotation by at most about 4 times that.
+
+    ``q`` should be a unit quaternion; one with ``|q.q - 1| > 4 eps`` (beyond the
+    rounding of a normalized one, see :meth:`Quaternion.unit`) is divided by
+    ``sqrt(q.q)`` first. :meth:`Quaternion.to_euler` passes :meth:`Quaternion.unit`,
+    which this leaves as it is; the zero quaternion is the caller's to refuse.
+
+    The angles come from half-angle sums, which stay accurate to round-off next to
+    gimbal lock (the rotation they rebuild matches ``q`` to a few ulps). With ``a, b, c``
+    half the roll, pitch and yaw: ``w + y = (cos b + sin b) cos(a - c)``, ``x - z =
+    (cos b + sin b) sin(a - c)``, ``w - y = (cos b - sin b) cos(a + c)`` and ``x + z =
+    (cos b - sin b) sin(a + c)``; this is the z-y-x case of Bernardes & Viollet,
+    "Quaternion to Euler angles conversion: a direct, general and computationally
+    efficient method", PLoS ONE 17(11), 2022.
+
+    >>> [round(a, 12) for a in quaternion_to_euler(2.0, 0.0, 0.0, 0.0)]
+    [0.0, 0.0, 0.0]
+    """
+    n2 = w * w + x * x + y * y + z * z
+    if abs(n2 - 1.0) > _UNIT_TOLERANCE:
+        n = _sqrt(n2)
+        w, x, y, z = w / n, x / n, y / n, z / n
+    plus = math.hypot(w + y, x - z)  # cos b + sin b >= 0
+    minus = math.hypot(w - y, x + z)  # cos b - sin b >= 0
+    pitch = _atan2(2.0 * (w * y - x * z), plus * minus)
+    if minus <= _GIMBAL_LOCK_TOLERANCE:  # pitch = +pi/2: only yaw - roll is defined
+        return 0.0, pitch, _wrap_angle(-2.0 * _atan2(x - z, w + y))
+    if plus <= _GIMBAL_LOCK_TOLERANCE:  # pitch = -pi/2: only yaw + roll is defined
+        return 0.0, pitch, _wrap_angle(2.0 * _atan2(x + z, w - y))
+    half_sum = _atan2(x + z, w - y)
+    half_difference = _atan2(x - z, w + y)
+    return _wrap_angle(half_sum + half_difference), pitch, _wrap_angle(half_sum - half_difference)
 
 
 class Quaternion(tuple):
@@ -287,15 +340,7 @@ class Quaternion(tuple):
         if isinstance(other, Quaternion):
             aw, ax, ay, az = self
             bw, bx, by, bz = other
-            return _new(
-                Quaternion,
-                (
-                    aw * bw - ax * bx - ay * by - az * bz,
-                    aw * bx + ax * bw + ay * bz - az * by,
-                    aw * by - ax * bz + ay * bw + az * bx,
-                    aw * bz + ax * by - ay * bx + az * bw,
-                ),
-            )
+            return _new(Quaternion, quaternion_multiply(aw, ax, ay, az, bw, bx, by, bz))
         if _is_scalar(other):
             s = self._finite_scale(other)
             return _new(Quaternion, (self[0] * s, self[1] * s, self[2] * s, self[3] * s))
@@ -473,36 +518,15 @@ class Quaternion(tuple):
     def to_euler(self) -> tuple[float, float, float]:
         """``(roll, pitch, yaw)`` in radians with ``self = Rz(yaw) Ry(pitch) Rx(roll)``.
 
-        Pitch is in [-pi/2, pi/2], roll and yaw in (-pi, pi]. At gimbal lock
-        (pitch = +-pi/2) roll is set to 0 and yaw carries the whole rotation about
-        the vertical. The quaternion is normalized first (without changing ``self``).
-
-        The angles come from half-angle sums, which stay accurate to round-off next
-        to gimbal lock (the rotation they rebuild matches ``self`` to a few ulps).
-        With ``a, b, c`` half the roll, pitch and yaw: ``w + y = (cos b + sin b)
-        cos(a - c)``, ``x - z = (cos b + sin b) sin(a - c)``, ``w - y = (cos b - sin b)
-        cos(a + c)`` and ``x + z = (cos b - sin b) sin(a + c)``; this is the z-y-x
-        case of Bernardes & Viollet, "Quaternion to Euler angles conversion: a direct,
-        general and computationally efficient method", PLoS ONE 17(11), 2022.
+        Pitch is in [-pi/2, pi/2], roll and yaw in (-pi, pi]; at gimbal lock roll is 0.
+        The quaternion is normalized first (:meth:`unit`, without changing ``self``); the
+        angles are :func:`quaternion_to_euler`'s (its notes give the method).
 
         >>> [round(math.degrees(a), 9) for a in Quaternion.from_euler(0.1, 0.2, 0.3).to_euler()]
         [5.729577951, 11.459155903, 17.188733854]
         """
         w, x, y, z = self.unit()
-        plus = math.hypot(w + y, x - z)  # cos b + sin b >= 0
-        minus = math.hypot(w - y, x + z)  # cos b - sin b >= 0
-        pitch = _atan2(2.0 * (w * y - x * z), plus * minus)
-        if minus <= _GIMBAL_LOCK_TOLERANCE:  # pitch = +pi/2: only yaw - roll is defined
-            return 0.0, pitch, _wrap_angle(-2.0 * _atan2(x - z, w + y))
-        if plus <= _GIMBAL_LOCK_TOLERANCE:  # pitch = -pi/2: only yaw + roll is defined
-            return 0.0, pitch, _wrap_angle(2.0 * _atan2(x + z, w - y))
-        half_sum = _atan2(x + z, w - y)
-        half_difference = _atan2(x - z, w + y)
-        return (
-            _wrap_angle(half_sum + half_difference),
-            pitch,
-            _wrap_angle(half_sum - half_difference),
-        )
+        return quaternion_to_euler(w, x, y, z)
 
     # ------------------------------------------------------------------ Lie group
     def log(self) -> Quaternion:

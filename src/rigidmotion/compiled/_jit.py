@@ -139,8 +139,14 @@ _PLAIN = (
     ("rigidmotion.integrate.control", ()),
     ("rigidmotion.bodies.layout", ()),
     ("rigidmotion.vector", ("vector_angle", "_rescaled", "_difference_of_products")),
-    ("rigidmotion.quaternion", ("quaternion_rotate",)),
-    ("rigidmotion.aero", ("air_speed", "dynamic_pressure_of", "plane_angle", "total_angle")),
+    ("rigidmotion.quaternion", ("quaternion_rotate", "quaternion_multiply", "quaternion_to_euler",
+                                "_wrap_angle")),
+    ("rigidmotion.earth.frames", ("ecef_to_eci_rotation", "rotate_eci_to_ecef", "rotate_ecef_to_eci",
+                                  "ned_to_ecef_rotation")),
+    ("rigidmotion.earth.geodetic", ("vermeille", "latitude_altitude")),
+    ("rigidmotion.earth.navigation", ("rhumb_line_offset",)),
+    ("rigidmotion.aero", ("air_speed", "dynamic_pressure_of", "plane_angle", "total_angle", "aircraft_angles",
+                          "equivalent_airspeed")),
     ("rigidmotion.interpolation", ("segment_weights",)),
     ("rigidmotion.environment.gravity", ("point_mass_acceleration", "j2_acceleration")),
     ("rigidmotion.environment.conditions", ("flat_earth_altitude", "spherical_earth_altitude")),
@@ -193,6 +199,13 @@ def _register() -> None:
                 if h >= base:
                     b += 1
             return b
+
+        return impl
+
+    @overload(math.cbrt, jit_options={"cache": True})
+    def _cbrt(x: Any) -> Any:
+        def impl(x: Any) -> Any:  # numba has no math.cbrt; np.cbrt is the same libm cbrt, bit for bit
+            return np.cbrt(x)
 
         return impl
 

@@ -109,7 +109,8 @@ def raise_failure(info: np.ndarray, options: RunOptions) -> None:
         )
     code = info[5]
     meaning = " (outside a table whose policy is raise)" if code == 1.0 else ""
-    raise ModelFaultError(f"the compiled model reported fault code {code:g}{meaning} at t={t!r}")
+    message = f"the compiled model reported fault code {code:g}{meaning} at t={t!r}"
+    raise ModelFaultError(message, code=float(code), t=t)
 
 
 def simulate_compiled(model: Any, state: Any, params: Any, t_end: float, *, probes: Any = None,

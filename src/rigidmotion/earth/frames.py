@@ -25,7 +25,11 @@ Conventions
 
 The scalar functions take and return :class:`~rigidmotion.vector.Vector` and
 :class:`~rigidmotion.quaternion.Quaternion`; the ``*_array`` functions take NumPy
-arrays of shape ``(..., 3)`` (and ``t`` broadcasting against ``(...)``).
+arrays of shape ``(..., 3)`` (and ``t`` broadcasting against ``(...)``). Their formulas
+are the plain-float functions :func:`ecef_to_eci_rotation`, :func:`rotate_eci_to_ecef`,
+:func:`rotate_ecef_to_eci` and :func:`ned_to_ecef_rotation` (floats in, tuples of floats
+out, no validation), one definition each, which compiled code calls too
+(:mod:`rigidmotion.compiled`, the compiled F-16 of :mod:`rigidmotion.verify.compiled_f16`).
 """
 
 from __future__ import annotations
@@ -47,17 +51,52 @@ __all__ = [
     "ecef_to_eci",
     "ecef_to_eci_array",
     "ecef_to_eci_quaternion",
+    "ecef_to_eci_rotation",
     "eci_to_ecef",
     "eci_to_ecef_array",
     "inertial_velocity",
     "ned_to_ecef_matrix",
     "ned_to_ecef_quaternion",
+    "ned_to_ecef_rotation",
+    "rotate_ecef_to_eci",
+    "rotate_eci_to_ecef",
 ]
 
 _new = tuple.__new__
 _sin = math.sin
 _cos = math.cos
 _HALF_PI = 0.5 * math.pi
+
+
+def ecef_to_eci_rotation(angle: float) -> tuple[float, float, float, float]:
+    """The quaternion ``Rz(angle)`` (ECEF -> ECI when ``angle = rotation_rate * t``), plain floats."""
+    half = 0.5 * angle
+    return _cos(half), 0.0, 0.0, _sin(half)
+
+
+def rotate_eci_to_ecef(angle: float, x: float, y: float, z: float) -> tuple[float, float, float]:
+    """ECEF components of the ECI vector ``(x, y, z)``, ``Rz(-angle)``, plain floats."""
+    c, s = _cos(angle), _sin(angle)
+    return c * x + s * y, c * y - s * x, z
+
+
+def rotate_ecef_to_eci(angle: float, x: float, y: float, z: float) -> tuple[float, float, float]:
+    """ECI components of the ECEF vector ``(x, y, z)``, ``Rz(angle)``, plain floats."""
+    c, s = _cos(angle), _sin(angle)
+    return c * x - s * y, s * x + c * y, z
+
+
+def ned_to_ecef_rotation(latitude: float, longitude: float) -> tuple[float, float, float, float]:
+    """The quaternion NED -> ECEF at geodetic ``latitude``, ``longitude`` (rad), plain floats.
+
+    ``Rz(longitude) * Ry(-latitude - pi/2)`` multiplied out: with ``b = -latitude/2 - pi/4``
+    and ``c = longitude/2``, ``(cos c, 0, 0, sin c) * (cos b, 0, sin b, 0) = (cos c cos b,
+    -sin c sin b, cos c sin b, sin c cos b)``. The latitude is not checked (the caller's).
+    """
+    half_pitch = -0.5 * latitude - 0.25 * math.pi
+    cy, sy = _cos(half_pitch), _sin(half_pitch)
+    cz, sz = _cos(0.5 * longitude), _sin(0.5 * longitude)
+    return cz * cy, -sz * sy, cz * sy, sz * cy
 
 
 def _angle(t: float, rotation_rate: float) -> float:
@@ -73,8 +112,7 @@ def ecef_to_eci_quaternion(t: float, rotation_rate: float = WGS84_ROTATION_RATE)
     >>> [round(c, 12) + 0.0 for c in q.rotate(Vector(1, 0, 0))]
     [0.0, 1.0, 0.0]
     """
-    half = 0.5 * _angle(t, rotation_rate)
-    return _new(Quaternion, (_cos(half), 0.0, 0.0, _sin(half)))
+    return _new(Quaternion, ecef_to_eci_rotation(_angle(t, rotation_rate)))
 
 
 def eci_to_ecef(vector: Vector, t: float, rotation_rate: float = WGS84_ROTATION_RATE) -> Vector:
@@ -87,9 +125,8 @@ def eci_to_ecef(vector: Vector, t: float, rotation_rate: float = WGS84_ROTATION_
     Vector(1.0, 6.123233995736766e-17, 5.0)
     """
     theta = _angle(t, rotation_rate)
-    c, s = _cos(theta), _sin(theta)
     x, y, z = vector if type(vector) is Vector else as_vector(vector, "vector")
-    return _new(Vector, (c * x + s * y, c * y - s * x, z))
+    return _new(Vector, rotate_eci_to_ecef(theta, x, y, z))
 
 
 def ecef_to_eci(vector: Vector, t: float, rotation_rate: float = WGS84_ROTATION_RATE) -> Vector:
@@ -99,9 +136,8 @@ def ecef_to_eci(vector: Vector, t: float, rotation_rate: float = WGS84_ROTATION_
     Vector(6.123233995736766e-17, 1.0, 5.0)
     """
     theta = _angle(t, rotation_rate)
-    c, s = _cos(theta), _sin(theta)
     x, y, z = vector if type(vector) is Vector else as_vector(vector, "vector")
-    return _new(Vector, (c * x - s * y, s * x + c * y, z))
+    return _new(Vector, rotate_ecef_to_eci(theta, x, y, z))
 
 
 def _rotate_z_array(vectors: Any, t: Any, rotation_rate: float, sign: float) -> np.ndarray:
@@ -147,11 +183,7 @@ def ned_to_ecef_quaternion(latitude: float, longitude: float) -> Quaternion:
     lon = finite_float(longitude, "longitude")
     if not -_HALF_PI <= lat <= _HALF_PI:
         raise InvalidValueError(f"latitude must be in [-pi/2, pi/2] rad, got {lat!r}")
-    half_pitch = -0.5 * lat - 0.25 * math.pi
-    cy, sy = _cos(half_pitch), _sin(half_pitch)
-    cz, sz = _cos(0.5 * lon), _sin(0.5 * lon)
-    # (cz, 0, 0, sz) * (cy, 0, sy, 0), Hamilton product
-    return _new(Quaternion, (cz * cy, -sz * sy, cz * sy, sz * cy))
+    return _new(Quaternion, ned_to_ecef_rotation(lat, lon))
 
 
 def ned_to_ecef_matrix(latitude: Any, longitude: Any) -> np.ndarray:

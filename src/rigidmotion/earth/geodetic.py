@@ -52,7 +52,10 @@ from ..errors import InvalidValueError
 from ..vector import Vector, as_vector
 from .constants import WGS84_FLATTENING, WGS84_SEMI_MAJOR_AXIS
 
-__all__ = ["WGS84_ELLIPSOID", "Ellipsoid", "Geodetic", "ecef_to_geodetic", "geodetic_to_ecef", "vermeille"]
+__all__ = [
+    "WGS84_ELLIPSOID", "Ellipsoid", "Geodetic", "ecef_to_geodetic", "geodetic_to_ecef", "latitude_altitude",
+    "vermeille",
+]  # fmt: skip
 
 _new = tuple.__new__
 _sqrt = math.sqrt
@@ -95,6 +98,32 @@ def vermeille(rho2: Any, z: Any, a: float, e2: float, sqrt: Any, cbrt: Any, atan
     latitude = 2.0 * atan2(z, d + dz)
     altitude = (k + e2 - 1.0) / k * dz
     return latitude, altitude
+
+
+def latitude_altitude(x: float, y: float, z: float, a: float, e2: float, b: float) -> tuple[float, float]:
+    """(geodetic latitude, altitude) of the ECEF point ``(x, y, z)`` (m) on the ellipsoid ``a``,
+    ``e2``, ``b`` (semi-major axis, eccentricity squared, semi-minor axis), plain floats.
+
+    :meth:`Ellipsoid.to_geodetic`'s formula, one definition for the Python path and compiled
+    code: the sphere (``e2 = 0``: ``atan2(z, rho)``, ``|r| - a``), the polar axis and the
+    equatorial plane in their exact closed forms, else :func:`vermeille`. Within ``a e^2``
+    of the centre, where the closed form is not defined (module notes), the result is
+    ``(nan, nan)`` (:class:`Ellipsoid` raises there; a compiled model reports a fault).
+    The longitude is ``atan2(y, x)``. Angles in rad, lengths in m.
+
+    >>> latitude_altitude(6378237.0, 0.0, 0.0, 6378137.0, 0.0066943799901413165, 6356752.314245179)
+    (0.0, 100.0)
+    """
+    rho2 = x * x + y * y
+    if e2 == 0.0:  # a sphere
+        return _atan2(z, _sqrt(rho2)), math.hypot(x, y, z) - a
+    if rho2 == 0.0 and z != 0.0:  # on the polar axis: exact
+        return math.copysign(_HALF_PI, z), abs(z) - b
+    if z == 0.0 and rho2 > (a * e2) ** 2:  # in the equatorial plane: exact
+        return 0.0, _sqrt(rho2) - a
+    if rho2 + (1.0 - e2) * z * z <= (a * e2) ** 2:
+        return math.nan, math.nan
+    return vermeille(rho2, z, a, e2, _sqrt, _cbrt, _atan2)
 
 
 @dataclass(frozen=True)
@@ -164,20 +193,14 @@ class Ellipsoid:
     __call__ = altitude
 
     def _latitude_altitude(self, x: float, y: float, z: float) -> tuple[float, float]:
-        rho2 = x * x + y * y
-        if self.flattening == 0.0:
-            return _atan2(z, _sqrt(rho2)), math.hypot(x, y, z) - self.semi_major_axis
         a, e2 = self.semi_major_axis, self.eccentricity_squared
-        if rho2 == 0.0 and z != 0.0:  # on the polar axis: exact
-            return math.copysign(_HALF_PI, z), abs(z) - self.semi_minor_axis
-        if z == 0.0 and rho2 > (a * e2) ** 2:  # in the equatorial plane: exact
-            return 0.0, _sqrt(rho2) - a
-        if rho2 + (1.0 - e2) * z * z <= (a * e2) ** 2:
+        latitude, altitude = latitude_altitude(x, y, z, a, e2, self.semi_minor_axis)
+        if altitude != altitude:  # NaN: the inputs are finite, so the point is too near the centre
             raise InvalidValueError(
                 f"position ({x!r}, {y!r}, {z!r}) m is within a e^2 = {a * e2:.6g} m of the centre of "
                 f"{self!r}, where the closed-form geodetic conversion is not defined"
             )
-        return vermeille(rho2, z, a, e2, _sqrt, _cbrt, _atan2)
+        return latitude, altitude
 
     # ------------------------------------------------------------------ arrays
     def to_ecef_array(self, latitude: Any, longitude: Any, altitude: Any) -> np.ndarray:

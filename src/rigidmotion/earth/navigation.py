@@ -29,6 +29,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -57,6 +58,7 @@ __all__ = [
     "inertial_body_rates",
     "ned_to_eci_quaternion",
     "orientation_from_euler_ned",
+    "rhumb_line_offset",
     "velocity_ned",
     "velocity_ned_array",
 ]
@@ -230,3 +232,26 @@ def earth_relative_body_rates(
     inertial = as_vector(rates_inertial, "rates_inertial")
     e = _earth_rate_in_body(earth, orientation)
     return _new(AngularVelocity, (inertial[0] - e[0], inertial[1] - e[1], inertial[2] - e[2]))
+
+
+def rhumb_line_offset(latitude_deg: float, longitude_deg: float, latitude0_deg: float, longitude0_deg: float,
+                      meridian_radius: float, normal_radius: float, course: float) -> float:  # fmt: skip
+    """Distance (m) right of the line of constant true ``course`` (rad) through ``(latitude0_deg,
+    longitude0_deg)``, of the point ``(latitude_deg, longitude_deg)`` (geodetic, deg), plain floats.
+
+    North and east offsets from the reference point are ``dlat M`` and ``dlon N cos(lat_mid)``
+    (``meridian_radius`` M and ``normal_radius`` N the radii of curvature there, m, with the
+    reference altitude added if wanted; ``lat_mid`` the mean of the two latitudes; ``dlon``
+    wrapped into [-180, 180) deg, so the line may cross the date line), and the distance is
+    ``-sin(course) north + cos(course) east``. A rhumb line is straight in these
+    coordinates to third order in its length: the lateral deviation of
+    :class:`~rigidmotion.verify.autopilot.CourseLine` (its notes say why a rhumb line).
+
+    >>> round(rhumb_line_offset(0.0, 0.001, 0.0, 0.0, 6335439.0, 6378137.0, 0.0), 6)  # east of a line north
+    111.319491
+    """
+    d_lon = (longitude_deg - longitude0_deg + 180.0) % 360.0 - 180.0
+    mid = math.radians(0.5 * (latitude_deg + latitude0_deg))
+    north = math.radians(latitude_deg - latitude0_deg) * meridian_radius
+    east = math.radians(d_lon) * normal_radius * math.cos(mid)
+    return -math.sin(course) * north + math.cos(course) * east

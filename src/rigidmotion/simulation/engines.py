@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import importlib
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -34,6 +35,7 @@ __all__ = [
     "ENGINES",
     "EngineChoice",
     "check_engine",
+    "choose_engine",
     "compiled_arguments",
     "compiled_events",
     "compiled_result",
@@ -86,12 +88,16 @@ def compiled_unavailable() -> str | None:
     return None
 
 
-def select_engine(engine: str, body: Any, events: Any, probes: Any) -> tuple[EngineChoice, Any]:
-    """``(choice, plan)``: the engine for a run and, for the compiled one, its plan.
+def choose_engine(engine: str, build: Callable[[], Any]) -> tuple[EngineChoice, Any]:
+    """``(choice, plan)``: the engine for a run and, for the compiled one, what ``build()`` returned.
 
-    ``engine="compiled"`` raises :class:`~rigidmotion.errors.NotCompilable` (or a
-    :class:`~rigidmotion.errors.RigidMotionError` without numba) where ``"auto"``
-    falls back to the Python path.
+    The one engine choice of the library (:func:`select_engine` for a
+    :class:`~rigidmotion.simulation.Simulation`, :meth:`F16Flight.run
+    <rigidmotion.verify.aircraft.F16Flight.run>` for the F-16): ``build`` makes what the
+    compiled engine runs, or raises :class:`~rigidmotion.errors.NotCompilable` saying why
+    it cannot; it is called only when numba can run. ``engine="compiled"`` raises that error
+    (or a :class:`~rigidmotion.errors.RigidMotionError` without numba) where ``"auto"``
+    falls back to the Python path, :attr:`EngineChoice.reason` saying why in one line.
     """
     if check_engine(engine) == "python":
         return EngineChoice("python", "engine='python' was asked for"), None
@@ -100,16 +106,26 @@ def select_engine(engine: str, body: Any, events: Any, probes: Any) -> tuple[Eng
         if engine == "compiled":
             raise RigidMotionError(f"engine='compiled' cannot run: {missing}")
         return EngineChoice("python", missing), None
-    from ..compiled.twin import compile_plan
-
     try:
-        _check_integrator(getattr(body, "integrator", None))
-        plan = compile_plan(body, events=events, probes=probes)
+        plan = build()
     except NotCompilable as exc:
         if engine == "compiled":
             raise
         return EngineChoice("python", f"not compilable: {exc}"), None
     return EngineChoice("compiled", "numba"), plan
+
+
+def select_engine(engine: str, body: Any, events: Any, probes: Any) -> tuple[EngineChoice, Any]:
+    """``(choice, plan)``: the engine for a run of ``body`` and, for the compiled one, its plan
+    (:func:`~rigidmotion.compiled.twin.compile_plan`; the choice is :func:`choose_engine`'s)."""
+
+    def build() -> Any:
+        from ..compiled.twin import compile_plan
+
+        _check_integrator(getattr(body, "integrator", None))
+        return compile_plan(body, events=events, probes=probes)
+
+    return choose_engine(engine, build)
 
 
 def load_engine(plan: Any) -> None:

@@ -38,16 +38,18 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 from .._validation import finite_float
+from ..aero import SEA_LEVEL_DENSITY, aircraft_angles, dynamic_pressure_of, equivalent_airspeed
 from ..bodies import RigidBody
 from ..daveml.f16 import F16, F16Loads
 from ..earth.constants import FT, LBF, SLUG, SLUG_FT2
 from ..earth.frames import ecef_to_eci_quaternion, eci_to_ecef
 from ..earth.models import EarthModel
 from ..environment.atmosphere import Atmosphere
-from ..errors import InvalidTypeError, InvalidValueError, NotCompilable
+from ..errors import InvalidTypeError, InvalidValueError
+from ..forcemodels.formulas import air_data
 from ..forces import ForceMomentSystem
 from ..inertia import Inertia
-from ..simulation.engines import check_engine, compiled_unavailable
+from ..simulation.engines import choose_engine
 from ..simulation.runner import Simulation
 from ..simulation.trajectory import Trajectory
 from ..vector import Vector
@@ -67,8 +69,6 @@ __all__ = [
 _new = tuple.__new__
 KNOT = 1852.0 / 3600.0
 """m/s per knot (exact)."""
-SEA_LEVEL_DENSITY = 1.225
-"""USSA76 sea-level density, kg/m^3 (the reference of the equivalent airspeed)."""
 _LBF_FT2 = LBF / (FT * FT)
 _RAD = math.pi / 180.0
 
@@ -188,9 +188,11 @@ class F16Forces:
         c = self.conditions(t, state) if conditions is None else conditions
         q = state.orientation
         ux, uy, uz = q.rotate_inverse(state.velocity - c.wind)  # velocity relative to the air, body axes
-        speed = math.sqrt(ux * ux + uy * uy + uz * uz)
+        rho = c.density
+        speed, mach = air_data(ux, uy, uz, rho, c.speed_of_sound)[3::2]
         if speed == 0.0:
-            raise InvalidValueError(f"the F-16 model needs a non-zero airspeed; at t = {t!r} s it is 0")
+            raise zero_airspeed(t)
+        alpha, beta = aircraft_angles(ux, uy, uz, speed)
         e = q.rotate_inverse(_new(Vector, (0.0, 0.0, self._omega)))
         p, qr, r = state.angular_velocity
         r_ecef = eci_to_ecef(state.position, t, self._omega)
@@ -202,15 +204,15 @@ class F16Forces:
         return F16Condition(
             t=t,
             vt_ft_s=speed / FT,
-            alpha_deg=math.degrees(math.atan2(uz, ux)),
-            beta_deg=math.degrees(math.asin(max(-1.0, min(1.0, uy / speed)))),
+            alpha_deg=math.degrees(alpha),
+            beta_deg=math.degrees(beta),
             p_rad_s=p - e[0],
             q_rad_s=qr - e[1],
             r_rad_s=r - e[2],
             altitude_ft=c.altitude / FT,
-            mach=speed / c.speed_of_sound,
-            qbar_lbf_ft2=0.5 * c.density * speed * speed / _LBF_FT2,
-            keas_kt=speed * math.sqrt(c.density / SEA_LEVEL_DENSITY) / KNOT,
+            mach=mach,
+            qbar_lbf_ft2=dynamic_pressure_of(rho, speed) / _LBF_FT2,
+            keas_kt=equivalent_airspeed(speed, rho) / KNOT,
             roll_deg=math.degrees(roll),
             pitch_deg=math.degrees(pitch),
             yaw_deg=math.degrees(yaw),
@@ -257,6 +259,11 @@ class F16Forces:
 
     def __repr__(self) -> str:
         return f"F16Forces(cg_pct_mac={self.cg_pct_mac!r}, controller={self.controller!r})"
+
+
+def zero_airspeed(t: float) -> InvalidValueError:
+    """The error of an F-16 model evaluated at zero airspeed at time ``t`` (s), on either engine."""
+    return InvalidValueError(f"the F-16 model needs a non-zero airspeed; at t = {t!r} s it is 0")
 
 
 def _system(force_lbf: Any, moment_ftlbf: Any) -> ForceMomentSystem:
@@ -316,9 +323,11 @@ class F16Flight(EciFlight):
         generated model on the compiled engine, the same forces bit for bit per evaluation; under
         1 s for 180 s once compiled (``benchmarks/bench_f16.py``), a cold compile takes minutes),
         ``"python"`` (this method's own loop below), or ``"auto"`` (the default: compiled when
-        numba is installed and the flight is one the generated model reproduces, else Python);
-        ``metadata["engine"]`` says which ran. The two loops round differently, so their paths
-        agree to well below the published data's print resolution (a test), not bit for bit.
+        numba is installed and the flight is one the generated model reproduces, else Python),
+        chosen by the library's :func:`~rigidmotion.simulation.engines.choose_engine`;
+        ``metadata["engine"]`` says which ran and ``metadata["engine_reason"]`` why, in one line.
+        The two loops round differently, so their paths agree to well below the published
+        data's print resolution (a test), not bit for bit.
 
         The flight is integrated in :meth:`segments`: each from the state where the previous
         one ended, by the controller's commands inside it (``controller.during(start, end)``),
@@ -327,22 +336,21 @@ class F16Flight(EciFlight):
         samples use the controller itself, whose steps are right-continuous: at a command
         time the loads are the new command's, as the published simulators print them).
         """
-        if check_engine(engine) != "python":
-            reason = compiled_unavailable()
-            if reason is None:
-                from .compiled_f16 import run_compiled  # imports numba
+        def plan() -> Any:  # called only where numba can run
+            from .compiled_f16 import compiled_plan
 
-                try:
-                    return run_compiled(self, duration, sample_interval)
-                except NotCompilable:
-                    if engine == "compiled":
-                        raise
-            elif engine == "compiled":
-                raise NotCompilable(f"the compiled engine cannot run here: {reason}")
+            return compiled_plan(self)
+
+        choice, compiled = choose_engine(engine, plan)
+        if compiled is not None:
+            from .compiled_f16 import run_compiled
+
+            return run_compiled(self, duration, sample_interval, plan=compiled, reason=choice.reason)
         duration, times = run_times(duration, sample_interval)
         segments = self.segments(duration)
         if len(segments) == 1:
-            return super().run(duration, sample_interval)
+            return Simulation(self.body(), duration, output_times=times, record_steps=False, engine="python",
+                              metadata={"engine_reason": choice.reason}).run()  # fmt: skip
         controller = self.forces.controller
         state, t_all, rows = self.initial_state(), [], []
         for start, end in segments:
@@ -358,8 +366,9 @@ class F16Flight(EciFlight):
             if abs(body.time - end) > 1e-9 * max(1.0, end):
                 raise InvalidValueError(f"the segment to t = {end!r} s ended at t = {body.time!r} s")
             state = body.state
-        return Trajectory.from_states(t_all, rows, metadata={"engine": "python",
-                                                             "segments": [list(s) for s in segments]})
+        metadata = {"engine": "python", "engine_reason": choice.reason,
+                    "segments": [list(s) for s in segments]}  # fmt: skip
+        return Trajectory.from_states(t_all, rows, metadata=metadata)
 
 
 def is_sample_time(t: float, times: list[float]) -> bool:

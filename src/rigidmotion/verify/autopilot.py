@@ -44,6 +44,7 @@ from ..daveml.codegen import scalar_function, use_jit
 from ..daveml.model import DaveModel
 from ..earth.constants import FT
 from ..earth.models import EarthModel
+from ..earth.navigation import rhumb_line_offset
 from ..errors import InvalidTypeError, UnknownNameError
 from .aircraft import F16Condition, F16Controls
 
@@ -95,10 +96,10 @@ class CourseLine:
 
     The deviation of a position is its distance right of the rhumb line through
     ``(latitude_deg, longitude_deg)`` along ``course_deg`` (true), minus ``offset_ft`` (a
-    constant or a :class:`Step`; positive moves the desired track to the right). North and
-    east offsets are ``dlat (M + h0)`` and ``dlon (N + h0) cos(lat_mid)`` (M, N the radii of
-    curvature at the reference point, ``lat_mid`` the mean of the two latitudes), in which a
-    rhumb line is straight to third order in its length: the autopilot holds a constant
+    constant or a :class:`Step`; positive moves the desired track to the right):
+    :func:`~rigidmotion.earth.navigation.rhumb_line_offset` with the radii of curvature M, N
+    at the reference point, in whose north and east offsets a rhumb line is straight to
+    third order in its length. A rhumb line because the autopilot holds a constant
     course, and the distance right of a *great circle* would grow as ``d^2 tan(lat) / 4R``
     (2 ft after the 20 s of check-case 13.4 before its step, which its -10 deg/deg bank gain
     would turn into a 0.2-deg bank that the published simulators do not show).
@@ -130,12 +131,8 @@ class CourseLine:
         if self.engaged_at is not None and t < self.engaged_at:
             return 0.0
         m, n = self._radii
-        d_lon = (longitude_deg - self.longitude_deg + 180.0) % 360.0 - 180.0
-        mid = math.radians(0.5 * (latitude_deg + self.latitude_deg))
-        north = math.radians(latitude_deg - self.latitude_deg) * m
-        east = math.radians(d_lon) * n * math.cos(mid)
-        chi = math.radians(self.course_deg)
-        right = (-math.sin(chi) * north + math.cos(chi) * east) / FT
+        right = rhumb_line_offset(latitude_deg, longitude_deg, self.latitude_deg, self.longitude_deg, m, n,
+                                  math.radians(self.course_deg)) / FT  # fmt: skip
         return right - _value(self.offset_ft, t)
 
     @property
@@ -199,8 +196,13 @@ class F16ControlLaw:
         self.commands = dict(commands)
         self._defaults = {n: model.variables[n].initial_value for n in model.inputs if n not in given}
         self._order = model.inputs
-        # the generated code of the control law (daveml.codegen): evaluate()'s values, faster
-        self._law = scalar_function(model, self._order, ("el", "ail", "rdr", "PWR"), jit=use_jit(jit))
+        # The generated code of the control law (daveml.codegen): evaluate()'s values, faster. Its
+        # constants (the design point trimmedAlpha, trimmedTheta, trimmedKEAS among them) are
+        # arguments, not literals: one generated module (one numba compile) serves every trim.
+        self._constants = tuple(v for v in model.order if model.kind(v) == "constant")
+        self._constant_values = tuple(float(model.variables[c].initial_value) for c in self._constants)  # type: ignore[arg-type]
+        self._law = scalar_function(model, (*self._order, *self._constants), ("el", "ail", "rdr", "PWR"),
+                                    jit=use_jit(jit))  # fmt: skip
         self.course_line = course_line
         self._navigates = all(name in inputs for name in NAVIGATION_INPUTS)
 
@@ -208,6 +210,16 @@ class F16ControlLaw:
     def argument_names(self) -> tuple[str, ...]:
         """The law's inputs in the order its generated function takes them (the model's inputs)."""
         return tuple(self._order)
+
+    @property
+    def constant_names(self) -> tuple[str, ...]:
+        """The law's constants, the arguments of its generated function after :attr:`argument_names`."""
+        return self._constants
+
+    @property
+    def constant_values(self) -> tuple[float, ...]:
+        """The values of :attr:`constant_names` (the model's ``initialValue``)."""
+        return self._constant_values
 
     def fed_back(self) -> frozenset[str]:
         """The inputs this law takes from the flight condition (feedback, navigation, ``latOffset``)."""
@@ -251,7 +263,7 @@ class F16ControlLaw:
 
     def controls(self, t: float, condition: F16Condition) -> F16Controls:
         values = {**self._defaults, **self.inputs(t, condition)}
-        el, ail, rdr, pwr = self._law(*(values[n] for n in self._order))
+        el, ail, rdr, pwr = self._law(*(values[n] for n in self._order), *self._constant_values)
         return F16Controls(elevator_deg=el, aileron_deg=ail, rudder_deg=rdr, power_pct=pwr)
 
     def __repr__(self) -> str:
