@@ -129,8 +129,11 @@ def quaternion_to_euler(w: float, x: float, y: float, z: float) -> tuple[float, 
     if abs(n2 - 1.0) > _UNIT_TOLERANCE:
         n = _sqrt(n2)
         w, x, y, z = w / n, x / n, y / n, z / n
-    plus = math.hypot(w + y, x - z)  # cos b + sin b >= 0
-    minus = math.hypot(w - y, x + z)  # cos b - sin b >= 0
+    # hypot(a, b, 0.0) is CPython's hypot(a, b) to the bit (the zero adds nothing to its
+    # compensated sum); compiled code runs its port (rigidmotion.compiled._jit), where numba's
+    # own two-argument hypot is libm's, which differs in the last bit for ~0.6 % of inputs.
+    plus = math.hypot(w + y, x - z, 0.0)  # cos b + sin b >= 0
+    minus = math.hypot(w - y, x + z, 0.0)  # cos b - sin b >= 0
     pitch = _atan2(2.0 * (w * y - x * z), plus * minus)
     if minus <= _GIMBAL_LOCK_TOLERANCE:  # pitch = +pi/2: only yaw - roll is defined
         return 0.0, pitch, _wrap_angle(-2.0 * _atan2(x - z, w + y))
