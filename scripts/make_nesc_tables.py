@@ -31,14 +31,19 @@ explained in ``data/README.md``:
 * vectors: for the ECI and ECEF positions and the ECI velocity, each simulator's distance to
   the farthest other simulator's vector (``*DistanceToFarthest_*``; the largest is the
   diameter of the simulators' vectors, the spread of a vector);
-* a published value that is not the quantity the column names is left out, by the rules
-  of :data:`EXCLUSIONS` (each with its evidence); a file whose repeated column holds two
+* a published value that is not the quantity the column names is converted to it where the
+  conversion is exact (:data:`CONVERSIONS`: ``sim_02``'s F-16 moments, printed about the
+  aerodynamic reference point, moved to the CG), else left out, by the rules of
+  :data:`EXCLUSIONS` (each with its evidence); a quantity a simulator does not print but
+  defines by columns it does print is derived from them (:data:`DERIVATIONS`: the true
+  airspeed, Mach number times speed of sound); a file whose repeated column holds two
   different series is refused.
 """
 
 from __future__ import annotations
 
 import argparse
+import bisect
 import csv
 import gzip
 import hashlib
@@ -46,7 +51,9 @@ import io
 import math
 import statistics
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
+from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
 from pathlib import Path
 
 from rigidmotion.quaternion import Quaternion
@@ -70,6 +77,12 @@ STUDY = (
     "Simulations (NESC-RP-12-00770, 2015)"
 )
 _F16 = ("11", "13.1", "13.2", "13.3", "13.4")
+# The time tube (module notes): the autopilot cases against the same flight without commands.
+UNPERTURBED = {"13.1": "11", "13.2": "11", "13.3": "11", "13.4": "11"}
+COMMAND_TIME_TOLERANCE = 0.005  # s; half the 0.01-s integration step (data/README.md: "time tube")
+TUBE_SAMPLE_STEP = 0.1  # s; the published sampling of the F-16 cases, the tube's interpolation step
+TUBE_PREFIX = "timeTube_"
+TUBE_DIGITS = 12  # the tube's ends are rounded outward to 12 significant digits (below every floor)
 
 
 @dataclass(frozen=True)
@@ -107,12 +120,69 @@ EXCLUSIONS = (
         "(case 8: 41.5 kt at t = 0.1 s; its own later samples and the other simulators agree)",
         at_time=0.0,
     ),
-    Exclusion(
-        _F16, "02", ("aero_bodyMoment_ftlbf_M", "aero_bodyMoment_ftlbf_N"),
-        "sim_02 prints the aerodynamic pitching and yawing moments about the aerodynamic reference "
-        "point, not the CG: at t = 0 its M = -1.1320 ft x Fz and N = 1.1320 ft x Fy (0.1 mean "
-        "aerodynamic chord of 11.32 ft, the F-16 package's CG-to-reference offset), where the "
-        "trimmed moments about the CG of sim_04 and sim_05 are within 0.4 ft lbf of zero",
+)  # fmt: skip
+
+
+# The F-16 package's moment reference point lies 0.1 mean aerodynamic chord aft of the CG:
+# F16_aero.dml gives the moments about 35 % of cbar = 11.32 ft, F16_inertia.dml puts the CG
+# at 25 % (rigidmotion.daveml.F16.mass_properties: cg_forward_of_mrc_ft = 1.132, nothing
+# right or below).
+F16_CG_FORWARD_OF_REFERENCE_FT = 0.1 * 11.32
+FT_PER_NMI = 1852.0 / 0.3048  # the international nautical mile, exact in feet
+
+
+@dataclass(frozen=True)
+class Conversion:
+    """Published values of a column turned into the quantity the column names, exactly."""
+
+    cases: tuple[str, ...]
+    simulator: str
+    quantity: str
+    inputs: tuple[str, ...]
+    """Columns of the same file the converted value is made of (``quantity`` first)."""
+    formula: Callable[..., float]
+    reason: str
+
+    def applies(self, case: str, simulator: str, quantity: str) -> bool:
+        return case in self.cases and simulator == self.simulator and quantity == self.quantity
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """A quantity a simulator does not print, derived by its definition from columns it does print.
+
+    Applied to every simulator of every case that lacks ``quantity`` and prints every input.
+    """
+
+    quantity: str
+    inputs: tuple[str, ...]
+    formula: Callable[..., float]
+    reason: str
+
+
+_D = F16_CG_FORWARD_OF_REFERENCE_FT
+CONVERSIONS = (
+    Conversion(
+        _F16, "02", "aero_bodyMoment_ftlbf_M", ("aero_bodyMoment_ftlbf_M", "aero_bodyForce_lbf_Z"),
+        lambda m, fz: m + _D * fz,
+        "sim_02 prints the aerodynamic pitching moment about the reference point 1.132 ft (0.1 mean "
+        "aerodynamic chord of 11.32 ft) aft of the CG: at t = 0 its M = -1.1320 ft x Fz, where the "
+        "trimmed moments about the CG of sim_04 and sim_05 are within 0.4 ft lbf of zero; moved to "
+        "the CG, M + 1.132 ft x Fz",
+    ),
+    Conversion(
+        _F16, "02", "aero_bodyMoment_ftlbf_N", ("aero_bodyMoment_ftlbf_N", "aero_bodyForce_lbf_Y"),
+        lambda n, fy: n - _D * fy,
+        "sim_02 prints the aerodynamic yawing moment about the reference point 1.132 ft aft of the "
+        "CG: at t = 0 its N = 1.1320 ft x Fy; moved to the CG, N - 1.132 ft x Fy",
+    ),
+)  # fmt: skip
+DERIVATIONS = (
+    Derivation(
+        "trueAirspeed_nmi_h", ("mach", "speedOfSound_ft_s"),
+        lambda mach, a: mach * a * 3600.0 / FT_PER_NMI,
+        "true airspeed = Mach number x speed of sound (the definition of the Mach number; every file "
+        "that prints all three agrees with it to 1e-7 relative, float32 rounding of sim_05)",
     ),
 )  # fmt: skip
 
@@ -137,9 +207,17 @@ def read_simulator(path: Path) -> dict[str, list[float]]:
     return columns
 
 
+def read_header(path: Path) -> set[str]:
+    """The column names of one simulator file."""
+    with path.open(newline="") as handle:
+        return {name.strip() for name in next(csv.reader(handle))}
+
+
 def sample_index(times: list[float], t: float) -> int | None:
-    """Index of the sample nearest ``t`` (None when none lies within the tolerance)."""
-    index = min(range(len(times)), key=lambda i: abs(times[i] - t))
+    """Index of the sample nearest ``t`` (None when none lies within the tolerance; times ascend)."""
+    right = bisect.bisect_left(times, t)
+    candidates = [i for i in (right - 1, right) if 0 <= i < len(times)]
+    index = min(candidates, key=lambda i: abs(times[i] - t))
     return index if abs(times[index] - t) <= TIME_TOLERANCE else None
 
 
@@ -154,12 +232,28 @@ def unwrap_deg(angle: float, anchor: float) -> float:
     return angle - 360.0 * round((angle - anchor) / 360.0)
 
 
+def published_value(case: str, simulator: str, columns: dict[str, list[float]], quantity: str,
+                    index: int) -> float | None:  # fmt: skip
+    """The simulator's value of ``quantity`` at sample ``index``: printed, converted or derived."""
+    if quantity in columns:
+        for rule in CONVERSIONS:
+            if rule.applies(case, simulator, quantity):
+                return rule.formula(*(columns[name][index] for name in rule.inputs))
+        return columns[quantity][index]
+    for rule in DERIVATIONS:
+        if rule.quantity == quantity and all(name in columns for name in rule.inputs):
+            return rule.formula(*(columns[name][index] for name in rule.inputs))
+    return None
+
+
 class CaseData:
     """The published simulators of one case, sampled with the exclusions applied."""
 
-    def __init__(self, case: str, sims: dict[str, dict[str, list[float]]]):
+    def __init__(self, case: str, sims: dict[str, dict[str, list[float]]], unperturbed: CaseData | None = None):
         self.case = case
         self.sims = sims
+        self.unperturbed = unperturbed
+        """The same flight without the case's commands (:data:`UNPERTURBED`), for the time tube."""
         ends = sorted((columns["time"][-1] for columns in sims.values()), reverse=True)
         if len(ends) < 2:
             raise SystemExit(f"case {case}: fewer than two simulators")
@@ -168,16 +262,51 @@ class CaseData:
         self._index = {(s, t): sample_index(c["time"], t) for s, c in sims.items() for t in self.times}
 
     def values(self, quantity: str, t: float) -> dict[str, float]:
-        """Simulator -> its value of ``quantity`` at ``t`` (those that give it)."""
+        """Simulator -> its value of ``quantity`` at ``t`` (those that give it or define it)."""
         out = {}
         for s, columns in self.sims.items():
             index = self._index[(s, t)]
-            if quantity not in columns or index is None:
+            if index is None or any(rule.applies(self.case, s, quantity, t) for rule in EXCLUSIONS):
                 continue
-            if any(rule.applies(self.case, s, quantity, t) for rule in EXCLUSIONS):
-                continue
-            out[s] = columns[quantity][index]
+            value = published_value(self.case, s, columns, quantity, index)
+            if value is not None:
+                out[s] = value
         return out
+
+    def sample(self, simulator: str, quantity: str, t: float) -> float | None:
+        """One simulator's value of ``quantity`` at its sample nearest ``t`` (any time), if any."""
+        columns = self.sims.get(simulator)
+        index = None if columns is None else sample_index(columns["time"], t)
+        if index is None or any(rule.applies(self.case, simulator, quantity, t) for rule in EXCLUSIONS):
+            return None
+        return published_value(self.case, simulator, columns, quantity, index)
+
+    def tube_offsets(self, simulator: str, quantity: str, t: float) -> list[float]:
+        """Offsets from the sample at ``t`` to the ends of the simulator's tube (module notes).
+
+        The response to the commands is the case minus its unperturbed flight; its
+        piecewise-linear interpolant moved by +-:data:`COMMAND_TIME_TOLERANCE` gives the ends
+        ``-dt x backward slope`` and ``+dt x forward slope``; 0 (the sample) is always an end.
+        """
+        ends = [0.0]
+        if self.unperturbed is None:
+            return ends
+
+        def response(u: float) -> float | None:
+            ours, base = self.sample(simulator, quantity, u), self.unperturbed.sample(simulator, quantity, u)
+            if ours is None or base is None:
+                return None
+            difference = ours - base
+            return unwrap_deg(difference, 0.0) if quantity in EULER else difference
+
+        now = response(t)
+        if now is None:
+            return ends
+        for direction in (1.0, -1.0):
+            neighbour = response(t + direction * TUBE_SAMPLE_STEP) if t + direction * TUBE_SAMPLE_STEP >= 0 else None
+            if neighbour is not None:
+                ends.append(COMMAND_TIME_TOLERANCE * (neighbour - now) / TUBE_SAMPLE_STEP)
+        return ends
 
     def quantities(self) -> list[str]:
         """The study columns given by at least two simulators at every tabulated time."""
@@ -223,6 +352,75 @@ def vector_rows(data: CaseData, t: float, quantities: list[str]) -> list[list[st
     return rows
 
 
+def outward(x: float, up: bool) -> float:
+    """``x`` rounded away from the band's inside to :data:`TUBE_DIGITS` significant digits."""
+    if x == 0.0:
+        return 0.0
+    quantum = Decimal(1).scaleb(math.floor(math.log10(abs(x))) - TUBE_DIGITS + 1)
+    rounded = float(Decimal(x).quantize(quantum, rounding=ROUND_CEILING if up else ROUND_FLOOR))
+    if (rounded < x) if up else (rounded > x):  # the nearest double of the decimal fell inside
+        rounded = math.nextafter(rounded, math.inf if up else -math.inf)
+    return rounded
+
+
+def tube_row(t: float, name: str, values: dict[str, float], lows: dict[str, float],
+             highs: dict[str, float]) -> list[str]:  # fmt: skip
+    """The time tube of one quantity: the median of the samples, the tube's ends and width."""
+    low, high = outward(min(lows.values()), up=False), outward(max(highs.values()), up=True)
+    return [repr(t), TUBE_PREFIX + name, str(len(values)), repr(statistics.median(values.values())), repr(low),
+            repr(high), repr(high - low), ";".join(values)]  # fmt: skip
+
+
+def scalar_tube_rows(data: CaseData, t: float, quantities: list[str]) -> list[list[str]]:
+    rows = []
+    for quantity in quantities:
+        if quantity in EULER:
+            continue
+        values = data.values(quantity, t)
+        offsets = {s: data.tube_offsets(s, quantity, t) for s in values}
+        lows = {s: v + min(offsets[s]) for s, v in values.items()}
+        highs = {s: v + max(offsets[s]) for s, v in values.items()}
+        rows.append(tube_row(t, quantity, values, lows, highs))
+    return rows
+
+
+def _ends(data: CaseData, simulator: str, components: tuple[str, ...], values: list[float],
+          t: float) -> list[list[float]]:  # fmt: skip
+    """The simulator's sample of a vector (or Euler triple) and its tube's two time ends."""
+    offsets = [data.tube_offsets(simulator, c, t) for c in components]
+    ends = [list(values)]
+    if all(len(o) == 3 for o in offsets):  # the sample, then the forward and the backward end
+        ends += [[v + o[k] for v, o in zip(values, offsets, strict=True)] for k in (1, 2)]
+    return ends
+
+
+def vector_tube_rows(data: CaseData, t: float, quantities: list[str]) -> list[list[str]]:
+    """Per vector: each simulator's largest distance from its tube's ends to another's (max = diameter)."""
+    rows = []
+    for components, name in VECTORS.values():
+        if not all(c in quantities for c in components):
+            continue
+        values = [data.values(c, t) for c in components]
+        names = [s for s in values[0] if all(s in v for v in values)]
+        ends = {s: _ends(data, s, components, [v[s] for v in values], t) for s in names}
+        farthest = {s: max(math.dist(a, b) for o in names if o != s for a in ends[s] for b in ends[o])
+                    for s in names}  # fmt: skip
+        rows.append(tube_row(t, name, farthest, farthest, farthest))
+    return rows
+
+
+def attitude_tube_rows(data: CaseData, t: float, reference: Quaternion) -> list[list[str]]:
+    """Each simulator's largest angle from the reference attitude over its tube's ends."""
+    euler = [data.values(e, t) for e in EULER]
+    names = [s for s in euler[0] if all(s in e for e in euler)]
+    angles = {}
+    for s in names:
+        ends = _ends(data, s, EULER, [e[s] for e in euler], t)
+        quaternions = [Quaternion.from_euler(*(math.radians(a) for a in end)) for end in ends]
+        angles[s] = max(math.degrees((reference.conjugate() * q).angle()) for q in quaternions)
+    return [tube_row(t, ANGLE, angles, angles, angles)]
+
+
 def case_rows(data: CaseData) -> list[list[str]]:
     rows = []
     quantities = data.quantities()
@@ -233,8 +431,15 @@ def case_rows(data: CaseData) -> list[list[str]]:
                 anchor = next(iter(values.values()))
                 values = {s: unwrap_deg(v, anchor) for s, v in values.items()}
             rows.append(summary(t, quantity, values))
-        rows.extend(attitude_rows(data, t))
+        attitude = attitude_rows(data, t)
+        rows.extend(attitude)
         rows.extend(vector_rows(data, t, quantities))
+        if data.unperturbed is not None:
+            rows.extend(scalar_tube_rows(data, t, quantities))
+            if attitude:
+                reference = Quaternion(*(float(row[3]) for row in attitude[:4]))
+                rows.extend(attitude_tube_rows(data, t, reference))
+            rows.extend(vector_tube_rows(data, t, quantities))
     return rows
 
 
@@ -260,6 +465,15 @@ def header_lines(case: str, files: list[Path]) -> list[str]:
         "generated by: scripts/make_nesc_tables.py (see README.md beside this file)",
     ]
     lines += [f"source: {f.name} sha256={sha256(f)}" for f in files]
+    for conversion in CONVERSIONS:
+        if case in conversion.cases:
+            lines.append(f"converted: sim_{conversion.simulator} {conversion.quantity}: {conversion.reason}")
+    printed = {f.stem.rsplit("_", 1)[1]: read_header(f) for f in files}
+    for derivation in DERIVATIONS:
+        for sim, names in printed.items():
+            if derivation.quantity not in names and all(name in names for name in derivation.inputs):
+                lines.append(f"derived: sim_{sim} {derivation.quantity} from {','.join(derivation.inputs)}: "
+                             f"{derivation.reason}")  # fmt: skip
     for rule in EXCLUSIONS:
         if case in rule.cases:
             when = "every sample" if rule.at_time is None else f"t = {rule.at_time:g} s"
@@ -278,15 +492,25 @@ def table_text(header: list[str], rows: list[list[str]]) -> str:
     return buffer.getvalue()
 
 
+def published_files(source: Path, case: str) -> list[Path]:
+    files = sorted(source.glob(f"Atmos_{file_label(case)}_sim_*.csv"))
+    if not files:
+        raise SystemExit(f"no Atmos_{file_label(case)}_sim_*.csv in {source}")
+    return files
+
+
+def case_data(source: Path, case: str) -> CaseData:
+    """The published simulators of ``case`` (and of its unperturbed flight, if it has commands)."""
+    sims = {f.stem.rsplit("_", 1)[1]: read_simulator(f) for f in published_files(source, case)}
+    base = UNPERTURBED.get(case)
+    return CaseData(case, sims, None if base is None else case_data(source, base))
+
+
 def build_case(source: Path, case: str) -> tuple[str, str]:
     """(file name, table text) of one case from the published files in ``source``."""
-    label = file_label(case)
-    files = sorted(source.glob(f"Atmos_{label}_sim_*.csv"))
-    if not files:
-        raise SystemExit(f"no Atmos_{label}_sim_*.csv in {source}")
-    sims = {f.stem.rsplit("_", 1)[1]: read_simulator(f) for f in files}
-    data = CaseData(case, sims)
-    return f"nesc_case_{label}.csv.gz", table_text(header_lines(case, files), case_rows(data))
+    files = published_files(source, case)
+    data = case_data(source, case)
+    return f"nesc_case_{file_label(case)}.csv.gz", table_text(header_lines(case, files), case_rows(data))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -48,10 +48,14 @@ RECOMPUTED = (
     "airDensity_slug_ft3",
     "aero_bodyForce_lbf_Z",
     "aero_bodyMoment_ftlbf_M",
+    "aero_bodyMoment_ftlbf_N",
     "mach",
+    "trueAirspeed_nmi_h",
     "eiPosition_ft_X",
 )
 ATTITUDE = tuple(f"attitudeQuaternionWrtNed_{c}" for c in "WXYZ")
+TUBE = "timeTube_"
+COMMANDED = ("13.1", "13.2", "13.3", "13.4")  # the autopilot cases: case 11 plus commands
 needs_source = pytest.mark.skipif(not SOURCE.is_dir(), reason="the published check-case data is not here")
 
 
@@ -80,11 +84,26 @@ def excluded(case: str, simulator: str, quantity: str, t: float) -> bool:
         return True
     if case in ("7", "8") and simulator == "06" and t == 0.0:
         return quantity in ("trueAirspeed_nmi_h", "mach", "dynamicPressure_lbf_ft2")
-    return (
-        case in F16
-        and simulator == "02"
-        and quantity in ("aero_bodyMoment_ftlbf_M", "aero_bodyMoment_ftlbf_N")
-    )
+    return False
+
+
+# The F-16 package's moment reference point, 0.1 x 11.32 ft (35 % - 25 % of the chord) aft of the CG.
+REFERENCE_AFT_OF_CG_FT = 0.1 * 11.32
+
+
+def published(case: str, simulator: str, columns: dict[str, list[float]], quantity: str, i: int) -> float | None:
+    """A simulator's value of a quantity as the tables take it: printed, moved to the CG, or derived."""
+    if quantity == "trueAirspeed_nmi_h" and quantity not in columns:  # TAS = Mach x a, by definition
+        if "mach" not in columns or "speedOfSound_ft_s" not in columns:
+            return None
+        return columns["mach"][i] * columns["speedOfSound_ft_s"][i] * 3600.0 / (1852.0 / 0.3048)
+    if quantity not in columns:
+        return None
+    if case in F16 and simulator == "02" and quantity == "aero_bodyMoment_ftlbf_M":
+        return columns[quantity][i] + REFERENCE_AFT_OF_CG_FT * columns["aero_bodyForce_lbf_Z"][i]
+    if case in F16 and simulator == "02" and quantity == "aero_bodyMoment_ftlbf_N":
+        return columns[quantity][i] - REFERENCE_AFT_OF_CG_FT * columns["aero_bodyForce_lbf_Y"][i]
+    return columns[quantity][i]
 
 
 def test_every_case_of_the_study_has_a_table():
@@ -110,7 +129,17 @@ def test_tables_load_with_consistent_rows(case):
     end = {"11": 180.0, "13.1": 20.0, "13.2": 20.0, "13.3": 30.0, "13.4": 60.0}.get(case, 30.0)
     assert table.times == tuple(float(t) for t in range(int(end) + 1))
     known = set(STUDY_COLUMNS) | {*ATTITUDE, "attitudeAngleFromReference_deg", *VECTORS}
-    assert set(table.quantities) <= known
+    tubes = {q for q in table.quantities if q.startswith(TUBE)}
+    assert set(table.quantities) - tubes <= known
+    # the autopilot cases carry a time tube of every judged row (the Euler angles are not judged)
+    judged = {q for q in table.quantities if q in known and not q.startswith(("eulerAngle", "attitudeQ"))}
+    assert tubes == ({TUBE + q for q in judged} if case in COMMANDED else set())
+    for tube in tubes:  # the tube holds the samples: it only widens the band
+        largest_only = tube[len(TUBE):] in ("attitudeAngleFromReference_deg", *VECTORS)  # a radius, a diameter
+        for t in table.times:
+            band, plain = table.value(tube, t), table.value(tube[len(TUBE):], t)
+            assert band.maximum >= plain.maximum and (largest_only or band.minimum <= plain.minimum)
+            assert band.simulators == plain.simulators
     for quantity in table.quantities:
         for t in table.times:
             ref = table.value(quantity, t)
@@ -158,12 +187,9 @@ def test_tables_agree_with_the_published_time_histories(case):
             values = {}
             for sim, (times, columns) in runs.items():
                 index = nearest(times, t)
-                if (
-                    quantity in columns
-                    and abs(times[index] - t) <= 1e-5
-                    and not excluded(case, sim, quantity, t)
-                ):
-                    values[sim] = columns[quantity][index]
+                value = published(case, sim, columns, quantity, index)
+                if value is not None and abs(times[index] - t) <= 1e-5 and not excluded(case, sim, quantity, t):
+                    values[sim] = value
             if len(values) < 2:
                 assert quantity not in table.quantities
                 continue
@@ -226,18 +252,77 @@ def test_the_exclusions_rest_on_the_published_evidence():
         )
     _, sim04 = read_rows(SOURCE / "Atmos_11_sim_04.csv")
     assert abs(sim04["aero_bodyMoment_ftlbf_M"][0]) <= 1e-6  # trimmed: no pitching moment about the CG
+    # True airspeed = Mach x speed of sound (sim_04 prints no airspeed): every file printing all
+    # three agrees, to 1.6e-7 relative (sim_01, 02, 05: print and float32 rounding) or, for sim_06,
+    # to a constant 1.21e-5 (its knot or Mach convention).
+    for path in sorted(SOURCE.glob("Atmos_*_sim_*.csv")):
+        _, columns = read_rows(path)
+        if not {"trueAirspeed_nmi_h", "mach", "speedOfSound_ft_s"} <= set(columns):
+            continue
+        bound = 1.22e-5 if path.stem.endswith("sim_06") else 1.6e-7
+        for tas, mach, a in zip(columns["trueAirspeed_nmi_h"], columns["mach"], columns["speedOfSound_ft_s"],
+                                strict=True):  # fmt: skip
+            if tas > 1.0:
+                assert mach * a * 3600.0 * 0.3048 / 1852.0 == pytest.approx(tas, rel=bound)
+
+
+@needs_source
+@pytest.mark.parametrize(("case", "quantity", "t"), [
+    ("13.1", "bodyAngularRateWrtEi_deg_s_Pitch", 5.0),  # the altitude step: a kink at 5 s
+    ("13.1", "aero_bodyForce_lbf_Z", 7.0),
+    ("13.3", "aero_bodyMoment_ftlbf_N", 16.0),  # sim_02's moment moved to the CG is in the tube
+    ("13.4", "trueAirspeed_nmi_h", 0.0),  # sim_04's derived airspeed; no sample before t = 0
+])  # fmt: skip
+def test_the_time_tube_is_the_response_moved_by_half_a_step(case, quantity, t):
+    # Recomputed from the published rows: each simulator's sample plus the response to the
+    # commands (the case minus case 11, the same flight without them) interpolated linearly
+    # between its 0.1-s samples and moved by +-0.005 s; the tube is the envelope of those ends.
+    dt, h = 0.005, 0.1
+    lows, highs = [], []
+    for path in published_files(case):
+        sim = path.stem.rsplit("_", 1)[1]
+        times, columns = read_rows(path)
+        base_times, base = read_rows(SOURCE / f"Atmos_11_sim_{sim}.csv")
+
+        def value(u, times=times, columns=columns, base_times=base_times, base=base, sim=sim):
+            i, j = nearest(times, u), nearest(base_times, u)
+            if u < 0.0 or abs(times[i] - u) > 1e-5 or abs(base_times[j] - u) > 1e-5:
+                return None, None
+            return published(case, sim, columns, quantity, i), published("11", sim, base, quantity, j)
+
+        now, now_base = value(t)
+        if now is None:
+            continue
+        ends = [now]
+        for u in (t - h, t + h):
+            y, y_base = value(u)
+            if y is not None:
+                ends.append(now + dt * ((y - y_base) - (now - now_base)) / h)
+        lows.append(min(ends))
+        highs.append(max(ends))
+    band = load_nesc_reference(case).value(TUBE + quantity, t)
+    assert band.count == len(lows) >= 2
+    # the table rounds the ends outward to 12 significant digits
+    assert min(lows) - 1e-11 * abs(min(lows)) <= band.minimum <= min(lows)
+    assert max(highs) <= band.maximum <= max(highs) + 1e-11 * abs(max(highs))
+    assert band.spread > load_nesc_reference(case).value(quantity, t).spread
 
 
 @pytest.mark.parametrize("case", CASES)
 def test_table_headers_name_their_exclusions(case):
     table = load_nesc_reference(case)
-    expected = {"4": 1, "5": 1, "7": 1, "8": 1}.get(case, 1 if case in F16 else 0)
+    expected = {"4": 1, "5": 1, "7": 1, "8": 1}.get(case, 0)
     assert len(table.exclusions) == expected
+    converted = [line for line in table.header if line.startswith("converted: ")]
+    assert len(converted) == (2 if case in F16 else 0)
+    derived = [line for line in table.header if line.startswith("derived: ")]
+    assert [line.split()[1] for line in derived] == ["sim_04"]  # it prints Mach and speed of sound, no TAS
     if case in ("4", "5"):
         assert "02" not in table.simulators
-    if case in F16:
-        assert "02" not in table.value("aero_bodyMoment_ftlbf_M", 10.0).simulators
+    if case in F16:  # sim_02's moments, moved from the reference point to the CG, are in
+        assert "02" in table.value("aero_bodyMoment_ftlbf_M", 10.0).simulators
         assert "02" in table.value("aero_bodyMoment_ftlbf_L", 10.0).simulators
+        assert "04" in table.value("trueAirspeed_nmi_h", 10.0).simulators
 
 
 @needs_source

@@ -92,7 +92,7 @@ from typing import Any
 import numpy as np
 
 from .._validation import finite_float
-from ..earth.nesc_reference import NescReferenceTable, load_nesc_reference
+from ..earth.nesc_reference import NescReferenceTable, ReferenceValue, load_nesc_reference
 from ..errors import InvalidValueError, TableError
 from ..quaternion import Quaternion
 
@@ -151,6 +151,8 @@ RELATIVE_FLOORS: dict[str, float] = {
     "mach": GAS_CONSTANT_SPREAD / 2.0,
 }
 """Floor added to the allowed deviation in proportion to ``|median|``, per quantity."""
+TIME_TUBE_PREFIX = "timeTube_"
+"""Prefix of a table's time-tube rows (``timeTube_mach`` ...): the band used instead of the spread."""
 _QUATERNION = "attitudeQuaternionWrtNed_W"
 VECTOR_QUANTITIES: dict[str, tuple[str, str, str]] = {
     name: tuple(f"{name}_{a}" for a in _XYZ) for name in ("eiPosition_ft", "gePosition_ft", "eiVelocity_ft_s")
@@ -265,11 +267,17 @@ def value_at(columns: Mapping[str, Any], name: str, time: float) -> float:
     return float(np.asarray(columns[name], dtype=np.float64)[hits[0]])
 
 
+def _band(reference: NescReferenceTable, name: str, t: float) -> ReferenceValue:
+    """The published band of row ``name`` at ``t``: its time tube where the table has one."""
+    tube = TIME_TUBE_PREFIX + name
+    return reference.value(tube if tube in reference.quantities else name, t)
+
+
 def _attitude_point(reference: NescReferenceTable, columns: Mapping[str, Any], t: float) -> Deviation:
     roll, pitch, yaw = (math.radians(value_at(columns, name, t)) for name in _EULER)
     ours = Quaternion.from_euler(roll, pitch, yaw)
     angle = math.degrees((reference.attitude(t).conjugate() * ours).angle())
-    spread = reference.value("attitudeAngleFromReference_deg", t).maximum
+    spread = _band(reference, "attitudeAngleFromReference_deg", t).maximum
     return Deviation(t, angle, 0.0, angle, spread, spread + FLOORS[ATTITUDE])
 
 
@@ -279,7 +287,7 @@ def _vector_point(reference: NescReferenceTable, columns: Mapping[str, Any], nam
     ours = [value_at(columns, c, t) for c in components]
     median = [reference.value(c, t).median for c in components]
     distance = math.dist(ours, median)
-    spread = reference.value(_DIAMETER[name], t).maximum
+    spread = _band(reference, _DIAMETER[name], t).maximum
     return Deviation(t, distance, 0.0, distance, spread, spread + FLOORS[name])
 
 
@@ -289,7 +297,7 @@ def _point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str,
     if name in VECTOR_QUANTITIES:
         return _vector_point(reference, columns, name, t)
     ours = value_at(columns, name, t)
-    ref = reference.value(name, t)
+    ref = _band(reference, name, t)
     allowed = ref.spread + FLOORS[name] + RELATIVE_FLOORS.get(name, 0.0) * abs(ref.median)
     return Deviation(t, ours, ref.median, abs(ours - ref.median), ref.spread, allowed)
 
