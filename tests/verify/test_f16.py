@@ -134,11 +134,11 @@ _COMPARED = ("altitudeMsl_ft", "latitude_deg", "longitude_deg", "eulerAngle_deg_
     strict=True,
     reason="pitch (3.7 s) and north velocity (2.2 s) sit just outside the three simulators' envelope "
     "(worst |ours - median| / spread 1.046 and 1.019), 2.5e-5 deg and 0.002 ft/s beyond sim_05, which is "
-    "the envelope's edge there (sim_02 and sim_04 cross at 3.7 s). Not the command timing (no step before "
-    "5 s) nor the integration step (0.005 s gives the same), nor the start of the control loop (a first "
-    "step flown with the trim's controls, as sim_05's t = 0 sample suggests, gives the same): the trim "
-    "starts 1.2e-5 deg above sim_05's pitch, which its denser air explains (next test), and the pitch "
-    "then drifts 1e-5 deg/s relative to sim_05 (unexplained; it remains in sim_05's air)",
+    "the envelope's edge there (sim_02 and sim_04 cross at 3.7 s). It is sim_05's airspeed command: its "
+    "autothrottle holds a KEAS 1.44e-3 kt below its own at t = 0 (it slows by 2.8e-3 ft/s in 0.3 s, "
+    "then pitches to hold it), ours holds our trim's KEAS; flown with sim_05's command we are sim_05 "
+    "(test_sim_05s_speed_command_explains_its_drift_before_the_step). The published commands differ "
+    "(sim_04 -0.065 kt, sim_02 +2e-4 kt): ours lies between them, so the study leaves this open",
 )
 def test_autopilot_holds_the_trim_within_the_published_spread() -> None:
     # 13.1 up to the step (5 s), autopilot engaged: within the spread of the three published
@@ -150,6 +150,42 @@ def test_autopilot_holds_the_trim_within_the_published_spread() -> None:
     ours = {k: v[1:] for k, v in ours.items()}  # t = 0 is the common trim: zero spread in some columns
     worst = _worst_ratios(ours, _published("13.1"), _COMPARED)
     assert max(worst.values()) <= 1.0, worst
+
+
+def _keas_kt(columns: dict[str, np.ndarray]) -> np.ndarray:
+    """KEAS = TAS sqrt(rho / rho0), the control law's input, from a study file's columns."""
+    tas = columns["mach"] * columns["speedOfSound_ft_s"] * FT / KNOT
+    return tas * np.sqrt(columns["airDensity_slug_ft3"] * SLUG / FT**3 / SEA_LEVEL_DENSITY)
+
+
+@needs_data
+def test_sim_05s_speed_command_explains_its_drift_before_the_step() -> None:
+    # sim_05's KEAS settles (0.5-4.9 s, within 5e-6 kt) 1.44e-3 kt below its value at t = 0
+    # (its autothrottle's command; 0.997 throttle per kt). Flown with that command, our 13.1 before
+    # the step is sim_05's: the pitch drift relative to sim_05 (-3.3e-5 deg over 0.1-4.9 s with our
+    # own command) and the true-airspeed offset at 4.9 s (1.7e-3 kt) shrink by at least 90 % (what
+    # is left of the pitch is the trim's 1.2e-5 deg, sim_05's density: next test).
+    sim_05 = _published("13.1")["05"]
+    keas = _keas_kt(sim_05)
+    settled = keas[(sim_05["time"] > 0.45) & (sim_05["time"] < 4.95)]
+    offset = float(np.mean(settled) - keas[0])
+    assert -2e-3 < offset < -1e-3
+    assert np.ptp(settled) < 0.01 * abs(offset)  # settled: a command, not a transient
+    base = f16_check_case("13.1")
+    times = np.array([0.1, 4.9])
+    deviations = []
+    for command in (0.0, offset):
+        case = dataclasses.replace(base, keas_step=Step(10.0, command, command))  # no step before 5 s
+        flight = case.flight()
+        ours = study_columns(flight, flight.run(4.9))
+        i = np.searchsorted(ours["time"], times - 1e-6)
+        j = np.searchsorted(sim_05["time"], times - 1e-4)
+        pitch = ours["eulerAngle_deg_Pitch"][i] - sim_05["eulerAngle_deg_Pitch"][j]
+        speed = ours["trueAirspeed_nmi_h"][i[1]] - sim_05["trueAirspeed_nmi_h"][j[1]]  # KEAS has the densities
+        deviations.append((abs(pitch[1] - pitch[0]), abs(speed)))
+    (drift, speed), (drift_commanded, speed_commanded) = deviations
+    assert drift > 2e-5 and drift_commanded <= 0.1 * drift
+    assert speed > 1e-3 and speed_commanded <= 0.1 * speed
 
 
 @needs_data
