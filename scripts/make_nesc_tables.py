@@ -249,7 +249,8 @@ def published_value(case: str, simulator: str, columns: dict[str, list[float]], 
 class CaseData:
     """The published simulators of one case, sampled with the exclusions applied."""
 
-    def __init__(self, case: str, sims: dict[str, dict[str, list[float]]], unperturbed: CaseData | None = None):
+    def __init__(self, case: str, sims: dict[str, dict[str, list[float]]],
+                 unperturbed: CaseData | None = None):  # fmt: skip
         self.case = case
         self.sims = sims
         self.unperturbed = unperturbed
@@ -303,7 +304,8 @@ class CaseData:
         if now is None:
             return ends
         for direction in (1.0, -1.0):
-            neighbour = response(t + direction * TUBE_SAMPLE_STEP) if t + direction * TUBE_SAMPLE_STEP >= 0 else None
+            u = t + direction * TUBE_SAMPLE_STEP
+            neighbour = response(u) if u >= 0.0 else None
             if neighbour is not None:
                 ends.append(COMMAND_TIME_TOLERANCE * (neighbour - now) / TUBE_SAMPLE_STEP)
         return ends
@@ -367,8 +369,9 @@ def tube_row(t: float, name: str, values: dict[str, float], lows: dict[str, floa
              highs: dict[str, float]) -> list[str]:  # fmt: skip
     """The time tube of one quantity: the median of the samples, the tube's ends and width."""
     low, high = outward(min(lows.values()), up=False), outward(max(highs.values()), up=True)
-    return [repr(t), TUBE_PREFIX + name, str(len(values)), repr(statistics.median(values.values())), repr(low),
-            repr(high), repr(high - low), ";".join(values)]  # fmt: skip
+    median = statistics.median(values.values())
+    return [repr(t), TUBE_PREFIX + name, str(len(values)), repr(median), repr(low), repr(high),
+            repr(high - low), ";".join(values)]  # fmt: skip
 
 
 def scalar_tube_rows(data: CaseData, t: float, quantities: list[str]) -> list[list[str]]:

@@ -91,7 +91,8 @@ def excluded(case: str, simulator: str, quantity: str, t: float) -> bool:
 REFERENCE_AFT_OF_CG_FT = 0.1 * 11.32
 
 
-def published(case: str, simulator: str, columns: dict[str, list[float]], quantity: str, i: int) -> float | None:
+def published(case: str, simulator: str, columns: dict[str, list[float]], quantity: str,
+              i: int) -> float | None:  # fmt: skip
     """A simulator's value of a quantity as the tables take it: printed, moved to the CG, or derived."""
     if quantity == "trueAirspeed_nmi_h" and quantity not in columns:  # TAS = Mach x a, by definition
         if "mach" not in columns or "speedOfSound_ft_s" not in columns:
@@ -135,7 +136,8 @@ def test_tables_load_with_consistent_rows(case):
     judged = {q for q in table.quantities if q in known and not q.startswith(("eulerAngle", "attitudeQ"))}
     assert tubes == ({TUBE + q for q in judged} if case in COMMANDED else set())
     for tube in tubes:  # the tube holds the samples: it only widens the band
-        largest_only = tube[len(TUBE):] in ("attitudeAngleFromReference_deg", *VECTORS)  # a radius, a diameter
+        # a radius or a diameter: only its largest value is the band
+        largest_only = tube[len(TUBE):] in ("attitudeAngleFromReference_deg", *VECTORS)
         for t in table.times:
             band, plain = table.value(tube, t), table.value(tube[len(TUBE):], t)
             assert band.maximum >= plain.maximum and (largest_only or band.minimum <= plain.minimum)
@@ -188,7 +190,8 @@ def test_tables_agree_with_the_published_time_histories(case):
             for sim, (times, columns) in runs.items():
                 index = nearest(times, t)
                 value = published(case, sim, columns, quantity, index)
-                if value is not None and abs(times[index] - t) <= 1e-5 and not excluded(case, sim, quantity, t):
+                on_time = abs(times[index] - t) <= 1e-5
+                if value is not None and on_time and not excluded(case, sim, quantity, t):
                     values[sim] = value
             if len(values) < 2:
                 assert quantity not in table.quantities

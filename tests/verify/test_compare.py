@@ -63,7 +63,7 @@ def test_every_published_simulator_passes_its_own_comparison(case):
         sim = path.stem.rsplit("_", 1)[1]
         if sim not in table.simulators:  # excluded as a whole (cases 4-5, sim_02)
             continue
-        columns = read_study_csv(path)
+        columns = _as_tabulated(case, sim, read_study_csv(path))
         columns["time"] = _snapped(columns["time"])
         result = compare_with_reference(case, columns, require_all=False)
         for q in result.quantities:
@@ -75,6 +75,20 @@ def test_every_published_simulator_passes_its_own_comparison(case):
                 # computed here and in the reference tables along different arithmetic paths
                 # (1 ulp apart for sim_02's), hence the 1e-12 relative allowance.
                 assert p.deviation <= p.allowed * (1.0 + 1e-12), (path.name, q.quantity, p)
+
+
+def _as_tabulated(case: str, sim: str, columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """A published file's columns as the tables take them (their "converted:" and "derived:" lines)."""
+    columns = dict(columns)
+    if case in ("11", "13.1", "13.2", "13.3", "13.4") and sim == "02":  # moments moved to the CG
+        arm = 1.132  # ft, the reference point aft of the CG
+        m, n = columns["aero_bodyMoment_ftlbf_M"], columns["aero_bodyMoment_ftlbf_N"]
+        columns["aero_bodyMoment_ftlbf_M"] = m + arm * columns["aero_bodyForce_lbf_Z"]
+        columns["aero_bodyMoment_ftlbf_N"] = n - arm * columns["aero_bodyForce_lbf_Y"]
+    if "trueAirspeed_nmi_h" not in columns and "mach" in columns:  # sim_04: TAS = Mach x a
+        knots = columns["mach"] * columns["speedOfSound_ft_s"] * 3600.0 * 0.3048 / 1852.0
+        columns["trueAirspeed_nmi_h"] = knots
+    return columns
 
 
 def _snapped(times: np.ndarray) -> np.ndarray:
@@ -114,6 +128,24 @@ def test_a_deviation_beyond_the_spread_fails(case1):
     assert altitude.worst.time == 30.0 and result.worst[0] == "altitudeMsl_ft"
     text = format_comparison(result, "perturbed")
     assert "FAIL (altitudeMsl_ft)" in text and "check-case 1: perturbed" in text
+
+
+def test_after_a_command_the_band_is_the_time_tube():
+    # 13.1 at 7 s, 2 s after the altitude step: the normal force changes at ~10,000 lbf/s, so
+    # moving the response to the step by half a 0.01-s step (the simulators' timing difference)
+    # widens the band from the spread (218.8 lbf) to the tube's width (288.4 lbf).
+    table = load_nesc_reference("13.1")
+    name = "aero_bodyForce_lbf_Z"
+    plain, tube = table.value(name, 7.0), table.value("timeTube_" + name, 7.0)
+    assert tube.spread > 1.2 * plain.spread and tube.median == plain.median
+    floor = FLOORS[name]
+    cases = ((1.1 * plain.spread, True), (0.99 * tube.spread, True), (1.01 * tube.spread, False))
+    for offset, passes in cases:
+        columns = {"time": [7.0], name: [plain.median + offset]}
+        (force,) = compare_with_reference("13.1", columns, [7.0], require_all=False).quantities
+        assert force.passed is passes and force.points[0].allowed == tube.spread + floor
+    # A case without commands has no tube: its band is the spread.
+    assert not any(q.startswith("timeTube_") for q in load_nesc_reference("11").quantities)
 
 
 def test_the_floor_applies_where_the_spread_is_zero():

@@ -181,7 +181,8 @@ def test_sim_05s_speed_command_explains_its_drift_before_the_step() -> None:
         i = np.searchsorted(ours["time"], times - 1e-6)
         j = np.searchsorted(sim_05["time"], times - 1e-4)
         pitch = ours["eulerAngle_deg_Pitch"][i] - sim_05["eulerAngle_deg_Pitch"][j]
-        speed = ours["trueAirspeed_nmi_h"][i[1]] - sim_05["trueAirspeed_nmi_h"][j[1]]  # KEAS has the densities
+        # the true airspeed (KEAS carries the two densities)
+        speed = ours["trueAirspeed_nmi_h"][i[1]] - sim_05["trueAirspeed_nmi_h"][j[1]]
         deviations.append((abs(pitch[1] - pitch[0]), abs(speed)))
     (drift, speed), (drift_commanded, speed_commanded) = deviations
     assert drift > 2e-5 and drift_commanded <= 0.1 * drift
