@@ -13,6 +13,14 @@ gravity, inertial body rates, the altitude rate, the atmosphere, the aerodynamic
 and moment, Mach, dynamic pressure and true airspeed), and the attitude. The margin of a
 comparison is ``|ours - median| / allowed``: at most 1 to pass.
 
+In the autopilot cases 13.1-13.4 the spread is that of the table's *time tube* (rows
+``timeTube_<quantity>``, :data:`TIME_TUBE_PREFIX`): the published simulators differ in when a
+command step takes effect, by half of a 0.01-s integration step (``sim_05`` and ``sim_02`` lead
+the exact step by about 5 ms), so each simulator's response to the commands (its value minus
+its value in case 11, the same flight without them) may move in time by 0.005 s; the tube is the
+envelope of the samples and of those moved responses (``scripts/make_nesc_tables.py``,
+``docs/verification.md``). Cases without commands have no tube: their band is the spread.
+
 The attitude is compared as a rotation, not through Euler angles: our body-to-NED
 quaternion (from our 3-2-1 Euler angles, as the reference tables made the simulators')
 against the reference attitude (the normalized component-wise median); the "spread" is
@@ -102,6 +110,7 @@ __all__ = [
     "FLOORS",
     "GAS_CONSTANT_SPREAD",
     "RELATIVE_FLOORS",
+    "TIME_TUBE_PREFIX",
     "VECTOR_QUANTITIES",
     "CaseComparison",
     "Deviation",
