@@ -13,6 +13,14 @@ gravity, inertial body rates, the altitude rate, the atmosphere, the aerodynamic
 and moment, Mach, dynamic pressure and true airspeed), and the attitude. The margin of a
 comparison is ``|ours - median| / allowed``: at most 1 to pass.
 
+In the autopilot cases 13.1-13.4 the spread is that of the table's *time tube* (rows
+``timeTube_<quantity>``, :data:`TIME_TUBE_PREFIX`): the published simulators differ in when a
+command step takes effect, by half of a 0.01-s integration step (``sim_05`` and ``sim_02`` lead
+the exact step by about 5 ms), so each simulator's response to the commands (its value minus
+its value in case 11, the same flight without them) may move in time by 0.005 s; the tube is the
+envelope of the samples and of those moved responses (``scripts/make_nesc_tables.py``,
+``docs/verification.md``). Cases without commands have no tube: their band is the spread.
+
 The attitude is compared as a rotation, not through Euler angles: our body-to-NED
 quaternion (from our 3-2-1 Euler angles, as the reference tables made the simulators')
 against the reference attitude (the normalized component-wise median); the "spread" is
@@ -92,7 +100,7 @@ from typing import Any
 import numpy as np
 
 from .._validation import finite_float
-from ..earth.nesc_reference import NescReferenceTable, load_nesc_reference
+from ..earth.nesc_reference import NescReferenceTable, ReferenceValue, load_nesc_reference
 from ..errors import InvalidValueError, TableError
 from ..quaternion import Quaternion
 
@@ -102,6 +110,7 @@ __all__ = [
     "FLOORS",
     "GAS_CONSTANT_SPREAD",
     "RELATIVE_FLOORS",
+    "TIME_TUBE_PREFIX",
     "VECTOR_QUANTITIES",
     "CaseComparison",
     "Deviation",
@@ -151,6 +160,8 @@ RELATIVE_FLOORS: dict[str, float] = {
     "mach": GAS_CONSTANT_SPREAD / 2.0,
 }
 """Floor added to the allowed deviation in proportion to ``|median|``, per quantity."""
+TIME_TUBE_PREFIX = "timeTube_"
+"""Prefix of a table's time-tube rows (``timeTube_mach`` ...): the band used instead of the spread."""
 _QUATERNION = "attitudeQuaternionWrtNed_W"
 VECTOR_QUANTITIES: dict[str, tuple[str, str, str]] = {
     name: tuple(f"{name}_{a}" for a in _XYZ) for name in ("eiPosition_ft", "gePosition_ft", "eiVelocity_ft_s")
@@ -265,11 +276,17 @@ def value_at(columns: Mapping[str, Any], name: str, time: float) -> float:
     return float(np.asarray(columns[name], dtype=np.float64)[hits[0]])
 
 
+def _band(reference: NescReferenceTable, name: str, t: float) -> ReferenceValue:
+    """The published band of row ``name`` at ``t``: its time tube where the table has one."""
+    tube = TIME_TUBE_PREFIX + name
+    return reference.value(tube if tube in reference.quantities else name, t)
+
+
 def _attitude_point(reference: NescReferenceTable, columns: Mapping[str, Any], t: float) -> Deviation:
     roll, pitch, yaw = (math.radians(value_at(columns, name, t)) for name in _EULER)
     ours = Quaternion.from_euler(roll, pitch, yaw)
     angle = math.degrees((reference.attitude(t).conjugate() * ours).angle())
-    spread = reference.value("attitudeAngleFromReference_deg", t).maximum
+    spread = _band(reference, "attitudeAngleFromReference_deg", t).maximum
     return Deviation(t, angle, 0.0, angle, spread, spread + FLOORS[ATTITUDE])
 
 
@@ -279,7 +296,7 @@ def _vector_point(reference: NescReferenceTable, columns: Mapping[str, Any], nam
     ours = [value_at(columns, c, t) for c in components]
     median = [reference.value(c, t).median for c in components]
     distance = math.dist(ours, median)
-    spread = reference.value(_DIAMETER[name], t).maximum
+    spread = _band(reference, _DIAMETER[name], t).maximum
     return Deviation(t, distance, 0.0, distance, spread, spread + FLOORS[name])
 
 
@@ -289,7 +306,7 @@ def _point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str,
     if name in VECTOR_QUANTITIES:
         return _vector_point(reference, columns, name, t)
     ours = value_at(columns, name, t)
-    ref = reference.value(name, t)
+    ref = _band(reference, name, t)
     allowed = ref.spread + FLOORS[name] + RELATIVE_FLOORS.get(name, 0.0) * abs(ref.median)
     return Deviation(t, ours, ref.median, abs(ours - ref.median), ref.spread, allowed)
 
