@@ -11,9 +11,11 @@
 3. The same 6-DoF body through the Python path (``RigidBody`` with a Python force
    callback written with the same formulas), per step, as a ratio.
 4. The fixed cost of a warm 1-step ``simulate_compiled`` run.
-5. Cold compile: each of the standard model's two engines (6-DoF, 3-DoF), the
-   engine of the first ``rigidmotion run`` of the built-in example (the scenario
-   model, loaded as the command line loads it) and the two minimal loops, each in a
+5. Cold compile: each of the standard model's two engines for the fixed-step RK4 runs
+   above (6-DoF, 3-DoF: the engines of just those features, no step control, events or
+   output times), the 6-DoF engine of every feature (an RK45 run with an event and an
+   output time), the engine of the first ``rigidmotion run`` of the built-in example (the
+   scenario model, loaded as the command line loads it) and the two minimal loops, each in a
    fresh process with fresh, empty cache folders, in wall time and in the child's
    CPU time (the machines are shared: CPU time is the steadier figure); then
    the warm start of a fresh process (``import + first runs``) on the filled caches,
@@ -267,8 +269,12 @@ _COMPILE = {
                           "progress=False)"),
     "engine, 3-DoF": ("", "simulate_compiled(standard_model, s[:6], p, 1e-3, six_dof=False, method='RK4', "
                           "dt=1e-4, progress=False)"),
+    # A run that needs every feature (step control, events, output times) compiles the full engine.
+    "engine, 6-DoF, every feature": ("from rigidmotion.compiled import GROUND_IMPACT;",
+                                     "simulate_compiled(standard_model, s, p, 1e-3, method='RK45', "
+                                     "events=[GROUND_IMPACT], output_times=[5e-4], progress=False)"),
     # What the first `rigidmotion run` compiles: the CLI's load_engine, then the run itself.
-    "rigidmotion run": (_RUN_SETUP, "load_engine(plan); run.run()"),
+    "rigidmotion run": (_RUN_SETUP, "load_engine(plan, run.simulation); run.run()"),
     "minimal loop, 6-DoF": ("", "b.minimal_rk4(s, 1e-4, 10)"),
     "minimal loop, 3-DoF": ("", "b.minimal_rk4_3dof(s[:6].copy(), 1e-4, 10)"),
 }  # fmt: skip
@@ -358,8 +364,9 @@ def start_times(profile: bool = False) -> None:
     print(f"cold compile, each in a fresh process with empty caches (first call after the imports; "
           f"load {os.getloadavg()[0]:.1f}):")  # fmt: skip
     for name, seconds in cold.items():
-        print(f"  {name:20s} {seconds['wall']:7.2f} s wall {seconds['cpu']:7.2f} s CPU")
+        print(f"  {name:29s} {seconds['wall']:7.2f} s wall {seconds['cpu']:7.2f} s CPU")
     pairs = {"engine, 6-DoF": "minimal loop, 6-DoF", "engine, 3-DoF": "minimal loop, 3-DoF",
+             "engine, 6-DoF, every feature": "minimal loop, 6-DoF",
              "rigidmotion run": "minimal loop, 6-DoF"}  # fmt: skip
     for engine, minimal in pairs.items():
         wall, cpu = (cold[engine][k] / cold[minimal][k] for k in ("wall", "cpu"))

@@ -62,7 +62,7 @@ def bench_run(repeats: int) -> None:
             run.simulation.engine = engine
             _choice, plan = run.simulation.choose_engine()
             if plan is not None:
-                load_engine(plan)
+                load_engine(plan, run.simulation)
             start = time.perf_counter()
             result = run.run()
             times[engine].append(time.perf_counter() - start)

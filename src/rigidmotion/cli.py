@@ -97,7 +97,7 @@ def _run(args: argparse.Namespace) -> int:
         return EXIT_BAD_INPUT
     print(f"running {scenario.name} ({label}) on the {choice.describe()} engine ...", file=sys.stderr)
     if plan is not None:
-        load_engine(plan)  # the first run ever compiles it (and says so); the clock below measures the run
+        load_engine(plan, run.simulation)  # the first run ever compiles it (says so); not timed below
     _import_what_runs_need()
     start = time.perf_counter()
     try:

@@ -26,8 +26,10 @@ if HAVE_NUMBA:
     from numba.np.arrayobj import populate_array
 
 __all__ = [
+    "ALL_FEATURES",
     "EVENT_COLUMNS",
     "INFO_SIZE",
+    "Features",
     "RunSpec",
     "TableauRecord",
     "borrowed",
@@ -87,6 +89,49 @@ class RunSpec(NamedTuple):
     output_times: np.ndarray
     events: np.ndarray
     n_probes: int
+
+
+class Features(NamedTuple):
+    """The optional parts of the loop an engine module is compiled with.
+
+    Each is a constant of the generated module (see :mod:`rigidmotion.compiled._template`),
+    so numba's dead-branch pruning removes the code of a part that is off before type
+    inference: an engine without ``events`` never compiles the event search, one without
+    ``adaptive`` never compiles the error norm, controller and first-step guess. An
+    engine runs any run whose needs (:meth:`of`) it :meth:`covers`, with the same
+    results as the engine of every part (``ALL_FEATURES``): a part that is off is one the
+    run would not have entered.
+
+    ``adaptive``: step-size control (error estimate and norm, accept/reject, automatic
+    first step); ``events``: event values, crossings and their location on the dense
+    output; ``output_times``: samples of the dense output at requested times.
+    """
+
+    adaptive: bool = True
+    events: bool = True
+    output_times: bool = True
+
+    @classmethod
+    def of(cls, spec: RunSpec) -> Features:
+        """The parts a run needs."""
+        return cls(bool(spec.adaptive), spec.events.shape[0] > 0, spec.output_times.shape[0] > 0)
+
+    def covers(self, other: Features) -> bool:
+        """Whether an engine with these parts runs everything ``other`` needs."""
+        return all(mine or not theirs for mine, theirs in zip(self, other, strict=True))
+
+    def code(self) -> str:
+        """A short name for file names: one letter per part that is on (``a``, ``e``, ``o``), ``-`` if off."""
+        return "".join(letter if on else "-" for letter, on in zip("aeo", self, strict=True))
+
+    def line(self) -> str:
+        """The template's ``# @features`` line with these parts."""
+        values = ", ".join(str(bool(on)) for on in self)
+        return f"ADAPTIVE, EVENTS, OUTPUT_TIMES = {values}"
+
+
+#: An engine with every part (what :func:`~rigidmotion.compiled.simulate_batch` compiles).
+ALL_FEATURES = Features()
 
 
 @njit

@@ -1,10 +1,13 @@
 """Template of the generated engine modules (private): edit here, never the generated files.
 
 :func:`rigidmotion.compiled.engine.make_engine` copies this file into the engine
-cache folder once per (model, probes, kind), replacing each line marked ``# @model``,
-``# @probes`` and ``# @six_dof`` exactly once, so that numba caches the whole loop
-on disk with the model inlined (numba cannot cache a function that receives a
-jitted function as an argument). The step control is the core's
+cache folder once per (model, probes, kind, features), replacing each line marked
+``# @model``, ``# @probes``, ``# @six_dof`` and ``# @features`` exactly once, so that
+numba caches the whole loop on disk with the model inlined (numba cannot cache a
+function that receives a jitted function as an argument). The features
+(:class:`~rigidmotion.compiled._loop.Features`) are module constants tested alone in
+an ``if`` (``if EVENTS:``), which numba's dead-branch pruning resolves before type
+inference: the code of a part that is off is never typed nor compiled. The step control is the core's
 (:mod:`rigidmotion.integrate.control`), the layout and chart the bodies'
 (:mod:`rigidmotion.bodies.layout`); this file holds only the stepper (stage sums
 as scalar loops) and the driver loop. Numba-compiled code: arguments are untyped.
@@ -55,6 +58,8 @@ from rigidmotion.integrate.control import (
 
 model, probes = inlined(model), inlined(probes)  # their bodies in the loop: no call, no counts
 six_dof = True  # @six_dof
+ADAPTIVE, EVENTS, OUTPUT_TIMES = True, True, True  # @features
+DENSE = EVENTS or OUTPUT_TIMES  # the dense output is needed by one or the other
 N = 12 if six_dof else 6  # integration array
 NP = 13 if six_dof else 6  # physical state
 MODEL_OUTPUTS = 24
@@ -69,8 +74,9 @@ def rhs(t, y, q0, p, k, row):
     Inlined (into :func:`evaluate` and the stage loop only); it writes a row of ``k``
     by index rather than through a view, so the hot loop passes no array to a call.
     The physical state ``s`` and the model's outputs ``out`` are :func:`scratch` buffers
-    of this call site (zeroed once per run, then reused as ``out`` always was): with the
-    model inlined, the compiler keeps them in registers.
+    on the stack of the function this is inlined into, zeroed on every entry to that
+    function (not between the calls inside it: the model writes every entry it uses, as
+    ``out`` always required); with the model inlined, the compiler keeps them in registers.
     """
     s, out = scratch(NP), scratch(MODEL_OUTPUTS)
     if six_dof:
@@ -178,14 +184,14 @@ def try_step(t, h, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive
     total = 0.0
     for i in range(N):
         total += ynew[i] + k[m - 1, i]
-    if not adaptive:
-        return 0.0, 0.0, t, math.isfinite(total)
-    estimate(h, tab.e, k, m, err_vec)
-    if tab.has_low:
-        estimate(h, tab.e_low, k, m, ytmp)
-    # The core's error_norm, written into buffers (see _loop.error_norm_into and its test).
-    err = error_norm_into(err_vec, y, ynew, config, work[0], work[1], ytmp, tab.has_low)
-    return err, 0.0, t, math.isfinite(total)
+    if ADAPTIVE and adaptive:  # a module constant first: pruned when off (see the module docstring)
+        estimate(h, tab.e, k, m, err_vec)
+        if tab.has_low:
+            estimate(h, tab.e_low, k, m, ytmp)
+        # The core's error_norm, written into buffers (see _loop.error_norm_into and its test).
+        err = error_norm_into(err_vec, y, ynew, config, work[0], work[1], ytmp, tab.has_low)
+        return err, 0.0, t, math.isfinite(total)
+    return 0.0, 0.0, t, math.isfinite(total)
 
 
 @njit(inline="always")
@@ -199,7 +205,7 @@ def take_step(t, h, t_end, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, 
     the core's :func:`retry_step`; a step that does not advance ``t`` is refused.
     Inlined into :func:`integrate` (its one caller): the hot loop passes no array to a call.
     """
-    if adaptive:
+    if ADAPTIVE and adaptive:
         h = math.copysign(min(max(abs(h), config.min_step), config.max_step), h)
     rejected = 0
     while True:
@@ -214,20 +220,21 @@ def take_step(t, h, t_end, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, 
             return h, h_try, t_new, err, rejected, int(Status.MODEL_FAULT.value), t_fault
         if not finite:
             return h, h_try, t_new, err, rejected, int(Status.NON_FINITE.value), t
-        if err <= 1.0:
+        if err <= 1.0:  # always without step control (err = 0)
             return h, h_try, t_new, err, rejected, 0, t
-        rejected += 1
-        counts[0] += 1
-        h, status = retry_step(t, h_try, err, config)
-        if status != Status.OK:
-            return h, h_try, t_new, err, rejected, int(status.value), t
+        if ADAPTIVE:
+            rejected += 1
+            counts[0] += 1
+            h, status = retry_step(t, h_try, err, config)
+            if status != Status.OK:
+                return h, h_try, t_new, err, rejected, int(status.value), t
 
 
 @njit
 def start_step(t, t_end, y, q0, p, k, config, ytmp, spec, counts):
     """The signed first step: ``spec.first_step`` or the core's automatic first step."""
     direction = 1.0 if t_end > t else -1.0
-    if spec.first_step > 0.0:
+    if not ADAPTIVE or spec.first_step > 0.0:  # fixed steps: the step is given (prepare checks it)
         return math.copysign(spec.first_step, direction)
     span = min(config.max_step, abs(t_end - t))
     h0 = first_step_trial(y, k[0], config, span)
@@ -398,9 +405,9 @@ def record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows, n_
 @njit(inline="always")
 def needs_dense(t_old, t_new, spec, pending):
     """Whether the step needs its dense output (events to check, or an output time inside)."""
-    if spec.events.shape[0]:
+    if EVENTS and spec.events.shape[0]:
         return True
-    if pending < spec.output_times.shape[0]:
+    if OUTPUT_TIMES and pending < spec.output_times.shape[0]:
         t = spec.output_times[pending]
         return (t_old < t <= t_new) if t_new > t_old else (t_new <= t < t_old)
     return False
@@ -413,20 +420,23 @@ def after_step(t_old, t_new, h, y, ynew, q0, p, s, vals, k, tab, spec, g, hits, 
 
     ``cnt``: [n_rows, n_events found, next output time, end stage valid] (updated).
     """
-    crossed = spec.events.shape[0] > 0 and any_crossing(t_new, ynew, q0, p, s, vals, spec, g)
+    crossed = False
+    if EVENTS:
+        crossed = spec.events.shape[0] > 0 and any_crossing(t_new, ynew, q0, p, s, vals, spec, g)
     t_stop, status = t_new, 0
     cnt[3] = 0
-    if crossed or needs_dense(t_old, t_new, spec, cnt[2]):
+    if DENSE and (crossed or needs_dense(t_old, t_new, spec, cnt[2])):
         coef = dense_stages(t_old, h, y, q0, p, k, tab, counts)
         if counts[2] != 0.0:
             return rows, ev, t_old, int(Status.MODEL_FAULT.value)
         cnt[3] = 1
-        if crossed:
+        if EVENTS and crossed:
             ev, cnt[1], t_stop, stopped = record_events(t_old, t_new, y, ynew, coef, q0, p, s, vals, spec, g,
                                                         hits, ev, cnt[1])  # fmt: skip
             status = int(Status.EVENT.value) if stopped else 0
-        rows, cnt[0], cnt[2] = record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows,
-                                              cnt[0], cnt[2])  # fmt: skip
+        if OUTPUT_TIMES:
+            rows, cnt[0], cnt[2] = record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows,
+                                                  cnt[0], cnt[2])  # fmt: skip
     if status or ((spec.record_steps or t_new == spec.t_end) and rows[cnt[0] - 1, 0] != t_new):
         sample(t_stop, ynew, q0, p, s, vals, spec.n_probes)
         rows = push(rows, cnt[0], -1.0, t_stop, s, vals, spec.n_probes)
@@ -436,8 +446,7 @@ def after_step(t_old, t_new, h, y, ynew, q0, p, s, vals, k, tab, spec, g, hits, 
 
 @njit
 def start(state0, p, spec, tab, k, y, q0, s, vals, g):
-    """Set up the run at ``t0``: chart, first record, event values, ``f(t0, y0)``; returns
-    ``(rows, fault)``."""
+    """Set up the run at ``t0``: chart, first record, event values; returns the records ``rows``."""
     if six_dof:
         chart_from_physical(state0, y, q0)
     else:
@@ -447,8 +456,9 @@ def start(state0, p, spec, tab, k, y, q0, s, vals, g):
     rows = np.empty((cap, 1 + NP + spec.n_probes))
     sample(spec.t0, y, q0, p, s, vals, spec.n_probes)
     rows = push(rows, 0, -1.0, spec.t0, s, vals, spec.n_probes)
-    g_values(spec.events, spec.t0, s, vals, g[0])
-    return rows, evaluate(spec.t0, y, q0, p, k, 0)
+    if EVENTS:
+        g_values(spec.events, spec.t0, s, vals, g[0])
+    return rows
 
 
 @njit
@@ -496,9 +506,11 @@ def work_arrays(store, n_stages, n_probes, n_events):
 def quiet_step(t_old, t_new, spec, pending):
     """Whether an accepted step needs nothing of :func:`after_step` (no events, no output time
     inside, no record): the common step of a run that records only its end."""
-    if spec.events.shape[0] or spec.record_steps or t_new == spec.t_end:
+    if spec.record_steps or t_new == spec.t_end:
         return False
-    return not needs_dense(t_old, t_new, spec, pending)
+    if DENSE:
+        return not needs_dense(t_old, t_new, spec, pending)  # True with any event
+    return True
 
 
 @njit
@@ -518,15 +530,21 @@ def integrate(state0, p, spec, config, tab):
     ev = np.empty((2, 2 + NP + spec.n_probes))
     cnt = np.zeros(4, dtype=np.int64)
     cnt[0] = 1
-    rows, counts[2] = start(state0, p, spec, tab, k, y, q0, s, vals, g)
-    counts[1] = 1
+    rows = start(state0, p, spec, tab, k, y, q0, s, vals, g)
     t, t_end = spec.t0, spec.t_end
-    status = int(Status.MODEL_FAULT.value) if counts[2] != 0.0 else 0
+    status = 0
+    # Without step control, f(t0, y0) is the first step's stage 0 (take_step with first = 0: the
+    # same value, count and fault report), so that the model is compiled into the stage loop only.
+    f_valid = False
+    if ADAPTIVE:  # the automatic first step needs f(t0, y0) before the first step
+        counts[2] = evaluate(t, y, q0, p, k, 0)
+        counts[1] = 1
+        f_valid = True
+        status = int(Status.MODEL_FAULT.value) if counts[2] != 0.0 else 0
     if status == 0:
         h = start_step(t, t_end, y, q0, p, k, config, ytmp, spec, counts)
     err1 = err2 = 1.0
     n_acc = 0
-    f_valid = True
     while status == 0 and t != t_end:
         if n_acc >= spec.max_steps:
             status = int(Status.MAX_STEPS.value)
@@ -540,7 +558,7 @@ def integrate(state0, p, spec, config, tab):
         if status:
             t = t_fail
             break
-        if spec.adaptive:
+        if ADAPTIVE and spec.adaptive:
             factor = accept_factor(err, err1, err2, config)
             err2, err1 = err1, err
             h = next_step(h, h_try, factor, rejected, config)

@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import inspect
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -17,10 +18,11 @@ from typing import Any
 import numpy as np
 
 from ..errors import IntegrationError, InvalidTypeError, InvalidValueError, ModelFaultError, StepSizeError
+from ._loop import Features
 from ._options import RunOptions, prepare
 from .engine import STATUS, make_engine
 
-__all__ = ["GROUND_IMPACT", "CompiledResult", "apogee", "engine_for", "simulate_compiled"]
+__all__ = ["GROUND_IMPACT", "CompiledResult", "apogee", "engine_for", "engine_of_run", "simulate_compiled"]
 
 #: Event row: the altitude ``z`` (state component 2) falls through 0, terminal.
 GROUND_IMPACT = (1.0, 2.0, 0.0, -1.0, 1.0)
@@ -36,8 +38,28 @@ def apogee(terminal: int = 0) -> tuple[float, float, float, float, float]:
 
 
 def engine_for(model: Any, six_dof: bool, probes: Any = None, progress: bool = True) -> Any:
-    """The engine module of ``model`` (its jitted ``integrate``), built once per process."""
+    """The engine module of ``model`` with every feature (its jitted ``integrate``), built once a process."""
     return make_engine(model, bool(six_dof), probes, progress=progress)
+
+
+def engine_of_run(model: Any, state: Any, params: Any, t_end: float, **options: Any) -> Any:
+    """The engine module that ``simulate_compiled(model, state, params, t_end, **options)`` runs on,
+    loaded (and compiled, on the first run ever) without running it.
+
+    It has the features that run needs (see :class:`~rigidmotion.compiled._loop.Features`),
+    and later runs in this process that need no more use it too.
+    """
+    try:  # simulate_compiled's own defaults and argument names
+        bound = inspect.signature(simulate_compiled).bind(model, state, params, t_end, **options)
+    except TypeError as exc:
+        raise InvalidTypeError(f"engine_of_run takes the arguments of simulate_compiled: {exc}") from None
+    bound.apply_defaults()
+    arguments = dict(bound.arguments)
+    model, state, probes, progress = (arguments.pop(k) for k in ("model", "state", "probes", "progress"))
+    _parameters(arguments.pop("params"))
+    checked = prepare(state, arguments.pop("t_end"), **arguments)
+    return make_engine(model, bool(checked.state.shape[-1] == 13), probes, progress=progress,
+                       needs=Features.of(checked.spec))  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -172,7 +194,7 @@ def simulate_compiled(model: Any, state: Any, params: Any, t_end: float, *, prob
                       rtol=rtol, atol=atol, norm=norm, min_step=min_step, max_step=max_step,
                       controller=controller, max_steps=max_steps)  # fmt: skip
     p = _parameters(params)
-    engine = make_engine(model, bool(six_dof), probes, progress=progress)
+    engine = make_engine(model, bool(six_dof), probes, progress=progress, needs=Features.of(options.spec))
     rows, found, info = engine.integrate(options.state, p, options.spec, options.config, options.tableau)
     raise_failure(info, options)
     return result_of(rows, found, info, options.state.shape[-1])

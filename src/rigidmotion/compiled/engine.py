@@ -14,7 +14,11 @@ buffer of :data:`MODEL_OUTPUTS` values that the model fills. *Probes* are a jitt
 ``probes(t, s, p, values)`` filling ``values[0:n_probes]`` at every recorded sample.
 
 Engines are generated source files in :func:`cache_folder`, one per (model,
-probes, kind), so that numba caches them on disk with the model compiled in. The
+probes, kind, features), so that numba caches them on disk with the model compiled in.
+The features (:class:`~rigidmotion.compiled._loop.Features`: step control, events,
+output times) are constants of the generated module: a run gets the engine of the
+parts it needs (or one already loaded that covers them), so a fixed-step run without
+events compiles neither step control nor the event search. The
 file name and its first line carry a key derived from every source compiled into
 the engine (the template, the modules registered in :mod:`rigidmotion.compiled._jit`,
 and the modules of the model and probes with everything they import from their own
@@ -35,6 +39,7 @@ from typing import Any
 
 from ..errors import InvalidTypeError, InvalidValueError, RigidMotionError
 from ._jit import engine_module, plain_modules, require_numba
+from ._loop import ALL_FEATURES, Features
 
 __all__ = [
     "MODEL_OUTPUTS", "STATUS", "cache_folder", "compiled_dependencies", "engine_source",
@@ -55,15 +60,17 @@ _MARKERS = {
     "model": "from rigidmotion.compiled.models import standard_model as model  # @model",
     "probes": "from rigidmotion.compiled.models import no_probes as probes  # @probes",
     "six_dof": "six_dof = True  # @six_dof",
+    "features": ALL_FEATURES.line() + "  # @features",
 }
 _KEY_LINE = "# rigidmotion engine key: "
 #: The engine module's functions that Python calls; the others are compiled without entry wrappers.
 ENTRY_POINTS = ("integrate", "integrate_batch")
-_ENGINES: dict[tuple[Any, Any, bool], ModuleType] = {}
-_READY: set[tuple[tuple[Any, Any, bool], str]] = set()  # (memo, entry) announced or known compiled
-# Seconds a cold compile of one engine takes on the reference machine (benchmarks/bench_compiled.py:
-# 74-89 s on 2 shared cores at load 3, about 40 s unloaded).
-_COMPILE_SECONDS = 60
+_ENGINES: dict[tuple[Any, Any, bool, Features], ModuleType] = {}
+# (model, probes, six_dof, needs, entry) -> the engine chosen for it (announced or known compiled).
+_CHOSEN: dict[tuple[Any, Any, bool, Features, str], ModuleType] = {}
+# What the first-compile message quotes: CPU seconds of a cold compile measured by
+# benchmarks/bench_compiled.py --start-only (see docs/compiled.md for the figures and the load).
+_COMPILE_MEASURED = "20-60 s of CPU time measured for the standard and scenario engines"
 
 
 def cache_folder() -> Path:
@@ -142,8 +149,10 @@ def source_key(text: str, modules: Iterable[str]) -> str:
     return digest.hexdigest()
 
 
-def engine_source(model: Any, six_dof: bool, probes: Any = None) -> tuple[str, str]:
-    """``(stem, text)`` of the engine module of ``model`` and ``probes``; the text starts with its key."""
+def engine_source(model: Any, six_dof: bool, probes: Any = None,
+                  features: Features = ALL_FEATURES) -> tuple[str, str]:  # fmt: skip
+    """``(stem, text)`` of the engine module of ``model`` and ``probes`` compiled with ``features``;
+    the text starts with its key (which covers the features: they are a line of the text)."""
     module, name = _origin(model, "model", "model(t, s, p, out)")
     if probes is None:
         from .models import no_probes as probes
@@ -152,9 +161,10 @@ def engine_source(model: Any, six_dof: bool, probes: Any = None) -> tuple[str, s
         "model": f"from {module} import {name} as model",
         "probes": f"from {p_module} import {p_name} as probes",
         "six_dof": f"six_dof = {bool(six_dof)}",
+        "features": Features(*features).line(),
     })  # fmt: skip
     key = source_key(text, compiled_dependencies(module, p_module))
-    stem = f"rm_engine_{name}_{p_name}_{'6' if six_dof else '3'}_{key[:16]}"
+    stem = f"rm_engine_{name}_{p_name}_{'6' if six_dof else '3'}{Features(*features).code()}_{key[:16]}"
     return stem, f"{_KEY_LINE}{key}\n{text}"
 
 
@@ -174,36 +184,46 @@ def write_checked(folder: Path, stem: str, text: str) -> Path:
 
 
 def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool = True,
-                entry: str = "integrate") -> ModuleType:
-    """The engine module of ``model`` (and ``probes``): its jitted ``integrate`` and ``integrate_batch``.
+                entry: str = "integrate", needs: Features = ALL_FEATURES) -> ModuleType:  # fmt: skip
+    """The engine module of ``model`` (and ``probes``) for runs that need ``needs``: its jitted
+    ``integrate`` and ``integrate_batch``.
 
-    Memoized per process on ``(model, probes, six_dof)``: a warm call is one set and one
-    dict look-up. ``entry`` names the entry point the caller is about to run; when numba
-    has to compile it (no copy in this process or in its disk cache), one line says so on
-    standard error unless ``progress=False``.
+    The engine is one already loaded in this process whose features cover ``needs``
+    (the one with the fewest parts), else the engine of exactly ``needs``; every engine
+    that covers a run gives the same results. Memoized per process on the arguments: a
+    warm call is one dict look-up. ``entry`` names the entry point the caller is about to
+    run; when numba has to compile it (no copy in this process or in its disk cache),
+    one line says so on standard error unless ``progress=False``.
     """
-    memo = (model, probes, bool(six_dof))
-    if (memo, entry) in _READY:
-        return _ENGINES[memo]
-    engine = _ENGINES.get(memo)
-    if engine is None:
-        engine = _load(model, six_dof, probes)
-        _ENGINES[memo] = engine
+    needs = Features(*needs)
+    chosen = (model, probes, bool(six_dof), needs, entry)
+    engine = _CHOSEN.get(chosen)
+    if engine is not None:
+        return engine
     if entry not in ENTRY_POINTS:
         raise InvalidValueError(f"entry must be 'integrate' or 'integrate_batch', got {entry!r}")
+    loaded = [(sum(features), features) for (m, pr, six, features) in _ENGINES
+              if (m, pr, six) == chosen[:3] and features.covers(needs)]  # fmt: skip
+    features = min(loaded)[1] if loaded else needs
+    memo = (model, probes, bool(six_dof), features)
+    engine = _ENGINES.get(memo)
+    if engine is None:
+        engine = _load(model, six_dof, probes, features)
+        _ENGINES[memo] = engine
     dispatcher = getattr(engine, entry)
     if progress and not dispatcher.overloads and not _on_disk(dispatcher, engine.__name__, cache_folder()):
         label = getattr(model, "__name__", repr(model))
-        print(f"compiling the compiled engine for {label} (first run, about {_COMPILE_SECONDS} s; "
-              f"cached in {cache_folder()} for next time)", file=sys.stderr)  # fmt: skip
-    _READY.add((memo, entry))
+        print(f"compiling the compiled engine for {label} once (numba; {_COMPILE_MEASURED} on one core, "
+              f"minutes of wall time when the cores are busy; cached in {cache_folder()} for next time)",
+              file=sys.stderr)  # fmt: skip
+    _CHOSEN[chosen] = engine
     return engine
 
 
-def _load(model: Any, six_dof: bool, probes: Any) -> ModuleType:
+def _load(model: Any, six_dof: bool, probes: Any, features: Features) -> ModuleType:
     """Write (if stale) and import the engine module; numba compiles or loads on first call."""
     require_numba()
-    stem, text = engine_source(model, six_dof, probes)
+    stem, text = engine_source(model, six_dof, probes, features)
     path = write_checked(cache_folder(), stem, text)
     loaded = sys.modules.get(stem)
     if loaded is not None and Path(getattr(loaded, "__file__", "")) == path:
@@ -233,4 +253,4 @@ def forget_engines() -> None:
     For a process that changes ``RIGIDMOTION_CACHE_DIR``, such as a test session.
     """
     _ENGINES.clear()
-    _READY.clear()
+    _CHOSEN.clear()

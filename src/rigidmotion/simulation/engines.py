@@ -112,21 +112,25 @@ def select_engine(engine: str, body: Any, events: Any, probes: Any) -> tuple[Eng
     return EngineChoice("compiled", "numba"), plan
 
 
-def load_engine(plan: Any) -> None:
-    """Load (and on the first run ever, compile) the engine of ``plan`` now rather than inside the run.
+def load_engine(plan: Any, simulation: Any) -> None:
+    """Load (and on the first run ever, compile) the engine that runs ``simulation`` with ``plan``
+    now rather than inside the run: the engine of the features the run needs (step control,
+    events, output times), which the run then finds loaded.
 
     The command line calls it before starting its clock, so that the printed run time
     measures the run.
     """
-    from ..compiled import simulate_compiled
+    from ..compiled import engine_of_run, simulate_compiled
 
     # One fixed step of a millisecond: the first call of a cached engine in a process loads its
     # machine code (~0.4 s); the run then measures the integration alone. A fault of the model
     # in that millisecond is left for the run itself to report.
-    with contextlib.suppress(RigidMotionError):
+    with contextlib.suppress(RigidMotionError):  # a bad option is the run's to report
+        arguments = compiled_arguments(simulation, plan)
+        engine_of_run(plan.model, plan.state, plan.params, simulation.t_end, **arguments)  # says it compiles
         simulate_compiled(plan.model, plan.state, plan.params, plan.t0 + 1e-3, probes=plan.probes_function,
                           n_probes=len(plan.probe_names), six_dof=plan.six_dof, t0=plan.t0, method="RK4",
-                          dt=1e-3)  # fmt: skip
+                          dt=1e-3, progress=False)  # fmt: skip
 
 
 def _check_integrator(integrator: Any) -> None:
