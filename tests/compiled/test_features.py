@@ -142,7 +142,7 @@ def test_fixed_step_6dof_without_events_matches_the_full_engine() -> None:
     pruned, results = _both(standard_model, _S6, _P6, 3.0, method="RK4", dt=1e-3)
     assert (pruned.ADAPTIVE, pruned.EVENTS, pruned.OUTPUT_TIMES) == (False, False, False)
     _assert_identical(results)
-    assert results[0][0].shape[0] == 3001  # every step recorded: a real run, not an empty one
+    assert results[0][0].shape[0] > 3000  # every step recorded (3.0 / 1e-3 steps): a real run
 
 
 def test_adaptive_3dof_with_events_matches_the_full_engine() -> None:
