@@ -68,9 +68,11 @@ ENTRY_POINTS = ("integrate", "integrate_batch")
 _ENGINES: dict[tuple[Any, Any, bool, Features], ModuleType] = {}
 # (model, probes, six_dof, needs, entry) -> the engine chosen for it (announced or known compiled).
 _CHOSEN: dict[tuple[Any, Any, bool, Features, str], ModuleType] = {}
-# What the first-compile message quotes: CPU seconds of a cold compile measured by
-# benchmarks/bench_compiled.py --start-only (see docs/compiled.md for the figures and the load).
-_COMPILE_MEASURED = "20-60 s of CPU time measured for the standard and scenario engines"
+# What the first-compile message quotes: the CPU time of cold compiles that
+# benchmarks/bench_compiled.py --start-only measured (docs/compiled.md: 14.7-19.9 s for the standard
+# model's fixed-step engines, 52.2 s for its engine of every feature, 66.9 s for the built-in
+# scenario's; at load 8 on 2 cores, where the wall times were 82-408 s).
+_COMPILE_MEASURED = "15-70 s of CPU time measured, from a fixed-step run to the built-in scenario"
 
 
 def cache_folder() -> Path:
@@ -195,7 +197,8 @@ def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool
     run; when numba has to compile it (no copy in this process or in its disk cache),
     one line says so on standard error unless ``progress=False``.
     """
-    needs = Features(*needs)
+    if type(needs) is not Features:
+        needs = Features(*needs)
     chosen = (model, probes, bool(six_dof), needs, entry)
     engine = _CHOSEN.get(chosen)
     if engine is not None:
@@ -213,8 +216,8 @@ def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool
     dispatcher = getattr(engine, entry)
     if progress and not dispatcher.overloads and not _on_disk(dispatcher, engine.__name__, cache_folder()):
         label = getattr(model, "__name__", repr(model))
-        print(f"compiling the compiled engine for {label} once (numba; {_COMPILE_MEASURED} on one core, "
-              f"minutes of wall time when the cores are busy; cached in {cache_folder()} for next time)",
+        print(f"compiling the compiled engine for {label} once (numba: {_COMPILE_MEASURED}; several "
+              f"minutes of wall time when the cores are shared; cached in {cache_folder()} for next time)",
               file=sys.stderr)  # fmt: skip
     _CHOSEN[chosen] = engine
     return engine
