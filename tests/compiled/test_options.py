@@ -11,7 +11,14 @@ import pytest
 
 pytest.importorskip("numba")
 
-from rigidmotion.compiled import StandardModel, engine, simulate_batch, simulate_compiled, standard_model
+from rigidmotion.compiled import (
+    Features,
+    StandardModel,
+    engine,
+    simulate_batch,
+    simulate_compiled,
+    standard_model,
+)
 from rigidmotion.errors import (
     IntegrationError,
     InvalidTypeError,
@@ -132,7 +139,7 @@ def test_compile_line_only_when_numba_must_compile(capsys: pytest.CaptureFixture
     simulate_compiled(spring, [1.0] + [0.0] * 5, [1.0, 0.5], 0.5, six_dof=False, method="RK4", dt=0.25,
                       progress=False)  # fmt: skip
     engine.forget_engines()  # a new process: the engine is loaded from disk, not compiled
-    engine.make_engine(spring, False)
+    engine.make_engine(spring, False, needs=Features(adaptive=False, events=False, output_times=False))
     assert "compiling" not in capsys.readouterr().err
     with pytest.raises(InvalidValueError, match="entry must be 'integrate' or 'integrate_batch', got 'run'"):
         engine.make_engine(spring, False, entry="run")

@@ -46,7 +46,7 @@ def engine_of_run(model: Any, state: Any, params: Any, t_end: float, **options: 
     """The engine module that ``simulate_compiled(model, state, params, t_end, **options)`` runs on,
     loaded (and compiled, on the first run ever) without running it.
 
-    It has the features that run needs (see :class:`~rigidmotion.compiled._loop.Features`),
+    It has the features that run needs (see :class:`~rigidmotion.compiled.Features`),
     and later runs in this process that need no more use it too.
     """
     try:  # simulate_compiled's own defaults and argument names
