@@ -136,6 +136,7 @@ def test_engines_live_in_the_session_cache(engine_cache: Path) -> None:
 def test_compile_line_only_when_numba_must_compile(capsys: pytest.CaptureFixture[str]) -> None:
     # spring's single-run engine is compiled (and on disk) by the first run; the batch entry
     # point is compiled separately, on its first batch run.
+    engine.forget_engines()  # nothing loaded: the run gets the engine of exactly its features
     simulate_compiled(spring, [1.0] + [0.0] * 5, [1.0, 0.5], 0.5, six_dof=False, method="RK4", dt=0.25,
                       progress=False)  # fmt: skip
     engine.forget_engines()  # a new process: the engine is loaded from disk, not compiled
