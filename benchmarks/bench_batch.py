@@ -3,11 +3,14 @@
 1. The blocked kernel (``rigidmotion.compiled.blocked``: blocks of 64 point masses,
    body index innermost, SIMD over a block, blocks in parallel) on all cores and on
    one core, as a ratio (parallel scaling).
-2. The general batch engine (``simulate_batch``: one adaptive-capable compiled loop
-   per body, any model, events) with the standard model, fixed-step RK4, same bodies;
-   and with a lean model of the same equations (``batch_models.drag_gravity``: the same
-   formula and operations, so bit-identical results, without the standard model's
-   switches), which splits the engine's cost between its loop and the model.
+2. The general batch engine (``simulate_batch``: any compiled model, events, output
+   times) with the standard model, fixed-step RK4, same bodies: it advances blocks of
+   ``LANES`` bodies in lockstep; with a lean model of the same equations
+   (``batch_models.drag_gravity``: the same formula and operations, so bit-identical
+   results, without the standard model's switches), which splits the engine's cost between
+   its loop and the model; and the same engine one body per thread (its entry
+   ``integrate_batch``, the path of adaptive runs), which shows what the lockstep gains.
+   ``--lanes 1,4,8,16`` also times the lockstep path with other block widths.
 
 References measured in the same run: a NumPy-vectorized RK4 of the same problem (all
 bodies per array operation), and a hand-written minimal numba loop (one body per
@@ -35,7 +38,8 @@ import numba
 import numpy as np
 
 from batch_models import drag_gravity  # benchmarks/, on the path when run as a script
-from rigidmotion.compiled import StandardModel, pad_parameters, simulate_batch, standard_model
+from rigidmotion.compiled import StandardModel, make_engine, pad_parameters, simulate_batch, standard_model
+from rigidmotion.compiled.batch import LANES
 from rigidmotion.compiled.blocked import rk4_point_mass_drag
 
 G = (0.0, 0.0, -9.80665)
@@ -136,6 +140,7 @@ def main() -> None:
     parser.add_argument("--bodies", type=int, default=10_000)
     parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--lanes", default="", help="block widths of the lockstep path to time, e.g. 1,4,16")
     args = parser.parse_args()
     n, steps, dt = args.bodies, args.steps, 1e-3
     states, mass, cd_area = _bodies(n)
@@ -146,6 +151,13 @@ def main() -> None:
     general = lambda: simulate_batch(standard_model, states, params, steps * dt, six_dof=False,  # noqa: E731
                                      method="RK4", dt=dt, record_steps=False)  # fmt: skip
     res = general()  # compile or load
+    o = res.options  # the run as the engine receives it
+    engine = make_engine(standard_model, False, entry="integrate_batch")
+    run = (o.state, params, o.spec, o.config, o.tableau)
+    per_body = lambda: engine.integrate_batch(*run)  # noqa: E731
+    per_body_rows = per_body()[0]  # compile or load
+    widths = [int(w) for w in args.lanes.split(",") if w]
+    by_width = {f"width_{w}": lambda w=w: engine.integrate_lanes(*run, w) for w in widths}
     lean = lambda: simulate_batch(drag_gravity, states, params, steps * dt, six_dof=False,  # noqa: E731
                                   method="RK4", dt=dt, record_steps=False)  # fmt: skip
     lean_final = lean().final_states  # compile or load
@@ -154,9 +166,10 @@ def main() -> None:
     threads = numba.get_num_threads()
     reference = lambda: numpy_rk4(states, mass, cd_area, dt, steps)  # noqa: E731
     load_before = os.getloadavg()
-    variants = {"blocked": blocked, "general": general, "lean": lean, "minimal": minimal}
+    variants = {"blocked": blocked, "general": general, "lean": lean, "per_body": per_body}
+    variants["minimal"] = minimal
     variants |= {f"{name}_1": _with_threads(function, 1) for name, function in list(variants.items())}
-    t, cpu = interleaved(variants | {"numpy": reference}, args.repeats)
+    t, cpu = interleaved(variants | by_width | {"numpy": reference}, args.repeats)
     load_after = os.getloadavg()
     rate = {name: n * steps / seconds / 1e6 for name, seconds in t.items()}
     per_cpu = {name: n * steps / seconds / 1e6 for name, seconds in cpu.items()}
@@ -175,20 +188,26 @@ def main() -> None:
               f"scaling x{scaling:.2f}; per CPU-second {per_cpu[name]:6.1f}){extra}")  # fmt: skip
 
     line("blocked kernel (rk4_point_mass_drag)", "blocked")
-    line("general engine (simulate_batch, standard model)", "general")
+    line(f"general engine (simulate_batch, {LANES} lanes)", "general")
     same = "bit-identical" if np.array_equal(lean_final, final) else "NOT bit-identical"
     line("general engine, lean model of the same", "lean", f"; {same} to the standard model's")
+    same = "bit-identical" if np.array_equal(per_body_rows, res.rows) else "NOT bit-identical"
+    line("general engine, one body per thread", "per_body", f"; {same} to the lanes'")
+    for w in widths:
+        print(f"  {'general engine, lockstep blocks of ' + str(w):<44} {rate[f'width_{w}']:7.1f} M/s")
     line("minimal hand-written numba loop (reference)", "minimal")
     print(f"  {'NumPy-vectorized RK4 (reference)':<44} {rate['numpy']:7.1f} M/s "
           f"(per CPU-second {per_cpu['numpy']:6.1f})")  # fmt: skip
     print(f"  final states agree with the general engine's to (relative): blocked {diff['blocked']:.1e}, "
           f"minimal {diff['minimal']:.1e}, NumPy {diff['numpy']:.1e}")  # fmt: skip
     ns = {name: 1e3 / value for name, value in per_cpu.items()}  # CPU time: what a core did, load aside
-    print(f"  CPU ns per body-step, 1 thread: general {ns['general_1']:.0f} (lean model {ns['lean_1']:.0f}), "
-          f"minimal loop {ns['minimal_1']:.0f}, blocked {ns['blocked_1']:.1f}; "
-          f"NumPy {ns['numpy']:.0f}")  # fmt: skip
+    print(f"  CPU ns per body-step, 1 thread: general {ns['general_1']:.0f} (lean model {ns['lean_1']:.0f}, "
+          f"one body per thread {ns['per_body_1']:.0f}), minimal loop {ns['minimal_1']:.0f}, "
+          f"blocked {ns['blocked_1']:.1f}; NumPy {ns['numpy']:.0f}")  # fmt: skip
     print("ratios (wall clock, same run):")
     print(f"  general engine / NumPy RK4      = {rate['general'] / rate['numpy']:6.2f}  (target >= 2)")
+    print(f"  general engine / one body per thread = {rate['general'] / rate['per_body']:6.2f}  "
+          f"(the lockstep's gain; one body per thread / NumPy = {rate['per_body'] / rate['numpy']:.2f})")
     print(f"  general engine / minimal loop   = {rate['general'] / rate['minimal']:6.2f}  "
           f"(lean model: {rate['lean'] / rate['minimal']:.2f})")  # fmt: skip
     print(f"  minimal loop / NumPy RK4        = {rate['minimal'] / rate['numpy']:6.2f}  "

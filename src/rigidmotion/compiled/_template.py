@@ -158,17 +158,17 @@ def estimate(h, weights, k, m, out):
 
 
 @njit(inline="always")
-def try_step(t, h, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first, counts):
-    """One attempt of ``h``: ``(err, fault, t_fault, finite)``; ``ynew`` the new integration array.
+def evaluations(first, n_stages, stage):
+    """Derivative evaluations an attempt counts: ``f(t, y)`` unless ``first`` (it is in ``k[0]``),
+    and the other ``n_stages - 1`` unless stage 0 faulted (``stage`` the faulting stage, -1: none)."""
+    return (1 - first) + (n_stages - 1 if stage != 0 else 0)
 
-    ``work`` (2, N) holds the error norm's buffers. Evaluates stages ``first ..``
-    (``first = 0``: ``f(t, y)`` too, which a retry reuses);
-    ``counts[1]`` (nfev) counts ``f(t, y)`` and the other ``stages - 1``, as before the fold.
-    """
-    fault, t_fault, stage = stages(t, h, y, q0, p, k, tab.a, tab.c, first, tab.stages, ytmp)
-    counts[1] += (1 - first) + (tab.stages - 1 if stage != 0 else 0)
-    if fault != 0.0:
-        return math.inf, fault, t_fault, True
+
+@njit(inline="always")
+def new_state(y, h, k, tab, ytmp, ynew):
+    """``ynew``, the solution at the end of a step of ``h`` whose stages are in ``k`` (the last
+    stage's state ``ytmp`` for an FSAL method, else ``y + sum (h b) k``); returns whether
+    ``ynew`` and the last stage's derivative are finite."""
     m = tab.stages
     if tab.fsal:
         for j in range(N):
@@ -178,14 +178,31 @@ def try_step(t, h, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive
     total = 0.0
     for i in range(N):
         total += ynew[i] + k[m - 1, i]
+    return math.isfinite(total)
+
+
+@njit(inline="always")
+def try_step(t, h, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first, counts):
+    """One attempt of ``h``: ``(err, fault, t_fault, finite)``; ``ynew`` the new integration array.
+
+    ``work`` (2, N) holds the error norm's buffers. Evaluates stages ``first ..``
+    (``first = 0``: ``f(t, y)`` too, which a retry reuses);
+    ``counts[1]`` (nfev) counts ``f(t, y)`` and the other ``stages - 1``, as before the fold.
+    """
+    fault, t_fault, stage = stages(t, h, y, q0, p, k, tab.a, tab.c, first, tab.stages, ytmp)
+    counts[1] += evaluations(first, tab.stages, stage)
+    if fault != 0.0:
+        return math.inf, fault, t_fault, True
+    m = tab.stages
+    finite = new_state(y, h, k, tab, ytmp, ynew)
     if not adaptive:
-        return 0.0, 0.0, t, math.isfinite(total)
+        return 0.0, 0.0, t, finite
     estimate(h, tab.e, k, m, err_vec)
     if tab.has_low:
         estimate(h, tab.e_low, k, m, ytmp)
     # The core's error_norm, written into buffers (see _loop.error_norm_into and its test).
     err = error_norm_into(err_vec, y, ynew, config, work[0], work[1], ytmp, tab.has_low)
-    return err, 0.0, t, math.isfinite(total)
+    return err, 0.0, t, finite
 
 
 @njit(inline="always")
@@ -603,6 +620,163 @@ def integrate_batch(states, params, spec, config, tab):
         events[i] = e
         for j in range(INFO_SIZE):
             info[i, j] = body_info[j]
+    flat_rows, row_starts = _stacked(rows, 1 + NP + spec.n_probes)
+    flat_events, event_starts = _stacked(events, 2 + NP + spec.n_probes)
+    return flat_rows, row_starts, flat_events, event_starts, info
+
+
+# -- lanes: a block of bodies in lockstep (fixed-step batches) --------------------------------
+#
+# One body's step is a dependent chain (each stage needs the one before), so a thread that
+# integrates one body at a time waits on latencies: 171 ns per RK4 body-step of a point mass
+# with drag, where the arithmetic of a step needs about a third of that. The bodies of a
+# fixed-step batch share their steps (the same t0, dt and t_end), so a thread can advance a
+# block of them in lockstep: :func:`lane_block` takes each stage for every body of the block
+# before the next stage, so that the independent chains of the block's bodies are
+# interleaved in one loop and the core overlaps them. Every body's work is the single-body
+# loop's own code on that body's rows (:func:`combine` for the stage sum, :func:`rhs` for
+# the model, :func:`new_state`, :func:`after_step` for events, output times and records,
+# ``begin_step`` for the chart), so each body computes the very float operations it computes
+# alone: the results are bit-identical. This is the one lane loop; an adaptive run (a step
+# size per body) takes :func:`integrate_batch`.
+
+
+@njit(inline="always")
+def lane_work(store, m, n_stages, n_probes, n_events):
+    """The work arrays of ``m`` lanes as borrowed views of ``store``, one row per lane:
+    ``k (m, n_stages, N), y, ytmp, ynew (m, N), q0 (m, 4), s (m, NP), vals (m, n_probes),
+    g (m, 2, n_events), hits (m, n_events), counts (m, 3)`` (as :func:`work_arrays`, per lane)."""
+    k = part(store, 0, (m, n_stages, N))
+    base = m * n_stages * N
+    y, ytmp = part(store, base, (m, N)), part(store, base + m * N, (m, N))
+    ynew = part(store, base + 2 * m * N, (m, N))
+    base += 3 * m * N
+    q0, s = part(store, base, (m, 4)), part(store, base + 4 * m, (m, NP))
+    base += m * (4 + NP)
+    vals, g = part(store, base, (m, n_probes)), part(store, base + m * n_probes, (m, 2, n_events))
+    base += m * (n_probes + 2 * n_events)
+    hits, counts = part(store, base, (m, n_events)), part(store, base + m * n_events, (m, 3))
+    return k, y, ytmp, ynew, q0, s, vals, g, hits, counts
+
+
+@njit
+def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
+    """Bodies ``lo .. hi - 1`` of a fixed-step batch in lockstep (see above): each one's rows
+    into ``rows[i]``, events into ``events[i]`` and info into ``info[i]``, as :func:`integrate`
+    returns them for it alone. A body that stops (a fault, a non-finite state, a terminal
+    event) leaves the block; the others go on."""
+    _, spec, config, tab = local_records(params[lo], spec, config, tab)
+    states, params = borrowed(states), borrowed(params)
+    m, n_stages, n_probes, n_events = hi - lo, tab.total_stages, spec.n_probes, spec.events.shape[0]
+    store = np.zeros(m * (n_stages * N + 3 * N + 4 + NP + n_probes + 3 * n_events + 3))
+    k, y, ytmp, ynew, q0, s, vals, g, hits, counts = lane_work(store, m, n_stages, n_probes, n_events)
+    cnt = np.zeros((m, 4), dtype=np.int64)  # each lane's cnt of integrate()
+    lanes = np.zeros((m, 3), dtype=np.int64)  # each lane's status, accepted steps, f(t, y) in k[0]
+    times = np.empty(m)  # the time each body reached (or of its failure)
+    t, t_end = spec.t0, spec.t_end
+    h = 0.0
+    running = 0
+    for lane in range(m):
+        body = lo + lane
+        events[body] = np.empty((2, 2 + NP + n_probes))
+        rows[body], counts[lane, 2] = start(states[body], params[body], spec, tab, k[lane], y[lane], q0[lane],
+                                            s[lane], vals[lane], g[lane])  # fmt: skip
+        cnt[lane, 0], counts[lane, 1], times[lane], lanes[lane, 2] = 1, 1, t, 1
+        lanes[lane, 0] = int(Status.MODEL_FAULT.value) if counts[lane, 2] != 0.0 else 0
+        if lanes[lane, 0] == 0:
+            running += 1
+            h = start_step(t, t_end, y[lane], q0[lane], params[body], k[lane], config, ytmp[lane], spec,
+                           counts[lane])  # the fixed step, the same for every lane
+    n_acc = 0
+    while running > 0 and t != t_end:
+        if n_acc >= spec.max_steps:
+            stop_lanes(lanes, times, int(Status.MAX_STEPS.value), t)
+            break
+        if six_dof:
+            for lane in range(m):
+                if lanes[lane, 0] == 0:
+                    begin_step(y[lane], q0[lane], k[lane, 0], lanes[lane, 2] == 1)
+        h_try, t_new = clip_step(t, h, t_end)
+        if t_new == t:
+            stop_lanes(lanes, times, int(Status.STALLED.value), t)
+            break
+        for i in range(tab.stages):  # each stage for every lane before the next: the chains interleave
+            t_stage = t + tab.c[i] * h_try
+            for lane in range(m):
+                if lanes[lane, 0] != 0 or i < lanes[lane, 2]:
+                    continue
+                combine(y[lane], h_try, tab.a[i], k[lane], i, ytmp[lane])  # the stage sum of stages()
+                fault = rhs(t_stage, ytmp[lane], q0[lane], params[lo + lane], k[lane], i)
+                if fault != 0.0:
+                    lanes[lane, 0], times[lane] = int(Status.MODEL_FAULT.value), t_stage
+                    counts[lane, 2] = fault
+                    counts[lane, 1] += evaluations(lanes[lane, 2], tab.stages, i)
+        for lane in range(m):
+            if lanes[lane, 0] != 0:
+                continue
+            counts[lane, 1] += evaluations(lanes[lane, 2], tab.stages, -1)
+            if not new_state(y[lane], h_try, k[lane], tab, ytmp[lane], ynew[lane]):
+                lanes[lane, 0], times[lane] = int(Status.NON_FINITE.value), t
+                continue
+            t_stop = t_new
+            cnt[lane, 3] = 0
+            if not quiet_step(t, t_new, spec, cnt[lane, 2]):
+                body = lo + lane
+                rows[body], events[body], t_stop, status = after_step(
+                    t, t_new, h_try, y[lane], ynew[lane], q0[lane], params[body], s[lane], vals[lane],
+                    k[lane], tab, spec, g[lane], hits[lane], rows[body], events[body], cnt[lane],
+                    counts[lane],
+                )  # fmt: skip
+                lanes[lane, 0] = status  # 0, an event that stops the body, or a fault
+                if status == int(Status.MODEL_FAULT.value):
+                    continue
+            fresh = tab.fsal or (cnt[lane, 3] == 1 and tab.end_stage >= 0)
+            lanes[lane, 2] = 1 if fresh else 0
+            if fresh:
+                last = tab.stages - 1 if tab.fsal else tab.end_stage
+                for j in range(N):
+                    k[lane, 0, j] = k[lane, last, j]
+            for j in range(N):
+                y[lane, j] = ynew[lane, j]
+            times[lane] = t_stop
+            lanes[lane, 1] += 1
+        t = t_new
+        n_acc += 1
+        running = 0
+        for lane in range(m):
+            if lanes[lane, 0] == 0:
+                running += 1
+    for lane in range(m):
+        body = lo + lane
+        info[body, 0], info[body, 1] = float(lanes[lane, 0]), float(lanes[lane, 1])
+        info[body, 2] = counts[lane, 0]
+        info[body, 3], info[body, 4], info[body, 5] = counts[lane, 1], times[lane], counts[lane, 2]
+        rows[body] = rows[body][: cnt[lane, 0]].copy()
+        events[body] = events[body][: cnt[lane, 1]].copy()
+    keep_alive(store)  # the borrowed views are not used after this
+
+
+@njit
+def stop_lanes(lanes, times, status, t):
+    """Stop every running lane with ``status`` at ``t`` (a limit all the block's bodies reach together)."""
+    for lane in range(lanes.shape[0]):
+        if lanes[lane, 0] == 0:
+            lanes[lane, 0], times[lane] = status, t
+
+
+@njit(parallel=True)
+def integrate_lanes(states, params, spec, config, tab, width):
+    """:func:`integrate_batch` for a fixed-step run: blocks of ``width`` bodies in lockstep
+    (:func:`lane_block`), the blocks in parallel over the cores. Returns what
+    :func:`integrate_batch` returns, bit for bit."""
+    n = states.shape[0]
+    rows, events = List(), List()
+    for _ in range(n):
+        rows.append(np.empty((0, 0)))
+        events.append(np.empty((0, 0)))
+    info = np.empty((n, INFO_SIZE))
+    for b in prange((n + width - 1) // width):
+        lane_block(states, params, b * width, min(n, (b + 1) * width), spec, config, tab, rows, events, info)
     flat_rows, row_starts = _stacked(rows, 1 + NP + spec.n_probes)
     flat_events, event_starts = _stacked(events, 2 + NP + spec.n_probes)
     return flat_rows, row_starts, flat_events, event_starts, info

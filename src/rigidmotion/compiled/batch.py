@@ -1,11 +1,17 @@
 """Batch integration: many independent bodies in one call, in parallel over the cores.
 
 Every body has its own initial state, parameter vector, adaptive steps, events and
-output; the compiled loop is the very function of
-:func:`~rigidmotion.compiled.simulate_compiled`, run for each body in a numba
-``prange`` (one thread per core; set ``NUMBA_NUM_THREADS`` or
-``numba.set_num_threads`` to change it), so every body's result is bit-identical
-to running it alone.
+output, in parallel over the cores (one thread per core; set ``NUMBA_NUM_THREADS`` or
+``numba.set_num_threads`` to change it). Every body's result is bit-identical to running
+it alone through :func:`~rigidmotion.compiled.simulate_compiled`:
+
+- an adaptive run goes through the very loop of ``simulate_compiled``, one body per
+  ``prange`` iteration;
+- a fixed-step run (all bodies share their steps) advances blocks of :data:`LANES`
+  bodies in lockstep, stage by stage, so that a thread interleaves the dependent chains
+  of a block's bodies (one body's step alone keeps the core waiting on latencies); each
+  body's stage, record and event search is the single-body loop's own code on that
+  body's rows, so it computes the same float operations in the same order.
 
 >>> from rigidmotion.compiled import GROUND_IMPACT, StandardModel, simulate_batch, standard_model
 >>> p = StandardModel(mass=1.0).vector()
@@ -30,7 +36,12 @@ from ._options import RunOptions, prepare
 from .api import CompiledResult, raise_failure, result_of
 from .engine import STATUS, make_engine
 
-__all__ = ["BatchResult", "pad_parameters", "simulate_batch"]
+__all__ = ["LANES", "BatchResult", "pad_parameters", "simulate_batch"]
+
+#: Bodies a thread advances in lockstep in a fixed-step batch. The speed-up over one body at
+#: a time comes from the core overlapping the bodies' independent chains;
+#: ``benchmarks/bench_batch.py --lanes`` measures the choices.
+LANES = 8
 
 
 @dataclass(frozen=True)
@@ -159,6 +170,7 @@ def simulate_batch(model: Any, states: Any, params: Any, t_end: float, *, probes
 norm, min_step, max_step, controller, max_steps, progress
         As for :func:`~rigidmotion.compiled.simulate_compiled` (the same for every body).
         ``record_steps=False`` keeps only the start, the output times, the events and the end.
+        A fixed-step ``method`` runs the bodies in lockstep blocks (see the module docstring).
 
     Returns
     -------
@@ -171,8 +183,12 @@ norm, min_step, max_step, controller, max_steps, progress
                       controller=controller, max_steps=max_steps, batch=True)  # fmt: skip
     s0 = options.state
     p = _batch_parameters(params, s0.shape[0])
-    engine = make_engine(model, bool(six_dof), probes, progress=progress, entry="integrate_batch")
-    rows, row_starts, events, event_starts, info = engine.integrate_batch(
-        s0, p, options.spec, options.config, options.tableau
-    )
+    lockstep = not options.spec.adaptive  # a fixed step: every body steps from t0 by dt
+    entry = "integrate_lanes" if lockstep else "integrate_batch"
+    engine = make_engine(model, bool(six_dof), probes, progress=progress, entry=entry)
+    if lockstep:
+        out = engine.integrate_lanes(s0, p, options.spec, options.config, options.tableau, LANES)
+    else:
+        out = engine.integrate_batch(s0, p, options.spec, options.config, options.tableau)
+    rows, row_starts, events, event_starts, info = out
     return BatchResult(rows, row_starts, events, event_starts, info, options)

@@ -58,7 +58,7 @@ _MARKERS = {
 }
 _KEY_LINE = "# rigidmotion engine key: "
 #: The engine module's functions that Python calls; the others are compiled without entry wrappers.
-ENTRY_POINTS = ("integrate", "integrate_batch")
+ENTRY_POINTS = ("integrate", "integrate_batch", "integrate_lanes")
 _ENGINES: dict[tuple[Any, Any, bool], ModuleType] = {}
 _READY: set[tuple[tuple[Any, Any, bool], str]] = set()  # (memo, entry) announced or known compiled
 # Seconds a cold compile of one engine takes on the reference machine (benchmarks/bench_compiled.py:
@@ -175,7 +175,7 @@ def write_checked(folder: Path, stem: str, text: str) -> Path:
 
 def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool = True,
                 entry: str = "integrate") -> ModuleType:
-    """The engine module of ``model`` (and ``probes``): its jitted ``integrate`` and ``integrate_batch``.
+    """The engine module of ``model`` (and ``probes``): its jitted entry points (:data:`ENTRY_POINTS`).
 
     Memoized per process on ``(model, probes, six_dof)``: a warm call is one set and one
     dict look-up. ``entry`` names the entry point the caller is about to run; when numba
@@ -190,7 +190,8 @@ def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool
         engine = _load(model, six_dof, probes)
         _ENGINES[memo] = engine
     if entry not in ENTRY_POINTS:
-        raise InvalidValueError(f"entry must be 'integrate' or 'integrate_batch', got {entry!r}")
+        names = ", ".join(repr(name) for name in ENTRY_POINTS)
+        raise InvalidValueError(f"entry must be one of {names}, got {entry!r}")
     dispatcher = getattr(engine, entry)
     if progress and not dispatcher.overloads and not _on_disk(dispatcher, engine.__name__, cache_folder()):
         label = getattr(model, "__name__", repr(model))
