@@ -1,13 +1,13 @@
 """Fixed-step batches advance blocks of bodies in lockstep; every body's result is bit-identical
 to running it alone.
 
-Why bit-identical and not merely close: each body's stage sum, model evaluation, new state,
-record and event search in a block is the single-body loop's own code (``combine``, ``rhs``,
-``new_state``, ``after_step`` of the engine template) on that body's rows, with the same
-float operations in the same order, and numba contracts no multiply-add without fastmath;
-so any difference at all is a defect (a lane reading another lane's rows, a step counted
-twice, a stopped body stepping on). Widths 1 (no lockstep) to more than the batch compare
-the grouping itself.
+Why bit-identical and not merely close: each body's stage sums, model evaluation, new
+state, record and event search in a block is the single-body loop's own code
+(``combine_rows``, ``rhs``, ``finite_end``, ``begin_step``, ``after_step`` of the engine
+template) on that body's entries of the block, with the same float operations in the same
+order, and numba contracts no multiply-add without fastmath; so any difference at all is a
+defect (a lane reading another lane's entries, a step counted twice, a stopped body stepping
+on). Widths 1 (no lockstep) to more than the batch compare the grouping itself.
 """
 
 from __future__ import annotations

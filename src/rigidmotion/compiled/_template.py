@@ -137,11 +137,19 @@ def stages(t, h, y, q0, p, k, a, c, first, last, ytmp):
 @njit(inline="always")
 def combine(start, h, weights, k, m, out):
     """``out = start + sum_{l<m} (h weights[l]) k[l]``, term by term (as :func:`stages`)."""
-    for j in range(N):
+    combine_rows(start, h, weights, k, m, out, N)
+
+
+@njit(inline="always")
+def combine_rows(start, h, weights, k, m, out, width):
+    """:func:`combine` over rows of ``width`` entries: each entry gets the same operations in the
+    same order whatever the width, so a row that holds several bodies' states side by side
+    (the lanes of :func:`lane_block`) gives each body what :func:`combine` gives it alone."""
+    for j in range(width):
         out[j] = start[j]
     for col in range(m):
         w = h * weights[col]
-        for j in range(N):
+        for j in range(width):
             out[j] += w * k[col, j]
 
 
@@ -165,20 +173,30 @@ def evaluations(first, n_stages, stage):
 
 
 @njit(inline="always")
-def new_state(y, h, k, tab, ytmp, ynew):
-    """``ynew``, the solution at the end of a step of ``h`` whose stages are in ``k`` (the last
-    stage's state ``ytmp`` for an FSAL method, else ``y + sum (h b) k``); returns whether
-    ``ynew`` and the last stage's derivative are finite."""
-    m = tab.stages
+def solution(y, h, k, tab, ytmp, ynew, width):
+    """``ynew``, the solution at the end of a step of ``h`` whose stages are in ``k``: the last
+    stage's state ``ytmp`` for an FSAL method, else ``y + sum (h b) k`` (rows of ``width``)."""
     if tab.fsal:
-        for j in range(N):
+        for j in range(width):
             ynew[j] = ytmp[j]
     else:
-        combine(y, h, tab.b, k, m, ynew)
+        combine_rows(y, h, tab.b, k, tab.stages, ynew, width)
+
+
+@njit(inline="always")
+def finite_end(ynew, k_last):
+    """Whether the new state ``ynew`` and the last stage's derivative ``k_last`` are finite."""
     total = 0.0
     for i in range(N):
-        total += ynew[i] + k[m - 1, i]
+        total += ynew[i] + k_last[i]
     return math.isfinite(total)
+
+
+@njit(inline="always")
+def new_state(y, h, k, tab, ytmp, ynew):
+    """:func:`solution` into ``ynew``; returns :func:`finite_end` of it."""
+    solution(y, h, k, tab, ytmp, ynew, N)
+    return finite_end(ynew, k[tab.stages - 1])
 
 
 @njit(inline="always")
@@ -627,36 +645,59 @@ def integrate_batch(states, params, spec, config, tab):
 
 # -- lanes: a block of bodies in lockstep (fixed-step batches) --------------------------------
 #
-# One body's step is a dependent chain (each stage needs the one before), so a thread that
-# integrates one body at a time waits on latencies: 171 ns per RK4 body-step of a point mass
-# with drag, where the arithmetic of a step needs about a third of that. The bodies of a
-# fixed-step batch share their steps (the same t0, dt and t_end), so a thread can advance a
-# block of them in lockstep: :func:`lane_block` takes each stage for every body of the block
-# before the next stage, so that the independent chains of the block's bodies are
-# interleaved in one loop and the core overlaps them. Every body's work is the single-body
-# loop's own code on that body's rows (:func:`combine` for the stage sum, :func:`rhs` for
-# the model, :func:`new_state`, :func:`after_step` for events, output times and records,
-# ``begin_step`` for the chart), so each body computes the very float operations it computes
-# alone: the results are bit-identical. This is the one lane loop; an adaptive run (a step
-# size per body) takes :func:`integrate_batch`.
+# One body's step is a chain of dependent operations (each stage needs the one before), and
+# its stage sums are short loops over one body's N components. The bodies of a fixed-step
+# batch share their steps (the same t0, dt and t_end), so a thread can advance a block of
+# them in lockstep (:func:`lane_block`), the layout of :mod:`rigidmotion.compiled.blocked`:
+# the block's states and stages are stored component-major with the body (lane) innermost,
+# ``y[j * m + lane]``, so that each stage sum is one :func:`combine_rows` over the whole
+# block (one vector loop), and the model is evaluated for each lane in turn, the lanes'
+# independent chains interleaved in one loop. Every body's work is the single-body loop's
+# own code: :func:`combine_rows` (the one stage sum), :func:`rhs` (on strided views of its
+# lane), :func:`finite_end`, ``begin_step``, and for records, output times and events
+# :func:`after_step` on a copy of its rows in the single-body layout; each entry gets the
+# float operations it gets alone, so the results are bit-identical. This is the one lane
+# loop; an adaptive run (a step size per body) takes :func:`integrate_batch`.
 
 
 @njit(inline="always")
 def lane_work(store, m, n_stages, n_probes, n_events):
-    """The work arrays of ``m`` lanes as borrowed views of ``store``, one row per lane:
-    ``k (m, n_stages, N), y, ytmp, ynew (m, N), q0 (m, 4), s (m, NP), vals (m, n_probes),
-    g (m, 2, n_events), hits (m, n_events), counts (m, 3)`` (as :func:`work_arrays`, per lane)."""
-    k = part(store, 0, (m, n_stages, N))
-    base = m * n_stages * N
-    y, ytmp = part(store, base, (m, N)), part(store, base + m * N, (m, N))
-    ynew = part(store, base + 2 * m * N, (m, N))
-    base += 3 * m * N
+    """The work arrays of ``m`` lanes as borrowed views of ``store``: the block's rows
+    ``yb, ytb, ynb (N * m)`` and stages ``kb (stages, N, m)`` (lane innermost), and one row
+    per lane in the single-body layout, ``k (m, n_stages, N), y, ynew (m, N), q0 (m, 4),
+    s (m, NP), vals (m, n_probes), g (m, 2, n_events), hits (m, n_events), counts (m, 3)``."""
+    w = N * m
+    yb, ytb, ynb = part(store, 0, (w,)), part(store, w, (w,)), part(store, 2 * w, (w,))
+    kb = part(store, 3 * w, (n_stages, N, m))
+    base = 3 * w + n_stages * w
+    k = part(store, base, (m, n_stages, N))
+    base += n_stages * w
+    y, ynew = part(store, base, (m, N)), part(store, base + w, (m, N))
+    base += 2 * w
     q0, s = part(store, base, (m, 4)), part(store, base + 4 * m, (m, NP))
     base += m * (4 + NP)
     vals, g = part(store, base, (m, n_probes)), part(store, base + m * n_probes, (m, 2, n_events))
     base += m * (n_probes + 2 * n_events)
     hits, counts = part(store, base, (m, n_events)), part(store, base + m * n_events, (m, 3))
-    return k, y, ytmp, ynew, q0, s, vals, g, hits, counts
+    return yb, ytb, ynb, kb, k, y, ynew, q0, s, vals, g, hits, counts
+
+
+@njit(inline="always")
+def lane_size(m, n_stages, n_probes, n_events):
+    """Entries of the store of :func:`lane_work`."""
+    return 3 * N * m + 2 * n_stages * N * m + 2 * N * m + m * (4 + NP + n_probes + 3 * n_events + 3)
+
+
+@njit(inline="always")
+def to_lane(yb, kb, lane, y, k, rows):
+    """Copy lane ``lane`` of the block's ``yb`` and stage rows ``0 .. rows - 1`` of ``kb`` into the
+    single-body layout ``y``, ``k``."""
+    m = kb.shape[2]
+    for j in range(N):
+        y[j] = yb[j * m + lane]
+    for r in range(rows):
+        for j in range(N):
+            k[r, j] = kb[r, j, lane]
 
 
 @njit
@@ -668,8 +709,10 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
     _, spec, config, tab = local_records(params[lo], spec, config, tab)
     states, params = borrowed(states), borrowed(params)
     m, n_stages, n_probes, n_events = hi - lo, tab.total_stages, spec.n_probes, spec.events.shape[0]
-    store = np.zeros(m * (n_stages * N + 3 * N + 4 + NP + n_probes + 3 * n_events + 3))
-    k, y, ytmp, ynew, q0, s, vals, g, hits, counts = lane_work(store, m, n_stages, n_probes, n_events)
+    store = np.zeros(lane_size(m, n_stages, n_probes, n_events))
+    yb, ytb, ynb, kb, k, y, ynew, q0, s, vals, g, hits, counts = lane_work(store, m, n_stages, n_probes,
+                                                                          n_events)  # fmt: skip
+    kr = part(store, 3 * N * m, (n_stages, N * m))  # kb with each stage as one row of the block
     cnt = np.zeros((m, 4), dtype=np.int64)  # each lane's cnt of integrate()
     lanes = np.zeros((m, 3), dtype=np.int64)  # each lane's status, accepted steps, f(t, y) in k[0]
     times = np.empty(m)  # the time each body reached (or of its failure)
@@ -681,11 +724,13 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
         events[body] = np.empty((2, 2 + NP + n_probes))
         rows[body], counts[lane, 2] = start(states[body], params[body], spec, tab, k[lane], y[lane], q0[lane],
                                             s[lane], vals[lane], g[lane])  # fmt: skip
+        for j in range(N):
+            yb[j * m + lane], kb[0, j, lane] = y[lane, j], k[lane, 0, j]
         cnt[lane, 0], counts[lane, 1], times[lane], lanes[lane, 2] = 1, 1, t, 1
         lanes[lane, 0] = int(Status.MODEL_FAULT.value) if counts[lane, 2] != 0.0 else 0
         if lanes[lane, 0] == 0:
             running += 1
-            h = start_step(t, t_end, y[lane], q0[lane], params[body], k[lane], config, ytmp[lane], spec,
+            h = start_step(t, t_end, y[lane], q0[lane], params[body], k[lane], config, ynew[lane], spec,
                            counts[lane])  # the fixed step, the same for every lane
     n_acc = 0
     while running > 0 and t != t_end:
@@ -695,33 +740,36 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
         if six_dof:
             for lane in range(m):
                 if lanes[lane, 0] == 0:
-                    begin_step(y[lane], q0[lane], k[lane, 0], lanes[lane, 2] == 1)
+                    begin_step(yb[lane::m], q0[lane], kb[0, :, lane], lanes[lane, 2] == 1)
         h_try, t_new = clip_step(t, h, t_end)
         if t_new == t:
             stop_lanes(lanes, times, int(Status.STALLED.value), t)
             break
-        for i in range(tab.stages):  # each stage for every lane before the next: the chains interleave
+        for i in range(tab.stages):  # each stage for every lane before the next
+            combine_rows(yb, h_try, tab.a[i], kr, i, ytb, N * m)  # the block's stage sums: one vector loop
             t_stage = t + tab.c[i] * h_try
             for lane in range(m):
                 if lanes[lane, 0] != 0 or i < lanes[lane, 2]:
                     continue
-                combine(y[lane], h_try, tab.a[i], k[lane], i, ytmp[lane])  # the stage sum of stages()
-                fault = rhs(t_stage, ytmp[lane], q0[lane], params[lo + lane], k[lane], i)
+                fault = rhs(t_stage, ytb[lane::m], q0[lane], params[lo + lane], kb[:, :, lane], i)
                 if fault != 0.0:
                     lanes[lane, 0], times[lane] = int(Status.MODEL_FAULT.value), t_stage
                     counts[lane, 2] = fault
                     counts[lane, 1] += evaluations(lanes[lane, 2], tab.stages, i)
+        solution(yb, h_try, kr, tab, ytb, ynb, N * m)
         for lane in range(m):
             if lanes[lane, 0] != 0:
                 continue
             counts[lane, 1] += evaluations(lanes[lane, 2], tab.stages, -1)
-            if not new_state(y[lane], h_try, k[lane], tab, ytmp[lane], ynew[lane]):
+            if not finite_end(ynb[lane::m], kb[tab.stages - 1, :, lane]):
                 lanes[lane, 0], times[lane] = int(Status.NON_FINITE.value), t
                 continue
             t_stop = t_new
             cnt[lane, 3] = 0
             if not quiet_step(t, t_new, spec, cnt[lane, 2]):
                 body = lo + lane
+                to_lane(yb, kb, lane, y[lane], k[lane], tab.stages)
+                to_lane(ynb, kb, lane, ynew[lane], k[lane], 0)
                 rows[body], events[body], t_stop, status = after_step(
                     t, t_new, h_try, y[lane], ynew[lane], q0[lane], params[body], s[lane], vals[lane],
                     k[lane], tab, spec, g[lane], hits[lane], rows[body], events[body], cnt[lane],
@@ -732,14 +780,17 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
                     continue
             fresh = tab.fsal or (cnt[lane, 3] == 1 and tab.end_stage >= 0)
             lanes[lane, 2] = 1 if fresh else 0
-            if fresh:
+            if fresh and cnt[lane, 3] == 1:  # the dense output's end stage (or last stage), in k
                 last = tab.stages - 1 if tab.fsal else tab.end_stage
                 for j in range(N):
-                    k[lane, 0, j] = k[lane, last, j]
-            for j in range(N):
-                y[lane, j] = ynew[lane, j]
+                    kb[0, j, lane] = k[lane, last, j]
+            elif fresh:
+                for j in range(N):
+                    kb[0, j, lane] = kb[tab.stages - 1, j, lane]
             times[lane] = t_stop
             lanes[lane, 1] += 1
+        for j in range(N * m):  # the stopped lanes' rows are not used again
+            yb[j] = ynb[j]
         t = t_new
         n_acc += 1
         running = 0

@@ -3,9 +3,11 @@
 The bodies are laid out as blocks of :data:`BLOCK` bodies with the body index
 innermost (``y[block, component, body]``), so that the compiler turns every line of
 the RK4 step into SIMD instructions over a block; blocks run in parallel over the
-cores. Use it when many bodies share one fixed step and a simple model (the general
-:func:`~rigidmotion.compiled.simulate_batch` gives each body its own adaptive steps,
-events and any compiled model, one body per thread).
+cores. Use it when many bodies share one fixed step and this simple model (the general
+:func:`~rigidmotion.compiled.simulate_batch` takes any compiled model, events and
+output times, and adaptive steps per body; it too advances fixed-step bodies in blocks,
+but evaluates the model one body at a time, so its stage sums are vector loops and its
+model evaluations are not).
 
 Equations: ``r' = v``, ``v' = g + 1/(2m) rho |u| u CdS`` with ``u = -v`` (still
 air, constant density), the drag of :func:`rigidmotion.forcemodels.formulas.drag_force`.
