@@ -662,12 +662,14 @@ def integrate_batch(states, params, spec, config, tab):
 
 @njit(inline="always")
 def lane_work(store, m, n_stages, n_probes, n_events):
-    """The work arrays of ``m`` lanes as borrowed views of ``store``: the block's rows
-    ``yb, ytb, ynb (N * m)`` and stages ``kb (stages, N, m)`` (lane innermost), and one row
-    per lane in the single-body layout, ``k (m, n_stages, N), y, ynew (m, N), q0 (m, 4),
-    s (m, NP), vals (m, n_probes), g (m, 2, n_events), hits (m, n_events), counts (m, 3)``."""
+    """The work arrays of ``m`` lanes as borrowed views of ``store``: the block's states
+    ``yb, ytb, ynb (N, m)`` and stages ``kb (stages, N, m)`` (lane innermost; ``yb[:, lane]``
+    is a lane's state, a strided view made without the division that slicing a flat row by
+    ``m`` would need), and one row per lane in the single-body layout, ``k (m, n_stages, N),
+    y, ynew (m, N), q0 (m, 4), s (m, NP), vals (m, n_probes), g (m, 2, n_events),
+    hits (m, n_events), counts (m, 3)``."""
     w = N * m
-    yb, ytb, ynb = part(store, 0, (w,)), part(store, w, (w,)), part(store, 2 * w, (w,))
+    yb, ytb, ynb = part(store, 0, (N, m)), part(store, w, (N, m)), part(store, 2 * w, (N, m))
     kb = part(store, 3 * w, (n_stages, N, m))
     base = 3 * w + n_stages * w
     k = part(store, base, (m, n_stages, N))
@@ -692,9 +694,8 @@ def lane_size(m, n_stages, n_probes, n_events):
 def to_lane(yb, kb, lane, y, k, rows):
     """Copy lane ``lane`` of the block's ``yb`` and stage rows ``0 .. rows - 1`` of ``kb`` into the
     single-body layout ``y``, ``k``."""
-    m = kb.shape[2]
     for j in range(N):
-        y[j] = yb[j * m + lane]
+        y[j] = yb[j, lane]
     for r in range(rows):
         for j in range(N):
             k[r, j] = kb[r, j, lane]
@@ -712,7 +713,9 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
     store = np.zeros(lane_size(m, n_stages, n_probes, n_events))
     yb, ytb, ynb, kb, k, y, ynew, q0, s, vals, g, hits, counts = lane_work(store, m, n_stages, n_probes,
                                                                           n_events)  # fmt: skip
-    kr = part(store, 3 * N * m, (n_stages, N * m))  # kb with each stage as one row of the block
+    w = N * m  # the block's rows: yb, ytb, ynb and kb as flat rows, for the stage sums
+    yf, ytf, ynf = part(store, 0, (w,)), part(store, w, (w,)), part(store, 2 * w, (w,))
+    kr = part(store, 3 * w, (n_stages, w))
     cnt = np.zeros((m, 4), dtype=np.int64)  # each lane's cnt of integrate()
     lanes = np.zeros((m, 3), dtype=np.int64)  # each lane's status, accepted steps, f(t, y) in k[0]
     times = np.empty(m)  # the time each body reached (or of its failure)
@@ -725,7 +728,7 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
         rows[body], counts[lane, 2] = start(states[body], params[body], spec, tab, k[lane], y[lane], q0[lane],
                                             s[lane], vals[lane], g[lane])  # fmt: skip
         for j in range(N):
-            yb[j * m + lane], kb[0, j, lane] = y[lane, j], k[lane, 0, j]
+            yb[j, lane], kb[0, j, lane] = y[lane, j], k[lane, 0, j]
         cnt[lane, 0], counts[lane, 1], times[lane], lanes[lane, 2] = 1, 1, t, 1
         lanes[lane, 0] = int(Status.MODEL_FAULT.value) if counts[lane, 2] != 0.0 else 0
         if lanes[lane, 0] == 0:
@@ -740,28 +743,28 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
         if six_dof:
             for lane in range(m):
                 if lanes[lane, 0] == 0:
-                    begin_step(yb[lane::m], q0[lane], kb[0, :, lane], lanes[lane, 2] == 1)
+                    begin_step(yb[:, lane], q0[lane], kb[0, :, lane], lanes[lane, 2] == 1)
         h_try, t_new = clip_step(t, h, t_end)
         if t_new == t:
             stop_lanes(lanes, times, int(Status.STALLED.value), t)
             break
         for i in range(tab.stages):  # each stage for every lane before the next
-            combine_rows(yb, h_try, tab.a[i], kr, i, ytb, N * m)  # the block's stage sums: one vector loop
+            combine_rows(yf, h_try, tab.a[i], kr, i, ytf, w)  # the block's stage sums: one vector loop
             t_stage = t + tab.c[i] * h_try
             for lane in range(m):
                 if lanes[lane, 0] != 0 or i < lanes[lane, 2]:
                     continue
-                fault = rhs(t_stage, ytb[lane::m], q0[lane], params[lo + lane], kb[:, :, lane], i)
+                fault = rhs(t_stage, ytb[:, lane], q0[lane], params[lo + lane], kb[:, :, lane], i)
                 if fault != 0.0:
                     lanes[lane, 0], times[lane] = int(Status.MODEL_FAULT.value), t_stage
                     counts[lane, 2] = fault
                     counts[lane, 1] += evaluations(lanes[lane, 2], tab.stages, i)
-        solution(yb, h_try, kr, tab, ytb, ynb, N * m)
+        solution(yf, h_try, kr, tab, ytf, ynf, w)
         for lane in range(m):
             if lanes[lane, 0] != 0:
                 continue
             counts[lane, 1] += evaluations(lanes[lane, 2], tab.stages, -1)
-            if not finite_end(ynb[lane::m], kb[tab.stages - 1, :, lane]):
+            if not finite_end(ynb[:, lane], kb[tab.stages - 1, :, lane]):
                 lanes[lane, 0], times[lane] = int(Status.NON_FINITE.value), t
                 continue
             t_stop = t_new
@@ -789,8 +792,8 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
                     kb[0, j, lane] = kb[tab.stages - 1, j, lane]
             times[lane] = t_stop
             lanes[lane, 1] += 1
-        for j in range(N * m):  # the stopped lanes' rows are not used again
-            yb[j] = ynb[j]
+        for j in range(w):  # the stopped lanes' entries are not used again
+            yf[j] = ynf[j]
         t = t_new
         n_acc += 1
         running = 0
