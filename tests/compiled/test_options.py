@@ -134,7 +134,8 @@ def test_compile_line_only_when_numba_must_compile(capsys: pytest.CaptureFixture
     engine.forget_engines()  # a new process: the engine is loaded from disk, not compiled
     engine.make_engine(spring, False)
     assert "compiling" not in capsys.readouterr().err
-    with pytest.raises(InvalidValueError, match="entry must be one of 'integrate', 'integrate_batch', 'integrate_lanes', got 'run'"):
+    names = "'integrate', 'integrate_batch', 'integrate_lanes'"
+    with pytest.raises(InvalidValueError, match=f"entry must be one of {names}, got 'run'"):
         engine.make_engine(spring, False, entry="run")
 
 
