@@ -64,7 +64,7 @@ _MARKERS = {
 }
 _KEY_LINE = "# rigidmotion engine key: "
 #: The engine module's functions that Python calls; the others are compiled without entry wrappers.
-ENTRY_POINTS = ("integrate", "integrate_batch")
+ENTRY_POINTS = ("integrate", "integrate_batch", "integrate_lanes")
 _ENGINES: dict[tuple[Any, Any, bool, Features], ModuleType] = {}
 # (model, probes, six_dof, needs, entry) -> the engine chosen for it (announced or known compiled).
 _CHOSEN: dict[tuple[Any, Any, bool, Features, str], ModuleType] = {}
@@ -188,7 +188,7 @@ def write_checked(folder: Path, stem: str, text: str) -> Path:
 def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool = True,
                 entry: str = "integrate", needs: Features = ALL_FEATURES) -> ModuleType:  # fmt: skip
     """The engine module of ``model`` (and ``probes``) for runs that need ``needs``: its jitted
-    ``integrate`` and ``integrate_batch``.
+    entry points (:data:`ENTRY_POINTS`).
 
     The engine is one already loaded in this process whose features cover ``needs``
     (the one with the fewest parts), else the engine of exactly ``needs``; every engine
@@ -204,7 +204,8 @@ def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool
     if engine is not None:
         return engine
     if entry not in ENTRY_POINTS:
-        raise InvalidValueError(f"entry must be 'integrate' or 'integrate_batch', got {entry!r}")
+        names = ", ".join(repr(name) for name in ENTRY_POINTS)
+        raise InvalidValueError(f"entry must be one of {names}, got {entry!r}")
     loaded = [(sum(features), features) for (m, pr, six, features) in _ENGINES
               if (m, pr, six) == chosen[:3] and features.covers(needs)]  # fmt: skip
     features = min(loaded)[1] if loaded else needs
