@@ -25,11 +25,14 @@ import math
 from typing import Any
 
 from .. import aero
+from .._validation import positive_float
 from ..environment import LocalConditions
+from ..states import RigidBodyState as _CoreState
 from ..vector import Vector as _CoreVector
 from .environment import EnvironmentalConditions
+from .quaternion import core_quaternion
 from .RigidBodyStates import core_state
-from .vectors import Vector
+from .vectors import Vector, core_vector
 
 __all__ = [
     "EnvironmentalConditions",
@@ -50,13 +53,26 @@ __all__ = [
 ]
 
 _X_AXIS = _CoreVector(1.0, 0.0, 0.0)
+_new_object = object.__new__
+
+
+class _AeroState:
+    """What the core aero functions read of a 6-DoF state: core ``velocity`` and unit ``orientation``.
+
+    :mod:`rigidmotion.aero` takes "anything with ``velocity`` and ``orientation``";
+    this record holds exactly the values :func:`~rigidmotion.mapleaf.core_state` would
+    give (the orientation normalized with ``Quaternion.unit()``), without building a
+    full core state (position, rates and their checks) that no aero function reads.
+    """
+
+    __slots__ = ("orientation", "velocity")
 
 
 class _LastInputs:
     """The single-entry cache: the inputs' values, their core conversions and the results.
 
     ``environment`` is the environment record itself when the key was read on the fast
-    path (see :func:`_cached`), else None.
+    path (see :func:`_entry`), else None.
     """
 
     __slots__ = ("conditions", "environment", "key", "results", "state")
@@ -80,10 +96,6 @@ def _conditions(environment: Any) -> LocalConditions:
     return EnvironmentalConditions(*environment).toLocalConditions()
 
 
-def _altitude(state: Any, conditions: LocalConditions) -> float:
-    return conditions.altitude
-
-
 def _key(state: Any, environment: Any) -> tuple[Any, ...]:
     """Every value of ``state`` and ``environment`` that a function of this module reads."""
     v = state.velocity
@@ -103,17 +115,31 @@ def _key(state: Any, environment: Any) -> tuple[Any, ...]:
     return (v.X, v.Y, v.Z, q, environment)
 
 
+def _aeroState(state: Any) -> Any:
+    """The core values the aero functions read of ``state`` (see :class:`_AeroState`)."""
+    try:
+        velocity, orientation = state.velocity, state.orientation
+    except AttributeError:
+        return core_state(state)  # a 3-DoF state (or an unusual one: converted and checked there)
+    if isinstance(state, _CoreState):
+        return state
+    inputs = _new_object(_AeroState)
+    inputs.velocity = core_vector(velocity, "velocity")
+    inputs.orientation = core_quaternion(orientation, "orientation").unit()
+    return inputs
+
+
 def _miss(key: Any, state: Any, environment: Any, record: Any) -> _LastInputs:
     """Convert the inputs; remember them unless they could not be keyed."""
     entry = _LAST if key is not None else _LastInputs()
     entry.key, entry.environment = key, record
-    entry.state, entry.conditions = core_state(state), _conditions(environment)
+    entry.state, entry.conditions = _aeroState(state), _conditions(environment)
     entry.results = {}
     return entry
 
 
 def _cached(name: Any, compute: Any, state: Any, environment: Any) -> Any:
-    """``compute(core_state, conditions)``, from the cache while the inputs' values are the same.
+    """``compute(entry)``, from the cache while the inputs' values are the same.
 
     Fast path (a 6-DoF state and a MAPLEAF environment record, a tuple): the record is
     immutable except for the mutable ``Wind`` Vector, so the same record object with the
@@ -139,31 +165,81 @@ def _cached(name: Any, compute: Any, state: Any, environment: Any) -> Any:
     try:
         return results[name]
     except KeyError:
-        value = results[name] = compute(entry.state, entry.conditions)
+        value = results[name] = compute(entry)
         return value
 
 
-def _normal_direction(state: Any, conditions: LocalConditions) -> _CoreVector:
-    u = aero.air_velocity_body(state, conditions)
+def _cachedVector(name: Any, compute: Any, state: Any, environment: Any) -> Vector:
+    """:func:`_cached` for a vector result: a new layer :class:`Vector` on every call."""
+    x, y, z = _cached(name, compute, state, environment)
+    result = _new_object(Vector)
+    result.X = x
+    result.Y = y
+    result.Z = z
+    return result
+
+
+def _core(function: Any) -> Any:
+    """A compute function of an entry: the core ``function(state, conditions)``."""
+
+    def compute(entry: _LastInputs) -> Any:
+        return function(entry.state, entry.conditions)
+
+    compute.__name__ = compute.__qualname__ = f"_{function.__name__}"
+    return compute
+
+
+def _air_body(entry: _LastInputs) -> _CoreVector:
+    """:func:`rigidmotion.aero.air_velocity_body` of the entry, computed once and shared."""
+    results = entry.results
+    try:
+        return results["air_body"]
+    except KeyError:
+        u = results["air_body"] = aero.air_velocity_body(entry.state, entry.conditions)
+        return u
+
+
+def _total_aoa(entry: _LastInputs) -> float:
+    """:func:`rigidmotion.aero.total_angle_of_attack` (its formula), from the shared air velocity."""
+    ux, uy, uz = _air_body(entry)
+    fx, fy, fz = aero.MAPLEAF_AXES.forward
+    return aero.total_angle(ux, uy, uz, fx, fy, fz)
+
+
+def _normal_direction(entry: _LastInputs) -> _CoreVector:
+    u = _air_body(entry)
     cross_flow = _CoreVector(u[0], u[1], 0.0)
     if cross_flow == _CoreVector.zero():
         return _X_AXIS
     return cross_flow.normalized()
 
 
+def _altitude(entry: _LastInputs) -> float:
+    return entry.conditions.altitude
+
+
+_air_global = _core(aero.air_velocity_global)
+_mach = _core(aero.mach_number)
+_aoa = _core(aero.angle_of_attack)
+_aoss = _core(aero.sideslip_angle)
+_roll = _core(aero.roll_angle)
+_dynamic_pressure = _core(aero.dynamic_pressure)
+_unit_reynolds = _core(aero.unit_reynolds_number)
+
+
 def getLocalFrameAirVel(state: Any, environment: Any) -> Vector:
     """Velocity of the free-stream air relative to the vehicle, body frame: ``q^-1 (wind - v)``."""
-    return Vector._fromCore(_cached("air_body", aero.air_velocity_body, state, environment))
+    return _cachedVector("air_body", _air_body, state, environment)
 
 
 def getAirVelRelativeToVehicle(state: Any, environment: Any) -> Vector:
     """Velocity of the air relative to the vehicle, global frame: ``wind - v`` (any state)."""
-    return Vector._fromCore(_cached("air_global", aero.air_velocity_global, state, environment))
+    return _cachedVector("air_global", _air_global, state, environment)
 
 
 def getNormalAeroForceDirection(state: Any, environment: Any) -> Vector:
     """Unit body-frame direction of the cross-flow ``(u.x, u.y, 0)``; ``(1, 0, 0)`` without cross-flow."""
-    return Vector._fromCore(_cached("normal", _normal_direction, state, environment))
+    return _cachedVector("normal", _normal_direction, state, environment)
 
 
 def getAltitude(state: Any, environment: Any, _: Any = None) -> float:
@@ -173,32 +249,36 @@ def getAltitude(state: Any, environment: Any, _: Any = None) -> float:
 
 def getMachNumber(state: Any, environment: Any, _: Any = None) -> float:
     """Airspeed over the environment's speed of sound (any state)."""
-    return _cached("mach", aero.mach_number, state, environment)
+    return _cached("mach", _mach, state, environment)
 
 
 def getReynoldsNumber(state: Any, environment: Any, length: float) -> float:
-    """``rho V length / mu`` with the airspeed ``V`` (``length`` 1 m: the unit Reynolds number)."""
-    return _cached(("reynolds", length), lambda s, c: aero.reynolds_number(s, c, length), state, environment)
+    """``rho V length / mu`` with the airspeed ``V`` (``length`` 1 m: the unit Reynolds number).
+
+    :func:`rigidmotion.aero.reynolds_number`'s formula, ``unit Reynolds number * length``,
+    with the unit Reynolds number cached.
+    """
+    return _cached("unit_reynolds", _unit_reynolds, state, environment) * positive_float(length, "length")
 
 
 def getTotalAOA(state: Any, environment: Any, _: Any = None) -> float:
     """Angle between the air velocity and the body's -z axis, radians in [0, pi] (0 at zero airspeed)."""
-    return _cached("total_aoa", aero.total_angle_of_attack, state, environment)
+    return _cached("total_aoa", _total_aoa, state, environment)
 
 
 def getAOA(state: Any, environment: Any, _: Any = None) -> float:
     """Pitch-plane angle of attack, radians, positive when the air has a body +x component."""
-    return _cached("aoa", aero.angle_of_attack, state, environment)
+    return _cached("aoa", _aoa, state, environment)
 
 
 def getAOSS(state: Any, environment: Any, _: Any = None) -> float:
     """Sideslip angle, radians, positive when the air has a body -y component."""
-    return _cached("aoss", aero.sideslip_angle, state, environment)
+    return _cached("aoss", _aoss, state, environment)
 
 
 def getRollAngle(state: Any, environment: Any, _: Any = None) -> float:
     """Aerodynamic roll angle (direction of the cross-flow), **degrees** in [0, 360); 0 without cross-flow."""
-    return math.degrees(_cached("roll", aero.roll_angle, state, environment))
+    return math.degrees(_cached("roll", _roll, state, environment))
 
 
 def getAeroPropertiesList(fnList: Any, state: Any, environment: Any) -> list[float]:
@@ -208,7 +288,7 @@ def getAeroPropertiesList(fnList: Any, state: Any, environment: Any) -> list[flo
 
 def getDynamicPressure(state: Any, environment: Any) -> float:
     """``rho V^2 / 2`` with the airspeed V, Pa (any state)."""
-    return _cached("q", aero.dynamic_pressure, state, environment)
+    return _cached("q", _dynamic_pressure, state, environment)
 
 
 def getBeta(Mach: float) -> float:
