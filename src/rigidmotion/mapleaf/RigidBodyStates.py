@@ -62,9 +62,12 @@ class _Fields:
 
     def __eq__(self, other: object) -> bool:
         try:
-            return all(getattr(self, name) == getattr(other, name) for name in self._names)
+            for name in self._names:  # a loop, not all(<generator>): MAPLEAF's caches compare states
+                if not getattr(self, name) == getattr(other, name):
+                    return False
         except AttributeError:
             return False
+        return True
 
     def __ne__(self, other: object) -> bool:
         return not self == other

@@ -35,6 +35,13 @@ def _compat_vector(value: Any, name: str) -> Vector:
     return Vector._fromCore(core_vector(value, name))
 
 
+def _zero() -> Vector:
+    """A new zero :class:`Vector` (the default location and moment)."""
+    result = _new_object(Vector)
+    result.X = result.Y = result.Z = 0.0
+    return result
+
+
 def _make(force: Vector, location: Vector, moment: Vector) -> ForceMomentSystem:
     result = _new_object(ForceMomentSystem)
     result.force, result.location, result.moment = force, location, moment
@@ -63,9 +70,16 @@ class ForceMomentSystem:
     __slots__ = ("force", "location", "moment")
 
     def __init__(self, force: Any, location: Any = None, moment: Any = None) -> None:
-        self.force = _compat_vector(force, "force")
-        self.location = Vector(0, 0, 0) if location is None else _compat_vector(location, "location")
-        self.moment = Vector(0, 0, 0) if moment is None else _compat_vector(moment, "moment")
+        # The given Vectors themselves are kept (not copies), as in MAPLEAF.
+        self.force = force if type(force) is Vector else _compat_vector(force, "force")
+        if location is None:
+            self.location = _zero()
+        else:
+            self.location = location if type(location) is Vector else _compat_vector(location, "location")
+        if moment is None:
+            self.moment = _zero()
+        else:
+            self.moment = moment if type(moment) is Vector else _compat_vector(moment, "moment")
 
     def _core(self) -> _CoreForceMomentSystem:
         return _CoreForceMomentSystem(

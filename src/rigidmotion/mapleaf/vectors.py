@@ -109,8 +109,10 @@ class Vector:
             except TypeError:
                 x = None
             if not (type(x) is float and type(y) is float and type(z) is float):
-                self._initSlow(X, Y, Z)
-                return
+                if not (isinstance(x, float) and isinstance(y, float) and isinstance(z, float)):
+                    self._initSlow(X, Y, Z)
+                    return
+                x, y, z = float(x), float(y), float(z)  # float subclasses (NumPy's float64)
         total = x + y + z
         if total - total != 0.0:  # a non-finite component (found and named one by one)
             self._initSlow(X, Y, Z)
