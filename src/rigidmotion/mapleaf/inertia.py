@@ -34,6 +34,8 @@ from .vectors import Vector, core_vector
 
 __all__ = ["Inertia"]
 
+_new_object = object.__new__
+
 
 def _compat_vector(value: Any, name: str) -> Vector:
     if isinstance(value, Vector):
@@ -83,17 +85,19 @@ class Inertia:
     def __init__(
         self, MOI: Any, CG: Any, mass: float, MOICentroidLocation: Any = None, *, physical: bool = False
     ) -> None:
-        if type(physical) is not bool:
+        if physical is not False and physical is not True:
             raise InvalidTypeError(f"physical must be True or False, got {physical!r}")
         self.physical = physical
-        self.MOI = _compat_vector(MOI, "MOI")
-        self.CG = _compat_vector(CG, "CG")
-        self.mass = finite_float(mass, "mass")
-        self.MOICentroidLocation = (
-            self.CG
-            if MOICentroidLocation is None
-            else _compat_vector(MOICentroidLocation, "MOICentroidLocation")
-        )
+        # The given Vectors themselves are kept (not copies), as in MAPLEAF.
+        self.MOI = MOI if type(MOI) is Vector else _compat_vector(MOI, "MOI")
+        self.CG = CG if type(CG) is Vector else _compat_vector(CG, "CG")
+        self.mass = mass if type(mass) is float and mass - mass == 0.0 else finite_float(mass, "mass")
+        if MOICentroidLocation is None:
+            self.MOICentroidLocation = self.CG
+        elif type(MOICentroidLocation) is Vector:
+            self.MOICentroidLocation = MOICentroidLocation
+        else:
+            self.MOICentroidLocation = _compat_vector(MOICentroidLocation, "MOICentroidLocation")
         self._full: tuple[Any, _Tensor] | None = None
 
     # ------------------------------------------------------------------ conversion
@@ -223,7 +227,9 @@ def _combined(parts: list[Inertia], point: Vector | None) -> Inertia:
     total = mx = my = mz = 0.0
     centres = []
     for part in parts:
-        mass = finite_float(part.mass, "mass")
+        mass = part.mass
+        if not (type(mass) is float and mass - mass == 0.0):  # not a finite float: checked
+            mass = finite_float(mass, "mass")
         if mass < 0.0:
             raise MassPropertiesError(f"every mass must be >= 0, got {mass!r} in {part}")
         cg = part.CG
@@ -233,10 +239,15 @@ def _combined(parts: list[Inertia], point: Vector | None) -> Inertia:
         centres.append((part, mass, cx, cy, cz))
         total += mass
         mx, my, mz = mx + cx * mass, my + cy * mass, mz + cz * mass
-    cg = Vector(mx / total, my / total, mz / total) if total > 0.0 else Vector(0.0, 0.0, 0.0)
+    cg = _new_object(Vector)
+    if total > 0.0:
+        cg.X, cg.Y, cg.Z = mx / total, my / total, mz / total
+    else:
+        cg.X = cg.Y = cg.Z = 0.0
     about = cg if point is None else _compat_vector(point, "Point")
     px, py, pz = about.X, about.Y, about.Z
     txx = txy = txz = tyy = tyz = tzz = 0.0
+    physical = True
     for part, mass, cx, cy, cz in centres:
         if part._full is None:  # plain principal moments (the common case): no snapshot to check
             moi = part.MOI
@@ -250,7 +261,13 @@ def _combined(parts: list[Inertia], point: Vector | None) -> Inertia:
         tyy += oyy + syy
         tyz += oyz + syz
         tzz += ozz + szz
-    physical = all(part.physical for part in parts)
-    result = Inertia(Vector(txx, tyy, tzz), cg, total, None if point is None else point, physical=physical)
+        physical = physical and part.physical
+    # Built directly: every value is a finite float computed above (Inertia.__init__'s checks hold).
+    moments = _new_object(Vector)
+    moments.X, moments.Y, moments.Z = txx, tyy, tzz
+    result = _new_object(Inertia)
+    result.physical = physical
+    result.MOI, result.CG, result.mass = moments, cg, total
+    result.MOICentroidLocation = cg if point is None else about
     result._full = (result._snapshot(), (txx, txy, txz, tyy, tyz, tzz))
     return result
