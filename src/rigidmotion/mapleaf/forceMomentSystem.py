@@ -111,11 +111,27 @@ class ForceMomentSystem:
         return _make(self.force, point, self._momentAt(point))
 
     def __add__(self, other: Any) -> Any:
-        """The sum, expressed at ``self.location``."""
+        """The sum, expressed at ``self.location``.
+
+        ``self.moment + other._momentAt(self.location)`` and ``self.force + other.force``,
+        in one pass on the floats (the same operations in the same order).
+        """
         if not isinstance(other, ForceMomentSystem):
             return NotImplemented
-        moment = other._momentAt(self.location)
-        return _make(self.force + other.force, self.location, self.moment + moment)
+        location, force, moment = self.location, other.force, other.moment
+        there = other.location
+        ax, ay, az = there.X - location.X, there.Y - location.Y, there.Z - location.Z
+        fx, fy, fz = force.X, force.Y, force.Z
+        mine, own = self.moment, self.force
+        total_moment = _new_object(Vector)
+        total_moment.X = mine.X + (moment.X + (ay * fz - az * fy))
+        total_moment.Y = mine.Y + (moment.Y + (az * fx - ax * fz))
+        total_moment.Z = mine.Z + (moment.Z + (ax * fy - ay * fx))
+        total_force = _new_object(type(own))
+        total_force.X = own.X + fx
+        total_force.Y = own.Y + fy
+        total_force.Z = own.Z + fz
+        return _make(total_force, location, total_moment)
 
     def __neg__(self) -> ForceMomentSystem:
         return _make(-self.force, self.location, -self.moment)
