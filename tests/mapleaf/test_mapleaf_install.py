@@ -14,7 +14,7 @@ import textwrap
 
 import pytest
 
-from rigidmotion.mapleaf import Vector
+from rigidmotion.mapleaf import AngularVelocity, Vector
 from rigidmotion.mapleaf.install import LAYER_SUBMODULES, _CythonBoundary
 
 FAKE = {
@@ -156,3 +156,18 @@ def test_the_cython_boundary_converts_layer_vectors_both_ways():
     assert wrapped.__wrapped__ is _typed
     with pytest.raises(TypeError, match="has incorrect type"):
         _typed(Vector(1, 2, 3), 1.0)
+
+
+def test_the_cython_boundary_returns_numbers_and_float_tuples_as_they_are():
+    boundary = _CythonBoundary()
+    boundary._cython_vector = _FakeCythonVector
+
+    def forces(vector, factor):  # like getSubsonicFinNormalForce: (normal force, moment)
+        _typed(vector, factor)
+        return vector.X * factor, vector.Z
+
+    pair = (4.0, 4.0)
+    assert boundary.wrap(forces)(Vector(2, 3, 4), 2.0) == pair
+    assert boundary.wrap(lambda v, k: v.X * k)(AngularVelocity(2, 0, 0), 3.0) == 6.0
+    mixed = boundary.wrap(lambda v, k: (k, _FakeCythonVector(v.X, 0.0, 0.0)))(Vector(1, 0, 0), 2.0)
+    assert mixed[0] == 2.0 and type(mixed[1]) is Vector and mixed[1] == Vector(1, 0, 0)

@@ -120,7 +120,15 @@ class _CythonBoundary:
             if kwargs:
                 kwargs = {key: boundary.to_cython(value) for key, value in kwargs.items()}
             result = function(*args, **kwargs)
-            return result if type(result) is float else boundary.from_cython(result)
+            kind = type(result)
+            if kind is float:
+                return result
+            if kind is tuple:  # e.g. (normal force, moment): floats are returned as they are
+                for item in result:
+                    if type(item) is not float:
+                        return boundary.from_cython(result)
+                return result
+            return boundary.from_cython(result)
 
         converted.__name__ = getattr(function, "__name__", "function")
         converted.__doc__ = getattr(function, "__doc__", None)

@@ -334,6 +334,9 @@ class Vector:
         return self._core().angle_to(core_vector(other))
 
 
+_vectorInit = Vector.__init__
+
+
 class AngularVelocity(Vector):
     """A rate vector in rad/s: its direction is the axis, its length the rate.
 
@@ -357,10 +360,10 @@ class AngularVelocity(Vector):
     def __init__(
         self, axisOfRotation: Any = None, angularVel: Any = None, rotationVector: Any = None
     ) -> None:
-        given = (axisOfRotation is not None, angularVel is not None, rotationVector is not None)
-        if given == (True, True, True):
-            Vector.__init__(self, axisOfRotation, angularVel, rotationVector)
+        if rotationVector is not None and angularVel is not None and axisOfRotation is not None:
+            _vectorInit(self, axisOfRotation, angularVel, rotationVector)  # three components
             return
+        given = (axisOfRotation is not None, angularVel is not None, rotationVector is not None)
         if given == (True, True, False):
             core = _CoreAngularVelocity.from_axis_rate(
                 core_vector(axisOfRotation, "axisOfRotation"), angularVel
