@@ -12,6 +12,7 @@ Not part of CI: it takes minutes. Usage::
     python scripts/check_mapleaf_client.py --repeats 3 --examples Jake1 Canards
     python scripts/check_mapleaf_client.py --setup-only
     python scripts/check_mapleaf_client.py --profile Jake1 # cProfile one run on the layer
+    python scripts/check_mapleaf_client.py --force-eval --examples Jake1 Canards  # per evaluation
 """
 
 from __future__ import annotations
@@ -90,6 +91,77 @@ sys.__stdout__.write("RESULT " + json.dumps({
     "cpu": cpu,
 }) + "\n")
 """
+
+# One force evaluation of MAPLEAF's rocket (rocket._getAppliedForce), off the rail, repeated on
+# four nearby states in turn (so that neither side's single-entry caches hit across calls):
+# less sensitive to machine load than whole runs. Prints one JSON line.
+FORCE_EVAL_RUNNER = r"""
+import json, sys, time
+mode, sim_path, evaluations = sys.argv[1], sys.argv[2], int(sys.argv[3])
+if mode == "layer":
+    import rigidmotion.mapleaf
+    rigidmotion.mapleaf.install()
+from MAPLEAF.IO import SimDefinition
+from MAPLEAF.Motion import AngularVelocity, Vector
+from MAPLEAF.SimulationRunners import Simulation
+sim_def = SimDefinition(sim_path, silent=True)
+sim_def.setValue("SimControl.plot", "None")
+sim_def.setValue("SimControl.loggingLevel", "0")
+rocket = Simulation(simDefinition=sim_def, silent=True).createRocket()
+for _ in range(150):  # 1.5 s of flight: off the launch rail, motor burning or coasting
+    rocket.timeStep(0.01)
+state, t = rocket.rigidBody.state, rocket.rigidBody.time
+states = []
+for i in range(4):
+    s = state + state * 0.0  # a copy
+    s.velocity = s.velocity + Vector(1e-3 * i, 0.0, 0.0)
+    w = s.angularVelocity
+    s.angularVelocity = AngularVelocity(w.X + 1e-3 * i, w.Y, w.Z)
+    states.append(s)
+best = float("inf")
+for _ in range(7):
+    cpu_start = time.process_time()
+    for k in range(evaluations):
+        rocket._getAppliedForce(t, states[k & 3])
+    best = min(best, time.process_time() - cpu_start)
+sys.__stdout__.write("RESULT " + json.dumps({"cpu_us": best / evaluations * 1e6}) + "\n")
+"""
+
+
+def force_eval_costs(
+    python: Path, examples_dir: Path, names: list[str], repeats: int, layer_src: Path | None = None
+) -> list[str]:
+    """CPU time of one rocket force evaluation, MAPLEAF's Motion vs the layer.
+
+    Best of 7 loops of 400 evaluations in each run; median of ``repeats`` interleaved runs.
+    """
+    env = dict(os.environ)
+    if layer_src is not None:
+        env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(layer_src), env.get("PYTHONPATH")]))
+    rows = ["| force evaluation | MAPLEAF CPU us | layer CPU us | CPU ratio |", "|---|---|---|---|"]
+    for name in names:
+        costs: dict[str, list[float]] = {"mapleaf": [], "layer": []}
+        for _ in range(repeats):
+            for mode in costs:
+                simulation = str(examples_dir / EXAMPLES[name])
+                with tempfile.TemporaryDirectory() as work:
+                    done = subprocess.run(
+                        [str(python), "-c", FORCE_EVAL_RUNNER, mode, simulation, "400"],
+                        env=env, cwd=work, capture_output=True, text=True,
+                    )  # fmt: skip
+                line = next((x for x in done.stdout.splitlines() if x.startswith("RESULT ")), None)
+                if line is None:
+                    print(done.stderr[-2000:], file=sys.stderr)
+                    continue
+                costs[mode].append(json.loads(line[len("RESULT ") :])["cpu_us"])
+        if all(costs.values()):
+            m, layer = statistics.median(costs["mapleaf"]), statistics.median(costs["layer"])
+            rows.append(f"| {name} | {m:.1f} | {layer:.1f} | {layer / m:.2f}x |")
+        else:
+            rows.append(f"| {name} | failed | failed | n/a |")
+        print(rows[-1], flush=True)
+    return rows
+
 
 # RigidBody.timeStep alone (trivial callbacks), MAPLEAF's Motion or the layer; one JSON line.
 TIMESTEP_RUNNER = r"""
@@ -319,6 +391,11 @@ def main() -> None:
     parser.add_argument("--no-timestep", action="store_true", help="skip the RigidBody.timeStep ratios")
     parser.add_argument("--layer-src", type=Path, help="take rigidmotion from this src folder")
     parser.add_argument("--profile", choices=sorted(EXAMPLES), help="cProfile one layer run, print the top")
+    parser.add_argument(
+        "--force-eval",
+        action="store_true",
+        help="only the CPU time of one rocket force evaluation per example (steadier under load)",
+    )
     args = parser.parse_args()
     overrides = dict(item.split("=", 1) for item in args.set)
     examples_dir = setup_venv(args.venv)
@@ -334,6 +411,9 @@ def main() -> None:
         import pstats
 
         pstats.Stats(str(stats_path)).sort_stats("tottime").print_stats(30)
+        return
+    if args.force_eval:
+        force_eval_costs(python, examples_dir, args.examples, args.repeats, args.layer_src)
         return
     rows = compare(python, examples_dir, args.examples, args.repeats, args.layer_src, overrides)
     step_rows = [] if args.no_timestep else timestep_ratios(python, args.repeats, args.layer_src)
