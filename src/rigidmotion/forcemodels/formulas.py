@@ -93,11 +93,17 @@ def _segment(keys: list[float], x: float) -> int:
 
 
 def lookup(keys: list[float], values: list[float], x: float) -> float:
-    """Linear interpolation in a table with strictly increasing ``keys``, held at the ends."""
+    """Linear interpolation in a table with strictly increasing ``keys``, held at the ends.
+
+    A NaN ``x`` gives NaN (it is neither below, above nor inside the keys: ``bisect`` and
+    ``searchsorted`` would put it past the last segment, which compiled code would read
+    out of bounds), so a non-finite state reaches the caller's finiteness check."""
     if x <= keys[0]:
         return values[0]
     if x >= keys[-1]:
         return values[-1]
+    if x != x:
+        return x
     i = _segment(keys, x)
     k0 = keys[i]
     return values[i] + (x - k0) / (keys[i + 1] - k0) * (values[i + 1] - values[i])
@@ -117,6 +123,8 @@ def impulse_and_thrust(
         return 0.0, 0.0
     if tau >= times[-1]:
         return cumulative[-1], (thrusts[-1] if tau == times[-1] else 0.0)
+    if tau != tau:  # NaN: see lookup
+        return tau, tau
     i = _segment(times, tau)
     t0 = times[i]
     thrust = thrusts[i] + (tau - t0) / (times[i + 1] - t0) * (thrusts[i + 1] - thrusts[i])
