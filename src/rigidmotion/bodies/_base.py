@@ -114,11 +114,16 @@ class _Body:
         options["rtol"] = tolerance_array(options["rtol"], groups, "rtol")
         options["atol"] = tolerance_array(options["atol"], groups, "atol")
         self._groups = groups
+        float_fun = self._rhs_floats if options.pop("float_steps", True) is not False else None
         self._integrator = Integrator(self._rhs, finite_float(t0, "t0"), y0, method=method,
-                                      begin_step=begin_step, **options)  # fmt: skip
+                                      begin_step=begin_step, float_fun=float_fun, **options)  # fmt: skip
         self._fixed_dt = options.get("first_step")
 
     def _rhs(self, t: float, y: Any) -> Any:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _rhs_floats(self, t: float, y: Any) -> Any:  # pragma: no cover - abstract
+        """:meth:`_rhs` on a tuple of floats, returning floats (the Integrator's ``float_fun``)."""
         raise NotImplementedError
 
     # ------------------------------------------------------------------ public
@@ -153,7 +158,7 @@ class _Body:
             dt = finite_float(dt, "dt")
             if dt == 0.0:
                 raise InvalidValueError("dt must be non-zero")
-        t_old, t, h, _, error, h_next, rejected = self._integrator.step(dt, t_bound)
+        t_old, t, h, error, h_next, rejected = self._integrator.advance(dt, t_bound)
         return _new(BodyStep, (t_old, t, h, h_next, error, rejected))
 
     def advance_to(self, t: float, dt: float | None = None) -> list[BodyStep]:

@@ -67,6 +67,9 @@ class _ChartBody(_Body):
         if self._six_dof and template is None:
             self._accelerations = equations.accelerations
             self._rhs = self._rhs_six_dof  # type: ignore[method-assign]
+            self._rhs_floats = self._rhs_floats_six_dof  # type: ignore[method-assign]
+        else:
+            self._rhs_floats = self._rhs  # type: ignore[method-assign]  (it takes any sequence of floats)
         recentre = self._recentre if self._six_dof else None
         self._init_integrator(chart, t0, method, groups, self._options, recentre)
 
@@ -144,15 +147,19 @@ class _ChartBody(_Body):
         return np.array(chart)
 
     # ------------------------------------------------------------------ right-hand side
-    def _rhs_six_dof(self, t: float, y: Any) -> tuple[float, ...]:
-        """Fast path of :meth:`_rhs` for a 6-DoF body without extra variables.
+    def _rhs_six_dof(self, t: float, y: np.ndarray) -> tuple[float, ...]:
+        """:meth:`_rhs_floats_six_dof` on the Integrator's array."""
+        return self._rhs_floats_six_dof(t, y.tolist())
+
+    def _rhs_floats_six_dof(self, t: float, y: Any) -> tuple[float, ...]:
+        """Fast path of :meth:`_rhs` for a 6-DoF body without extra variables, on floats.
 
         The same formulas on the same floats as :meth:`_rhs` (``physical_from_chart``,
         ``SixDoFEquations.rates``, ``chart_rate``), unrolled: no intermediate lists. At
         ``theta = 0`` (every step's first stage) the attitude is ``q0`` and the chart rate
         is ``w`` itself, exactly (``chart_rate``'s parallel case: ``theta x w = 0``).
         """
-        rx, ry, rz, vx, vy, vz, tx, ty, tz, wx, wy, wz = y.tolist()
+        rx, ry, rz, vx, vy, vz, tx, ty, tz, wx, wy, wz = y
         qw, qx, qy, qz = self._q0
         if tx == 0.0 and ty == 0.0 and tz == 0.0:
             state = _new(RigidBodyState, (rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz))
@@ -165,6 +172,7 @@ class _ChartBody(_Body):
         return (vx, vy, vz, ax, ay, az, dtx, dty, dtz, dwx, dwy, dwz)
 
     def _rhs(self, t: float, y: Any) -> list[float]:
+        """The right-hand side on the integration array (or any sequence of floats)."""
         values = y.tolist() if isinstance(y, np.ndarray) else list(y)
         flat = self._flat_rigid(values)
         state = self._callback_state(flat, values)

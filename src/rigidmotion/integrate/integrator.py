@@ -42,11 +42,12 @@ from .norms import get_norm
 from .registry import get_tableau
 from .stepper import RKStepper, initial_step
 from .tableau import ButcherTableau
+from .unrolled import MAX_FLOAT_SIZE, FloatPath, FloatSteps, StepInfo
 
 #: Validates a ``max_steps`` value (a positive int), with the Integrator's message.
 check_max_steps = _limits.check_max_steps
 
-__all__ = ["DEFAULT_MAX_STEPS", "Integrator", "StepResult", "check_max_steps"]
+__all__ = ["DEFAULT_MAX_STEPS", "Integrator", "StepInfo", "StepResult", "check_max_steps"]
 
 _isfinite = math.isfinite
 _new = tuple.__new__
@@ -71,14 +72,14 @@ class StepResult(NamedTuple):
     n_rejected: int  #: attempts discarded during this call
 
 
-class Integrator:
+class Integrator(FloatPath):
     """Explicit Runge-Kutta integrator of ``y' = fun(t, y)`` on flat float64 arrays.
 
     Contract (what the bodies and the simulation runner rely on):
 
     ``Integrator(fun, t0, y0, method="RK4", *, adaptive=None, rtol=1e-6, atol=1e-9, first_step=None,
     min_step=0.0, max_step=inf, controller=None, norm="rms", on_reject=None, max_steps=10_000_000,
-    begin_step=None)``
+    begin_step=None, float_fun=None)``
         ``fun(t, y)`` receives a fresh float64 array ``y`` of shape ``(n,)`` (it must not
         modify it) and returns ``n`` derivative values (an array or a sequence).
         ``adaptive`` defaults to ``True`` iff the method has an error estimate.
@@ -95,6 +96,12 @@ class Integrator:
         It returns whether it changed anything (then the last step's dense output is
         dropped, as by :meth:`reset`). FSAL reuse, ``h_next`` and the controller
         history are kept.
+        ``float_fun(t, y)``, if given, is ``fun`` on a tuple of ``n`` Python floats, returning
+        ``n`` Python floats (a tuple or list). Then fixed steps of a method without an error
+        estimate on at most :data:`~rigidmotion.integrate.unrolled.MAX_FLOAT_SIZE` components
+        run on floats, in code generated from the tableau (:mod:`.unrolled`), with the
+        results of the NumPy stepper to rounding (:attr:`float_steps` says whether); the
+        ``begin_step`` hook then receives lists. Everything else runs on NumPy rows.
     ``res = integ.step(h=None, t_bound=None)``
         Fixed mode: takes exactly ``h`` (or the last ``h``, or ``first_step``).
         Adaptive mode: takes one accepted step, trying ``h`` first (default: the
@@ -103,7 +110,9 @@ class Integrator:
         Both never step past ``t_bound``: a step that would is clipped to land
         exactly on it (``res.t == t_bound``). ``h`` is signed; its sign (or the side
         of ``t_bound``) sets the direction, so integrating backwards works.
-        Returns a :class:`StepResult` ``(t_old, t, h, y, error_norm, h_next, n_rejected)``.
+        Returns a :class:`StepResult` ``(t_old, t, h, y, error_norm, h_next, n_rejected)``;
+        ``integ.advance(h, t_bound)`` takes the same step and returns it without ``y``
+        (a :class:`StepInfo`), which on the float path touches no array.
         Raises :class:`~rigidmotion.errors.StepSizeError` when the tolerance cannot be
         met at ``min_step`` (or the step underflows), naming ``t``, ``h`` and the worst
         components, or when a step would not advance time (``t + h == t``);
@@ -145,6 +154,7 @@ class Integrator:
         "_estimates",
         "_f_valid",
         "_first_step",
+        "_floats",
         "_fun",
         "_h_next",
         "_history",
@@ -184,6 +194,7 @@ class Integrator:
         on_reject: Callable[[float, float, float], Any] | None = None,
         max_steps: int = DEFAULT_MAX_STEPS,
         begin_step: Callable[[np.ndarray, np.ndarray, bool], bool] | None = None,
+        float_fun: Callable[[float, tuple[float, ...]], Any] | None = None,
     ) -> None:
         self._fun = check_signature(fun, "fun", "t, y")
         self._tableau = tableau = get_tableau(method)
@@ -228,6 +239,10 @@ class Integrator:
         self._last = None
         self._last_extra = False
         self._nfev = self._n_accepted = self._n_rejected = 0
+        if float_fun is not None:
+            check_signature(float_fun, "float_fun", "t, y")
+        floats = float_fun is not None and not adaptive and not tableau.adaptive and n <= MAX_FLOAT_SIZE
+        self._floats = FloatSteps(float_fun, tableau, n) if floats else None
 
     # -- public state ----------------------------------------------------------------------
 
@@ -239,16 +254,30 @@ class Integrator:
     @property
     def y(self) -> np.ndarray:
         """Current state (a copy)."""
+        floats = self._floats
+        if floats is not None and floats.y is not None:
+            return np.array(floats.y, dtype=np.float64)
         return self._bufs[self._which][0].copy()
 
     @property
     def f(self) -> np.ndarray | None:
         """Derivative at ``(t, y)`` if known, else ``None`` (a copy)."""
+        floats = self._floats
+        if floats is not None and floats.y is not None:
+            return None if floats.f is None else np.array(floats.f, dtype=np.float64)
         return self._bufs[self._which][1].copy() if self._f_valid else None
 
     def y_list(self) -> list[float]:
         """Current state as a list of floats (cheaper than ``integ.y`` when floats are wanted)."""
+        floats = self._floats
+        if floats is not None and floats.y is not None:
+            return list(floats.y)
         return self._bufs[self._which][0].tolist()
+
+    @property
+    def float_steps(self) -> bool:
+        """Whether steps run on Python floats (see ``float_fun`` in the class docstring)."""
+        return self._floats is not None
 
     @property
     def max_steps(self) -> int:
@@ -337,6 +366,8 @@ class Integrator:
         if not _isfinite(y.dot(y)) and not np.all(np.isfinite(y)):
             bad = np.flatnonzero(~np.isfinite(y)).tolist()
             raise NonFiniteError(f"y must be finite, got non-finite components {bad}")
+        if self._floats is not None:
+            self._floats.clear()
         buf = self._bufs[self._which]
         buf[0] = y
         if f is None:
@@ -416,6 +447,10 @@ class Integrator:
 
     def step(self, h: float | None = None, t_bound: float | None = None) -> StepResult:
         """Take one (accepted) step; see the class docstring for the contract."""
+        floats = self._floats
+        if floats is not None:
+            t_old, t, h, error, h_next, _ = self._step_floats(floats, h, t_bound)
+            return _new(StepResult, (t_old, t, h, np.array(floats.y, dtype=np.float64), error, h_next, 0))
         if t_bound is None and type(h) is float and h != 0.0 and h - h == 0.0:  # a finite float h
             direction = 0.0
         else:
@@ -556,6 +591,7 @@ class Integrator:
 
     def dense_output(self) -> StepInterpolant:
         """Interpolant of the last accepted step (valid on ``[t_old, t]``)."""
+        self._settle()
         if self._last is None:
             raise IntegrationError("no accepted step to interpolate since construction or the last reset()")
         t_old, t_new, h, which = self._last
