@@ -80,7 +80,7 @@ def float_step_source(tableau: ButcherTableau, n: int) -> str:
         terms = [(times_h(weight), j) for j, weight in enumerate(row) if weight != 0.0]
         return [f"y{i}" + "".join(f" + {p} * k{j}_{i}" for p, j in terms) for i in range(n)]
 
-    lines.append(f"    r0 = fun(t, ({_names('y', n)},)) if f is None else f")
+    lines.append(f"    r0 = fun(t, ({_names('y', n)})) if f is None else f")
     lines.append(f"    {_names('k0_', n)} = r0")
     for i in range(1, s):
         argument = ", ".join(combination(a[i][:i]))
@@ -101,7 +101,8 @@ def float_step_source(tableau: ButcherTableau, n: int) -> str:
 
 
 def _names(prefix: str, n: int) -> str:
-    return ", ".join(f"{prefix}{i}" for i in range(n))
+    """``"p0, p1, ..., "``: a target list that unpacks exactly ``n`` values (also for ``n = 1``)."""
+    return "".join(f"{prefix}{i}, " for i in range(n)).rstrip()
 
 
 @functools.lru_cache(maxsize=64)
