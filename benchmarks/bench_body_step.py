@@ -3,7 +3,9 @@
 Measured in the same run, as medians of interleaved repeats (so that every variant
 sees the same machine load):
 
-- ``rigidmotion.RigidBody`` (fixed-step RK4, Lie-group attitude chart);
+- ``rigidmotion.RigidBody`` (fixed-step RK4, Lie-group attitude chart), which takes its
+  fixed steps on Python floats (``rigidmotion.integrate.unrolled``: code generated from
+  the tableau), and the same body on the generic NumPy stepper (``float_steps=False``);
 - the floor: a hand-written pure-Python RK4 of the same equations with inlined
   floats (13 local variables, every stage sum written out), quaternion kinematics
   and renormalization, calling the force callback once per stage with a
@@ -60,9 +62,9 @@ def initial_state() -> RigidBodyState:
                           AngularVelocity(0.3, -0.2, 1.0))  # fmt: skip
 
 
-def time_rigidmotion(steps: int, dt: float, method: str = "RK4") -> tuple[float, RigidBodyState]:
+def time_rigidmotion(steps: int, dt: float, method: str = "RK4", **options) -> tuple[float, RigidBodyState]:
     body = RigidBody(
-        initial_state(), trivial_forces, Inertia(1.0, Vector(0, 0, 0), INERTIA_DIAG), method=method
+        initial_state(), trivial_forces, Inertia(1.0, Vector(0, 0, 0), INERTIA_DIAG), method=method, **options
     )
     start = _clock()
     for _ in range(steps):
@@ -272,19 +274,20 @@ def main() -> None:
     global _clock
     _clock = time.process_time if args.clock == "cpu" else time.perf_counter
     mapleaf = mapleaf_timer()
-    ours, floor, chart, adaptive, plain, theirs = [], [], [], [], [], []
+    ours, floor, chart, rows, adaptive, plain, theirs = [], [], [], [], [], [], []
     for _ in range(args.repeats):  # interleaved, so that every variant sees the same machine load
         ours_s, ours_state = time_rigidmotion(args.steps, 0.001)
         floor_s, floor_state = time_floor(args.steps, 0.001)
         ours.append(ours_s * 1e6)
         floor.append(floor_s * 1e6)
         chart.append(time_chart_floor(args.steps, 0.001)[0] * 1e6)
+        rows.append(time_rigidmotion(args.steps, 0.001, float_steps=False)[0] * 1e6)
         adaptive.append(time_rigidmotion(args.steps, 0.001, "RK45")[0] * 1e6)
         plain.append(time_numpy(max(args.steps // 5, 100), 0.001) * 1e6)
         if mapleaf is not None:
             theirs.append(mapleaf(max(args.steps // 10, 100), 0.001) * 1e6)
-    ours_us, floor_us, chart_us, adaptive_us, plain_us = (
-        statistics.median(v) for v in (ours, floor, chart, adaptive, plain)
+    ours_us, floor_us, chart_us, rows_us, adaptive_us, plain_us = (
+        statistics.median(v) for v in (ours, floor, chart, rows, adaptive, plain)
     )
     ratios = sorted(a / b for a, b in zip(ours, floor, strict=True))  # each repeat's pair saw the same load
     gap = max(abs(a - b) for a, b in zip(ours_state, floor_state, strict=True))
@@ -298,7 +301,9 @@ def main() -> None:
           "target <= 2)")  # fmt: skip
     print(f"    both after {args.steps} steps: largest state difference {gap:.1e} (the same motion)")
     print(f"  the same, on the body's chart  {chart_us:8.2f} us/step   ratio ours/chart floor = "
-          f"{ours_us / chart_us:5.2f}")  # fmt: skip
+          f"{ours_us / chart_us:5.2f}  (chart floor / floor = {chart_us / floor_us:4.2f})")  # fmt: skip
+    print(f"  RigidBody on the NumPy stepper {rows_us:8.2f} us/step   ratio / floor = "
+          f"{rows_us / floor_us:5.2f}  (float_steps=False)")  # fmt: skip
     # RK45 steps adaptively; with dt = 1 ms every step is accepted (6 evaluations, FSAL).
     print(f"  RigidBody, RK45 (adaptive)     {adaptive_us:8.2f} us/step   per evaluation / floor's = "
           f"{(adaptive_us / 6) / (floor_us / 4):5.2f}")  # fmt: skip

@@ -333,18 +333,18 @@ def _fused_accelerations(equations: SixDoFEquations) -> Any:
             mx += ay * fz - az * fy
             my += az * fx - ax * fz
             mz += ax * fy - ay * fx
-        gx, gy, gz = g_constant if gravity_at is None else gravity_at(t, s[0], s[1], s[2])
-        ax, ay, az = rotate(s[6], s[7], s[8], s[9], fx, fy, fz)
+        rx, ry, rz, _, _, _, qw, qx, qy, qz, wx, wy, wz = s  # one unpack: cheaper than 7 subscripts
+        gx, gy, gz = g_constant if gravity_at is None else gravity_at(t, rx, ry, rz)
+        ax, ay, az = rotate(qw, qx, qy, qz, fx, fy, fz)
         ax, ay, az = ax * inv_m + gx, ay * inv_m + gy, az * inv_m + gz
         if short and constraint is None:
-            dwx, dwy, dwz = principal_angular_acceleration(j_diagonal, j_inv_diagonal, s[10], s[11], s[12],
-                                                           mx, my, mz)  # fmt: skip
+            dwx, dwy, dwz = principal_angular_acceleration(j_diagonal, j_inv_diagonal, wx, wy, wz, mx, my, mz)
             return ax, ay, az, dwx, dwy, dwz
         if constant is not None:
             j, j_inv, j_dot = j0, j_inv0, j_dot0
         if constraint is not None:  # the rail's reaction moment holds the rates (zero on a rail)
-            mx, my, mz = holding_moment(j, j_dot, s[10], s[11], s[12])
-        dwx, dwy, dwz = angular_acceleration(j, j_inv, j_dot, s[10], s[11], s[12], mx, my, mz)
+            mx, my, mz = holding_moment(j, j_dot, wx, wy, wz)
+        dwx, dwy, dwz = angular_acceleration(j, j_inv, j_dot, wx, wy, wz, mx, my, mz)
         if constraint is not None:
             ax, ay, az = constraint.acceleration(ax, ay, az, s)
         return ax, ay, az, dwx, dwy, dwz

@@ -216,10 +216,10 @@ class FloatPath:
     def advance(self, h: float | None = None, t_bound: float | None = None) -> StepInfo:
         """:meth:`step` without the new state (a :class:`StepInfo`): on the float path, no array."""
         floats = self._floats
-        if floats is not None:
-            return self._step_floats(floats, h, t_bound)
-        t_old, t, h, _, error, h_next, rejected = self.step(h, t_bound)
-        return _new(StepInfo, (t_old, t, h, error, h_next, rejected))
+        if floats is None:
+            t_old, t, h, _, error, h_next, rejected = self.step(h, t_bound)
+            return _new(StepInfo, (t_old, t, h, error, h_next, rejected))
+        return self._step_floats(floats, h, t_bound)
 
     def _step_floats(self, floats: FloatSteps, h: Any, t_bound: Any) -> StepInfo:
         """A fixed step on floats: :meth:`_step_fixed` with the generated step (see ``float_fun``)."""
