@@ -28,6 +28,7 @@ from rigidmotion import (
     ForceMomentSystem,
     Inertia,
     InertiaRate,
+    InvalidTypeError,
     Quaternion,
     RigidBody,
     RigidBody3DoF,
@@ -161,6 +162,8 @@ def test_where_bodies_take_the_float_path():
     assert not build("6dof", "RK45").integrator.float_steps  # adaptive: the NumPy stepper
     assert not build("6dof", "RK45", adaptive=False, first_step=0.01).integrator.float_steps  # an estimate
     assert not build("3dof", "RK4", float_steps=False).integrator.float_steps
+    with pytest.raises(InvalidTypeError, match="float_steps must be True or False, got 'no'"):
+        build("3dof", "RK4", float_steps="no")
 
 
 def test_bad_callback_values_name_the_callback():

@@ -114,7 +114,10 @@ class _Body:
         options["rtol"] = tolerance_array(options["rtol"], groups, "rtol")
         options["atol"] = tolerance_array(options["atol"], groups, "atol")
         self._groups = groups
-        float_fun = self._rhs_floats if options.pop("float_steps", True) is not False else None
+        float_steps = options.pop("float_steps", True)
+        if not isinstance(float_steps, bool):
+            raise InvalidTypeError(f"float_steps must be True or False, got {float_steps!r}")
+        float_fun = self._rhs_floats if float_steps else None  # fixed steps on floats where they apply
         self._integrator = Integrator(self._rhs, finite_float(t0, "t0"), y0, method=method,
                                       begin_step=begin_step, float_fun=float_fun, **options)  # fmt: skip
         self._fixed_dt = options.get("first_step")

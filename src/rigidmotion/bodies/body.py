@@ -292,7 +292,9 @@ class RigidBody(_ChartBody):
         Integrator options: ``rtol``, ``atol`` (scalars or ``{group: value}`` with
         groups ``position``, ``velocity``, ``attitude`` (rad), ``angular_velocity``
         and ``default``), ``first_step``, ``min_step``, ``max_step``, ``controller``,
-        ``norm``, ``on_reject``.
+        ``norm``, ``on_reject``; and ``float_steps`` (default True: fixed steps of a method
+        without an error estimate run on Python floats, see
+        :mod:`rigidmotion.integrate.unrolled`; False: on the generic NumPy stepper).
 
     Examples
     --------
