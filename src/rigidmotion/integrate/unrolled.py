@@ -44,11 +44,13 @@ _new = tuple.__new__
 _copysign = math.copysign
 _INF = math.inf
 
-#: Largest state the float path takes. Measured (an RK4 step of ``y' = -y`` with a trivial
-#: right-hand side on this machine class): the float step costs about 0.1 us per component
-#: and the NumPy step about 9 us whatever the size up to ~100, so floats win up to ~80
-#: components; 64 keeps a margin and bounds the generated function (s * n locals).
-MAX_FLOAT_SIZE = 64
+#: Largest state the float path takes. Measured (RK4 on ``y' = -y``, the right-hand side a list
+#: comprehension on floats against ``-y`` on the array; 2 cores under load ~12): a float step
+#: costs ~0.8 us per component, a NumPy step ~20-24 us whatever the size up to 64 components
+#: (7 against 21 us at 4 components, 12 against 24 at 13, 27 against 24 at 32, 50 against 23
+#: at 64), so the two cross near 32 components. A right-hand side costing the same on both
+#: paths (the bodies') moves the crossing up, never down.
+MAX_FLOAT_SIZE = 32
 
 
 def float_step_source(tableau: ButcherTableau, n: int) -> str:
