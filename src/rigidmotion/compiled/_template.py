@@ -743,8 +743,9 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
     for lane in range(m):
         body = lo + lane
         events[body] = np.empty((2, 2 + NP + n_probes))
-        rows[body], counts[lane, 2] = start(states[body], params[body], spec, tab, k[lane], y[lane], q0[lane],
-                                            s[lane], vals[lane], g[lane])  # fmt: skip
+        rows[body] = start(states[body], params[body], spec, tab, k[lane], y[lane], q0[lane], s[lane],
+                           vals[lane], g[lane])  # fmt: skip
+        counts[lane, 2] = evaluate(t, y[lane], q0[lane], params[body], k[lane], 0)  # f(t0, y0), step 1's k[0]
         for j in range(N):
             yb[j, lane], kb[0, j, lane] = y[lane, j], k[lane, 0, j]
         cnt[lane, 0], counts[lane, 1], times[lane], lanes[lane, 2] = 1, 1, t, 1
