@@ -6,7 +6,6 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 pytest.importorskip("numba")
@@ -150,13 +149,3 @@ def test_cached_file_is_checked_and_rewritten(tmp_path: Path) -> None:
 def test_template_markers_are_checked() -> None:
     with pytest.raises(RigidMotionError, match="'model' marker line exactly once, found 0"):
         engine._substitute("six_dof = True  # @six_dof\n", {"model": "", "probes": "", "six_dof": ""})
-
-
-def test_key_covers_the_models_own_package() -> None:
-    closure = engine._closure(standard_model.py_func.__module__)
-    assert {
-        "rigidmotion.compiled.models",
-        "rigidmotion.compiled.blocks",
-        "rigidmotion.forcemodels.formulas",
-    } <= closure
-    assert np.all([name.startswith("rigidmotion") for name in closure])

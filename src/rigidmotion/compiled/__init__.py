@@ -6,6 +6,7 @@ See ``docs/compiled.md``. Needs numba (the ``compiled`` extra).
 
 from __future__ import annotations
 
+from ._jit import njit
 from .api import GROUND_IMPACT, CompiledResult, apogee, engine_for, simulate_compiled
 from .batch import BatchResult, pad_parameters, simulate_batch
 from .engine import MODEL_OUTPUTS, make_engine
@@ -20,6 +21,7 @@ __all__ = [
     "apogee",
     "engine_for",
     "make_engine",
+    "njit",
     "no_probes",
     "pad_parameters",
     "simulate_batch",

@@ -17,9 +17,14 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import hashlib
 import inspect
 import math
-from collections.abc import Iterator
+import sys
+import sysconfig
+from collections.abc import Iterable, Iterator
+from pathlib import Path
+from types import ModuleType
 from typing import Any
 
 from ..errors import RigidMotionError
@@ -28,13 +33,17 @@ try:
     import numba
     import numpy as np
     from numba.core import types
+    from numba.core.caching import FunctionCache
     from numba.core.errors import ForceLiteralArg, TypingError
     from numba.core.registry import CPUDispatcher
     from numba.extending import overload, register_jitable
 except ImportError:  # pragma: no cover - exercised only without numba
     numba = None
 
-__all__ = ["HAVE_NUMBA", "engine_module", "njit", "plain_modules", "require_numba"]
+__all__ = [
+    "HAVE_NUMBA", "compiled_dependencies", "engine_module", "njit", "plain_modules", "require_numba",
+    "source_key", "source_modules",
+]  # fmt: skip
 
 HAVE_NUMBA = numba is not None
 
@@ -68,6 +77,10 @@ if HAVE_NUMBA:
                 except (TypingError, ForceLiteralArg):  # numba.literally asks for the literal
                     pass
             return super().get_call_template(args, kws)
+
+        def enable_caching(self) -> None:
+            """numba's disk cache, keyed also on the sources the function can run (:class:`_SourceCache`)."""
+            self._cache = _SourceCache(self.py_func)
 
     class _InternalDispatcher(_Dispatcher):
         """A dispatcher compiled without entry wrappers: compiled code calls it, Python cannot."""
@@ -103,28 +116,56 @@ def engine_module(name: str, entry_points: Any) -> Iterator[None]:
         _ENGINE.reset(token)
 
 
-def njit(function: Any = None, **options: Any) -> Any:
+def njit(signature_or_function: Any = None, **options: Any) -> Any:
     """``numba.njit`` with ``cache=True`` and ``error_model='numpy'`` (no ZeroDivision checks).
+
+    Called as numba's is: ``@njit``, ``@njit(**options)``, ``njit(function)``, or with a
+    signature or a list of signatures (``@njit("f8(f8)")``), which compiles them at once
+    and no others, as numba does. ``locals`` (the types of local variables) and
+    ``pipeline_class`` go to the dispatcher, the other options are numba's target options.
 
     The dispatcher compiles one copy of a callee per argument type, not per constant
     value (see :class:`_Dispatcher`); inside :func:`engine_module`, the module's
-    internal functions get no entry wrappers.
+    internal functions get no entry wrappers. Its disk cache is keyed also on the source
+    of every module the function can run (:func:`source_modules`; see :class:`_SourceCache`).
     """
     require_numba()
     cache = options.pop("cache", True)
+    dispatcher_args = {"locals": dict(options.pop("locals", {}))}
+    if options.get("pipeline_class") is not None:
+        dispatcher_args["pipeline_class"] = options.pop("pipeline_class")
+    options.pop("pipeline_class", None)
     options.setdefault("error_model", "numpy")
+    options.setdefault("boundscheck", None)  # as numba.njit sets it, so that options compare equal
     options["nopython"] = True
+    if signature_or_function is None:
+        function, signatures = None, None
+    elif isinstance(signature_or_function, list):
+        function, signatures = None, signature_or_function
+    elif numba.core.sigutils.is_signature(signature_or_function):
+        function, signatures = None, [signature_or_function]
+    else:
+        function, signatures = signature_or_function, None
 
     def decorate(func: Any) -> Any:
         if numba.config.DISABLE_JIT:
             return func
+        if not inspect.isfunction(func):
+            raise TypeError(f"njit decorates a Python function, got {func!r}")
         engine = _ENGINE.get()
         internal = engine is not None and func.__module__ == engine[0] and func.__name__ not in engine[1]
         kind = _InternalDispatcher if internal else _Dispatcher
         targetoptions = dict(options, no_cpython_wrapper=True, no_cfunc_wrapper=True) if internal else options
-        dispatcher = kind(py_func=func, locals={}, targetoptions=targetoptions)
+        dispatcher = kind(py_func=func, targetoptions=targetoptions, **dispatcher_args)
         if cache:
             dispatcher.enable_caching()
+        if signatures is not None:
+            from numba.core import typeinfer
+
+            with typeinfer.register_dispatcher(dispatcher):  # as numba.njit: a recursive call is typed
+                for signature in signatures:
+                    dispatcher.compile(signature)
+                dispatcher.disable_compile()
         return dispatcher
 
     return decorate if function is None else decorate(function)
@@ -261,3 +302,142 @@ if HAVE_NUMBA:
     _scaled_norm3 = register_jitable(_scaled_norm3)
     _vector_norm3 = register_jitable(_vector_norm3)
     _register()
+
+
+# ---------------------------------------------------------------------------------------
+# Cache keys: the sources compiled code can run.
+#
+# numba's disk cache checks only the file of the function it caches ("changes in symbols
+# defined in a different file" are not seen, numba's "Notes on Caching"), while a cached
+# function holds the machine code of every jitted function and plain function it calls.
+# The keys below hash the source of every module such a function can reach instead. They
+# follow modules, not functions: a module's namespace names everything its code can call
+# (functions imported by name, modules imported whole, records and dispatchers), where
+# hashing each callee's code would have to resolve attribute chains (``module.f``), the
+# overloads registered elsewhere (``_register`` below) and the values numba freezes; an
+# edit anywhere in a followed file (a comment included) changes the key, which costs a
+# compile, never a stale result.
+
+_THIRD_PARTY = frozenset({"site-packages", "dist-packages"})
+_STDLIB = tuple(dict.fromkeys(Path(sysconfig.get_path(k)).resolve() for k in ("stdlib", "platstdlib")))
+
+
+def _followed(name: str, roots: frozenset[str]) -> bool:
+    """Whether the source of module ``name`` is hashed: the packages in ``roots`` always;
+    any other module unless it is the standard library or installed (site-packages or
+    dist-packages), whose files change only with their (numba-checked or installed) version."""
+    module = sys.modules.get(name)
+    if module is None or name == "__main__":
+        return False
+    top = name.partition(".")[0]
+    if top in roots:
+        return True
+    path = getattr(module, "__file__", None)
+    if top in sys.stdlib_module_names or not isinstance(path, str):
+        return False
+    resolved = Path(path).resolve()
+    if _THIRD_PARTY.intersection(resolved.parts):
+        return False
+    return not any(resolved.is_relative_to(folder) for folder in _STDLIB)
+
+
+def _named_modules(value: Any, depth: int = 1) -> Iterator[str]:
+    """Names of the modules ``value`` (a module-level value) comes from: a module's own name;
+    the ``__module__`` of a function, class, dispatcher or record; those of the callables in a
+    tuple, list or dict (a table of functions) and in a function's closure cells."""
+    if isinstance(value, ModuleType):
+        yield value.__name__
+        return
+    try:
+        func = getattr(value, "py_func", value)
+        name = getattr(func, "__module__", None)
+        cells = getattr(func, "__closure__", None) if inspect.isfunction(func) else None
+    except Exception:  # an object whose attribute look-up fails names no module
+        return
+    if isinstance(name, str):
+        yield name
+    if depth <= 0:
+        return
+    items: Iterable[Any] = ()
+    if cells:
+        items = [cell.cell_contents for cell in cells if cell.cell_contents is not None]
+    elif isinstance(value, (tuple, list)):
+        items = value
+    elif isinstance(value, dict):
+        items = value.values()
+    for item in items:
+        if isinstance(item, ModuleType) or callable(item):
+            yield from _named_modules(item, depth - 1)
+
+
+def source_modules(*module_names: str) -> set[str]:
+    """``module_names`` and every module their code can reach, recursively: each module named by
+    a value of a followed module's namespace (see :func:`_named_modules`) that is followed
+    (:func:`_followed`: rigidmotion, the packages of ``module_names``, and every module that
+    is neither the standard library nor installed in site-packages). Modules must be imported."""
+    roots = frozenset({"rigidmotion"} | {name.partition(".")[0] for name in module_names})
+    seen: set[str] = set()
+    visited: set[str] = set()  # followed or not
+    todo = list(module_names)
+    while todo:
+        name = todo.pop()
+        if name in visited:
+            continue
+        visited.add(name)
+        if not _followed(name, roots):
+            continue
+        seen.add(name)
+        for key, value in list(vars(sys.modules[name]).items()):
+            if not key.startswith("__"):  # not __builtins__, __loader__, ...: the module's own names
+                todo.extend(target for target in _named_modules(value) if target not in visited)
+    return seen
+
+
+def compiled_dependencies(*module_names: str) -> set[str]:
+    """Every module whose source compiled code importing ``module_names`` can run: the
+    plain-float modules numba inlines, the jit helpers and the loop, and
+    :func:`source_modules` of the named modules (which must be imported)."""
+    fixed = set(plain_modules()) | {"rigidmotion.compiled._jit", "rigidmotion.compiled._loop"}
+    return fixed | source_modules(*module_names)
+
+
+def source_key(text: str, modules: Iterable[str]) -> str:
+    """SHA-256 of ``text`` and of the source of every module in ``modules``: the key of a
+    generated module whose machine code numba caches (numba checks only the file itself).
+
+    Values that numba freezes into machine code (module-level constants) enter the key only
+    through the source text that defines them: a value read from a data file or the
+    environment at import time is not part of it.
+    """
+    digest = hashlib.sha256(text.encode())
+    for dependency in sorted(modules):
+        path = getattr(sys.modules.get(dependency), "__file__", None)
+        if path is not None:
+            digest.update(dependency.encode() + b"\0" + Path(path).read_bytes())
+    return digest.hexdigest()
+
+
+# module name -> (size of its namespace when hashed, digest of source_modules(module))
+_MODULE_KEYS: dict[str, tuple[int, str]] = {}
+
+
+def _module_key(name: str) -> str:
+    """:func:`source_key` of :func:`source_modules` of module ``name``, once per process (again
+    if its namespace has grown since, as while the module is still being imported)."""
+    size = len(vars(sys.modules[name])) if name in sys.modules else -1
+    known = _MODULE_KEYS.get(name)
+    if known is None or known[0] != size:
+        known = size, source_key("", source_modules(name))
+        _MODULE_KEYS[name] = known
+    return known[1]
+
+
+if HAVE_NUMBA:
+
+    class _SourceCache(FunctionCache):
+        """numba's disk cache of one function, whose entries are keyed also on :func:`_module_key`
+        of the function's module: an edit to a helper in another file (which numba's own key,
+        the function's file and byte code, does not see) makes the cached code a miss."""
+
+        def _index_key(self, sig: Any, codegen: Any) -> Any:
+            return (*super()._index_key(sig, codegen), _module_key(self._py_func.__module__))

@@ -17,24 +17,24 @@ Engines are generated source files in :func:`cache_folder`, one per (model,
 probes, kind), so that numba caches them on disk with the model compiled in. The
 file name and its first line carry a key derived from every source compiled into
 the engine (the template, the modules registered in :mod:`rigidmotion.compiled._jit`,
-and the modules of the model and probes with everything they import from their own
-package); a cached file is checked against the expected text before it is imported.
+and the modules of the model and probes with every module they reach that is not the
+standard library or installed in site-packages: see
+:func:`~rigidmotion.compiled._jit.source_modules`); a cached file is checked against the
+expected text before it is imported.
 """
 
 from __future__ import annotations
 
 import glob
-import hashlib
 import importlib.util
 import os
 import sys
-from collections.abc import Iterable
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
 from ..errors import InvalidTypeError, InvalidValueError, RigidMotionError
-from ._jit import engine_module, plain_modules, require_numba
+from ._jit import compiled_dependencies, engine_module, require_numba, source_key
 
 __all__ = [
     "MODEL_OUTPUTS", "STATUS", "cache_folder", "compiled_dependencies", "engine_source",
@@ -91,25 +91,6 @@ def _origin(function: Any, what: str, signature: str) -> tuple[str, str]:
     return module, name
 
 
-def _closure(module_name: str) -> set[str]:
-    """``module_name`` and every module of its own top-level package that it uses, recursively."""
-    package = module_name.split(".")[0]
-    seen: set[str] = set()
-    todo = [module_name]
-    while todo:
-        name = todo.pop()
-        if name in seen or name not in sys.modules:
-            continue
-        seen.add(name)
-        for value in vars(sys.modules[name]).values():
-            target = getattr(getattr(value, "py_func", value), "__module__", None)
-            if isinstance(value, ModuleType):
-                target = value.__name__
-            if isinstance(target, str) and target.split(".")[0] == package and target not in seen:
-                todo.append(target)
-    return seen
-
-
 def _substitute(template: str, replacements: dict[str, str]) -> str:
     for marker, line in _MARKERS.items():
         count = template.count(line)
@@ -119,27 +100,6 @@ def _substitute(template: str, replacements: dict[str, str]) -> str:
             )
         template = template.replace(line, replacements[marker])
     return template
-
-
-def compiled_dependencies(*module_names: str) -> set[str]:
-    """Every module whose source compiled code importing ``module_names`` can run: the
-    plain-float modules numba inlines, the jit helpers and the loop, and each named module
-    with the modules of its package it uses (recursively; they must be imported)."""
-    modules = set(plain_modules()) | {"rigidmotion.compiled._jit", "rigidmotion.compiled._loop"}
-    for name in module_names:
-        modules |= _closure(name)
-    return modules
-
-
-def source_key(text: str, modules: Iterable[str]) -> str:
-    """SHA-256 of ``text`` and of the source of every module in ``modules``: the key of a
-    generated module whose machine code numba caches (numba checks only the file itself)."""
-    digest = hashlib.sha256(text.encode())
-    for dependency in sorted(modules):
-        path = getattr(sys.modules.get(dependency), "__file__", None)
-        if path is not None:
-            digest.update(dependency.encode() + b"\0" + Path(path).read_bytes())
-    return digest.hexdigest()
 
 
 def engine_source(model: Any, six_dof: bool, probes: Any = None) -> tuple[str, str]:

@@ -1,0 +1,126 @@
+"""The engine cache key covers every source compiled into an engine: the model's module and
+every module it reaches that is neither the standard library nor installed (a user's helper
+module beside it included), and numba's per-function disk cache of rigidmotion's ``njit``
+sees an edit to a helper in another file."""
+
+from __future__ import annotations
+
+import importlib
+import os
+import subprocess
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("numba")
+
+from rigidmotion.compiled import engine
+from rigidmotion.compiled.models import standard_model
+
+HELPER = '''
+from rigidmotion.compiled import njit
+
+
+@njit
+def gain(x):
+    return {factor} * x
+'''
+
+MODEL = '''
+from rigidmotion.compiled import njit
+
+from {helpers} import gain
+
+
+@njit
+def model(t, s, p, out):
+    for i in range(3):
+        out[i] = -gain(p[0]) * s[i]
+        out[6 + i] = 0.0
+    out[9] = p[1]
+'''
+
+
+@pytest.fixture
+def user_modules(tmp_path: Path, request: pytest.FixtureRequest) -> Iterator[tuple[Path, str, str]]:
+    """Two tiny top-level user modules in ``tmp_path`` (on ``sys.path``): a model and the helper it calls."""
+    tag = request.node.name.replace("[", "_").replace("]", "_").replace("-", "_")
+    helpers, model = f"myhelpers_{tag}", f"mymodel_{tag}"
+    (tmp_path / f"{helpers}.py").write_text(HELPER.format(factor="2.0"))
+    (tmp_path / f"{model}.py").write_text(MODEL.format(helpers=helpers))
+    sys.path.insert(0, str(tmp_path))
+    try:
+        importlib.import_module(model)
+        yield tmp_path, model, helpers
+    finally:
+        sys.path.remove(str(tmp_path))
+        for name in (model, helpers):
+            sys.modules.pop(name, None)
+
+
+def test_the_engine_key_changes_when_a_helper_module_is_edited(user_modules: tuple[Path, str, str]) -> None:
+    folder, model, helpers = user_modules
+    function = sys.modules[model].model
+    assert {model, helpers} <= engine.compiled_dependencies(model)
+    stem, text = engine.engine_source(function, False)
+    (folder / f"{helpers}.py").write_text(HELPER.format(factor="3.25"))
+    edited_stem, edited_text = engine.engine_source(function, False)
+    assert edited_stem != stem  # the file name carries the key: another engine file
+    assert edited_text.splitlines()[0] != text.splitlines()[0]
+    assert edited_text.splitlines()[1:] == text.splitlines()[1:]  # only the key differs
+
+
+def test_the_standard_library_and_installed_packages_are_not_followed() -> None:
+    modules = engine.compiled_dependencies(standard_model.py_func.__module__)
+    assert {"rigidmotion.compiled.models", "rigidmotion.compiled.blocks", "rigidmotion.forcemodels.formulas",
+            "rigidmotion.bodies.kernels"} <= modules  # fmt: skip
+    # numpy and numba live in site-packages, math and typing in the standard library:
+    # their source changes only with their version (numba's cache checks its own version).
+    assert not {"numpy", "numba", "math", "typing", "pathlib"} & modules
+    assert all(name.startswith("rigidmotion") for name in modules)
+
+
+# A process that builds a generated module calling the user's model, named by its key as the
+# engine and the DAVE-ML modules are, and prints the model's first force component for k = 1.
+RUN = '''
+import importlib.util, sys
+import numpy as np
+sys.path.insert(0, {folder!r})
+from rigidmotion.compiled.engine import compiled_dependencies, source_key, write_checked
+import {model}
+text = "from rigidmotion.compiled import njit\\nfrom {model} import model\\n\\n\\n@njit\\ndef run(out):\\n" \\
+       "    model(0.0, np.ones(6), np.array([1.0, 1.0]), out)\\n    return out[0]\\nimport numpy as np\\n"
+stem = "rm_keytest_" + source_key(text, compiled_dependencies({model!r}))[:16]
+path = write_checked(__import__("pathlib").Path({folder!r}), stem, text)
+spec = importlib.util.spec_from_file_location(stem, path)
+module = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(module)
+print(stem, module.run(np.zeros(24)))
+'''
+
+
+def _run(folder: Path, model: str) -> tuple[str, float]:
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    env["PYTHONPATH"] = os.pathsep.join([str(Path(engine.__file__).parents[2]), env.get("PYTHONPATH", "")])
+    done = subprocess.run([sys.executable, "-c", RUN.format(folder=str(folder), model=model)],
+                          capture_output=True, text=True, env=env, timeout=600, check=False)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    stem, value = done.stdout.split()
+    return stem, float(value)
+
+
+def test_an_edited_helper_runs_in_a_new_process_despite_the_disk_caches(
+    user_modules: tuple[Path, str, str],
+) -> None:
+    # Each process loads what numba cached on disk when it can: the generated module's code
+    # (keyed by its file name) and the model's own (beside mymodel.py, which is not edited).
+    folder, model, helpers = user_modules
+    stem, before = _run(folder, model)
+    assert before == -2.0  # -gain(k) s[0] = -2 k
+    assert _run(folder, model) == (stem, before)  # unchanged sources: the same module, from the cache
+    (folder / f"{helpers}.py").write_text(HELPER.format(factor="3.25"))
+    edited_stem, after = _run(folder, model)
+    assert edited_stem != stem
+    assert after == -3.25  # the edited helper's value, not the machine code cached before the edit
