@@ -105,3 +105,36 @@ def test_engine_internals_have_no_python_entry() -> None:
     assert module.after_step.targetoptions["no_cpython_wrapper"] is True
     with pytest.raises(RigidMotionError, match="has no Python entry"):
         module.after_step()
+
+
+def _half(x):
+    return x / 2.0
+
+
+def test_a_signature_compiles_that_signature_at_once_and_no_other() -> None:
+    import numba
+
+    for signature in ("f8(f8)", numba.float64(numba.float64), ["f8(f8)"]):
+        half = njit(signature, cache=False)(_half)
+        assert [tuple(map(str, s)) for s in half.signatures] == [("float64",)]  # compiled when decorated
+        assert half(3.0) == 1.5
+        assert half(3) == 1.5  # an int argument converts to the compiled float64, as numba.njit does
+        assert len(half.overloads) == 1  # and compiles no int64 copy
+    both = njit(["f8(f8)", "i8(i8)"], cache=False)(_half)
+    assert sorted(str(s[0]) for s in both.signatures) == ["float64", "int64"]
+    with pytest.raises(TypeError, match="No matching definition"):
+        both("text")
+
+
+def test_locals_type_the_local_variables_and_are_not_target_options() -> None:
+    import numba
+    import numpy as np
+
+    def rounded(x):
+        y = x
+        return y
+
+    single = njit(locals={"y": numba.float32}, cache=False)(rounded)
+    assert single(0.1) == float(np.float32(0.1)) != 0.1  # y held as float32
+    assert "locals" not in single.targetoptions
+    assert single.locals == {"y": numba.float32}
