@@ -23,10 +23,48 @@ def test_a_model_with_the_engines_options_is_inlined() -> None:
 
 
 @pytest.mark.parametrize(
+    "options", [{"nogil": True}, {"boundscheck": False}, {"nogil": False, "boundscheck": False}]
+)
+def test_nogil_and_unchecked_models_are_inlined(options: dict) -> None:
+    # nogil acts only in the Python entry wrapper, which an inlined body has none of, and
+    # boundscheck=False is the inlined copy's own default: the copy computes the same.
+    function = numba.njit(error_model="numpy", **options)(_body)
+    copy = inlined(function)
+    assert copy is not function and copy.targetoptions.get("inline") == "always"
+
+    @numba.njit(error_model="numpy")
+    def caller(x: float) -> float:
+        return copy(x)
+
+    assert caller(4.0) == function(4.0) == 0.25
+    assert caller(0.0) == function(0.0) == np.inf  # the error model "numpy" of both
+
+
+def _read(values: np.ndarray, i: int) -> float:
+    return values[i]
+
+
+def test_a_bounds_checked_model_is_called_so_its_checks_stay() -> None:
+    # An inlined copy is compiled with the caller's bounds checking (off): the model's own
+    # boundscheck=True would be lost, so it is called as it is and its IndexError reaches us.
+    function = numba.njit(error_model="numpy", boundscheck=True)(_read)
+    assert inlined(function) is function
+
+    @numba.njit(error_model="numpy")
+    def caller(values: np.ndarray, i: int) -> float:
+        return inlined_read(values, i)
+
+    inlined_read = inlined(function)
+    with pytest.raises(IndexError):
+        caller(np.zeros(3), 3)
+
+
+@pytest.mark.parametrize(
     "options",
     [
         {},
         {"error_model": "python"},
+        {"error_model": "numpy", "boundscheck": True},
         {"error_model": "numpy", "fastmath": True},
         {"error_model": "numpy", "parallel": True},
     ],
@@ -62,3 +100,11 @@ def test_scratch_needs_a_literal_size() -> None:
 
     with pytest.raises(numba.core.errors.TypingError):
         sized(np.int64(3))
+
+
+def test_the_public_njit_of_the_docs_makes_models_the_engine_inlines() -> None:
+    from rigidmotion.compiled import njit
+
+    function = njit(cache=False)(_body)  # as docs/compiled.md writes a model, less the disk cache
+    assert inlined(function).targetoptions.get("inline") == "always"
+    assert inlined(numba.njit(_body)) is not None and inlined(numba.njit(_body)).targetoptions.get("inline") is None

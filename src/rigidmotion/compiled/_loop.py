@@ -232,8 +232,12 @@ def keep_alive(owner):
 
 # Options of a jitted function under which its inlined copy computes what its own compiled
 # code computes: numba's IR inlining compiles the copy with the caller's options (nopython,
-# error_model "numpy", no fastmath), so a function compiled otherwise is called, not inlined.
-_INLINE_SAFE = {"nopython": True, "error_model": "numpy", "boundscheck": None, "cache": True, "nogil": False}
+# error_model "numpy", no fastmath, bounds checks as NUMBA_BOUNDSCHECK says: off by default),
+# so a function compiled otherwise is called, not inlined. Any nogil (it only releases the GIL
+# in the Python entry wrapper, which an inlined body has none of) and boundscheck False (no
+# checks, as the caller's default) are safe; boundscheck True is not (the copy would not check).
+_INLINE_SAFE = {"nopython": True, "error_model": "numpy", "boundscheck": None, "cache": True}
+_INLINE_ANY = ("inline", "nogil")
 
 
 def inlined(function):
@@ -244,11 +248,15 @@ def inlined(function):
     the step loop); inlined into the stage loop, the model's body is part of the loop
     and those counts cancel. Numba's ``inline="always"`` inlines the Python source at
     the call site and compiles it with the caller's options, so a function whose own
-    options differ (``fastmath``, ``parallel``, another ``error_model``) is returned as it
-    is and called.
+    options differ (``fastmath``, ``parallel``, another ``error_model``, ``boundscheck=True``)
+    is returned as it is and called; ``nogil`` and ``boundscheck=False`` change nothing an
+    inlined copy computes.
     """
     options = dict(getattr(function, "targetoptions", {"parallel": True}))
-    options.pop("inline", None)
+    for key in _INLINE_ANY:
+        options.pop(key, None)
+    if options.get("boundscheck") is False:
+        options["boundscheck"] = None
     unsafe = options.get("error_model") != "numpy"  # numba's default is "python" (raises on x / 0)
     if unsafe or any(_INLINE_SAFE.get(key, "unsafe") != value for key, value in options.items()):
         return function
