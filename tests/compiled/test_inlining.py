@@ -107,4 +107,5 @@ def test_the_public_njit_of_the_docs_makes_models_the_engine_inlines() -> None:
 
     function = njit(cache=False)(_body)  # as docs/compiled.md writes a model, less the disk cache
     assert inlined(function).targetoptions.get("inline") == "always"
-    assert inlined(numba.njit(_body)) is not None and inlined(numba.njit(_body)).targetoptions.get("inline") is None
+    plain = numba.njit(_body)  # numba's default error model "python": called, not inlined
+    assert inlined(plain) is plain
