@@ -22,6 +22,7 @@ The rules, the same for every CSV file the library reads:
 from __future__ import annotations
 
 import csv
+import io
 import math
 import os
 from dataclasses import dataclass
@@ -82,7 +83,8 @@ def _refuse(path: Path, line: int, text: str, problem: str) -> TableError:
 
 
 def read_numeric_csv(
-    path: str | os.PathLike[str], *, header: bool | None = None, min_columns: int = 1, expect: str = ""
+    path: str | os.PathLike[str], *, header: bool | None = None, min_columns: int = 1, expect: str = "",
+    contents: bytes | None = None,
 ) -> NumericTable:
     """Read a numeric CSV file by the rules of this module.
 
@@ -98,6 +100,9 @@ def read_numeric_csv(
     expect : str, optional
         What a row should hold, for messages (e.g. ``"expected two numbers (time s,
         thrust N)"``).
+    contents : bytes, optional
+        The file's bytes, already read (then ``path`` only names it in messages): what a
+        caller that hashes the bytes it read parses, so that the digest is of the data.
 
     Returns
     -------
@@ -111,7 +116,9 @@ def read_numeric_csv(
     """
     path = Path(path)
     try:
-        with open(path, newline="", encoding="utf-8-sig") as handle:
+        opened = (open(path, newline="", encoding="utf-8-sig") if contents is None  # noqa: SIM115
+                  else io.TextIOWrapper(io.BytesIO(contents), newline="", encoding="utf-8-sig"))  # fmt: skip
+        with opened as handle:
             raw = _rows(handle)
     except UnicodeDecodeError as exc:
         raise TableError(f"{path}: not a UTF-8 text file (byte {exc.start}: {exc.reason})") from None

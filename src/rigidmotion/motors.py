@@ -29,6 +29,7 @@ file, the line (``.eng``) or element (``.rse``) and the problem.
 
 from __future__ import annotations
 
+import io
 import math
 import os
 import re
@@ -213,8 +214,10 @@ def parse_rse(text: str, name: str = "<string>") -> list[MotorData]:
     return motors
 
 
-def load_motors(path: str | os.PathLike[str]) -> list[MotorData]:
-    """Every motor of a ``.eng`` or ``.rse`` file (chosen by the extension)."""
+def load_motors(path: str | os.PathLike[str], *, contents: bytes | None = None) -> list[MotorData]:
+    """Every motor of a ``.eng`` or ``.rse`` file (chosen by the extension).
+
+    ``contents``: the file's bytes, already read (``path`` then names it)."""
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in (".eng", ".rse"):
@@ -222,10 +225,13 @@ def load_motors(path: str | os.PathLike[str]) -> list[MotorData]:
             f"{path}: a motor file must end in .eng (RASP) or .rse (RockSim), got {suffix!r}"
         )
     try:
-        size = path.stat().st_size
+        size = path.stat().st_size if contents is None else len(contents)
         if size > _MAX_BYTES:
             raise MotorFileError(f"{path}: {size} bytes is too large for a motor file (limit {_MAX_BYTES})")
-        text = path.read_text(encoding="utf-8-sig")
+        if contents is None:
+            text = path.read_text(encoding="utf-8-sig")
+        else:  # decoded as read_text decodes (universal newlines)
+            text = io.TextIOWrapper(io.BytesIO(contents), encoding="utf-8-sig").read()
     except UnicodeDecodeError:
         raise MotorFileError(f"{path}: not a UTF-8 text file") from None
     except OSError as exc:
@@ -233,9 +239,10 @@ def load_motors(path: str | os.PathLike[str]) -> list[MotorData]:
     return parse_eng(text, str(path)) if suffix == ".eng" else parse_rse(text, str(path))
 
 
-def load_motor(path: str | os.PathLike[str], name: str | None = None) -> MotorData:
-    """The motor ``name`` of a motor file (default: its only motor)."""
-    motors = load_motors(path)
+def load_motor(path: str | os.PathLike[str], name: str | None = None, *,
+               contents: bytes | None = None) -> MotorData:  # fmt: skip
+    """The motor ``name`` of a motor file (default: its only motor); ``contents`` as :func:`load_motors`."""
+    motors = load_motors(path, contents=contents)
     if name is None:
         if len(motors) > 1:
             names = ", ".join(m.name for m in motors)

@@ -124,3 +124,39 @@ def test_an_edited_helper_runs_in_a_new_process_despite_the_disk_caches(
     edited_stem, after = _run(folder, model)
     assert edited_stem != stem
     assert after == -3.25  # the edited helper's value, not the machine code cached before the edit
+
+
+def test_two_threads_writing_one_engine_file_do_not_collide(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Both threads find the file stale and write it; each must rename a complete file of
+    # its own (a temporary named by the process id alone is shared by the threads: the
+    # second rename finds it gone).
+    import threading
+
+    text = "# rigidmotion engine key: test\n" + "x = 1\n" * 100_000
+    (tmp_path / "rm_engine_test.py").write_text("stale\n")
+    both_written = threading.Barrier(2, timeout=30)
+    replace = os.replace
+
+    def replace_when_both_wrote(src, dst):  # type: ignore[no-untyped-def]
+        both_written.wait()
+        return replace(src, dst)
+
+    monkeypatch.setattr(os, "replace", replace_when_both_wrote)
+    errors: list[BaseException] = []
+
+    def write() -> None:
+        try:
+            engine.write_checked(tmp_path, "rm_engine_test", text)
+        except BaseException as exc:
+            errors.append(exc)
+
+    threads = [threading.Thread(target=write) for _ in range(2)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert errors == []
+    assert (tmp_path / "rm_engine_test.py").read_text() == text
+    assert not list(tmp_path.glob(".rm_engine_test*"))  # no temporary left behind

@@ -273,3 +273,45 @@ def test_help_is_plain_text_and_documents_the_dispersions_file() -> None:
     assert 'kind = "normal"' in text and '["body.mass"]' in text and "truncated_normal" in text
     missing = [a.dest for a in parser._actions if not a.help]
     assert missing == []
+
+
+def test_the_snapshot_hashes_the_bytes_it_parsed(folder, monkeypatch) -> None:
+    # The thrust curve is edited just before the snapshot parses it and restored just after:
+    # a digest taken by reading the file again matches the fingerprint, while the ensemble
+    # would fly the edited curve. The snapshot must fly the fingerprinted bytes or refuse.
+    from rigidmotion.errors import RigidMotionError
+    from rigidmotion.forcemodels import ThrustCurve
+    from rigidmotion.montecarlo.ensemble import snapshot
+    from rigidmotion.montecarlo.fingerprint import scenario_files
+
+    scenario = load_scenario(folder / "s.toml")
+    files = scenario_files(scenario.data, scenario.source)  # the fingerprint's digests
+    original = ThrustCurve.from_csv.__func__
+
+    def edited_meanwhile(cls, path, **options):
+        path.write_text(MOTOR.replace("200", "300"))
+        try:
+            return original(cls, path, **options)
+        finally:
+            path.write_text(MOTOR)
+
+    monkeypatch.setattr(ThrustCurve, "from_csv", classmethod(edited_meanwhile))
+    try:
+        nominal = snapshot(scenario, files)
+    except RigidMotionError as exc:  # refusing is right too
+        assert "changed" in str(exc)
+        return
+    (curve,) = [v for (name, how), v in nominal.source.files.items() if how == "thrust csv"]
+    assert max(curve.thrusts) == 200.0  # the fingerprinted curve, not the 300 N one
+
+
+def test_a_file_whose_readings_differ_is_refused(folder) -> None:
+    from rigidmotion.errors import RigidMotionError
+    from rigidmotion.montecarlo.ensemble import snapshot
+    from rigidmotion.montecarlo.fingerprint import scenario_files
+
+    scenario = load_scenario(folder / "s.toml")
+    files = scenario_files(scenario.data, scenario.source)
+    (folder / "motor.csv").write_text(MOTOR.replace("200", "210"))  # after the fingerprint
+    with pytest.raises(RigidMotionError, match=r"data file 'forces\.0\.curve' of the scenario changed"):
+        snapshot(scenario, files)

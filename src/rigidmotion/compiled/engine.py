@@ -25,10 +25,12 @@ expected text before it is imported.
 
 from __future__ import annotations
 
+import contextlib
 import glob
 import importlib.util
 import os
 import sys
+import uuid
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -127,9 +129,20 @@ def write_checked(folder: Path, stem: str, text: str) -> Path:
     except (OSError, UnicodeDecodeError):
         current = None
     if current != text:  # missing, stale or tampered with: numba's cache keys on its mtime
-        tmp = folder / f".{stem}.{os.getpid()}.tmp"
-        tmp.write_text(text)
-        os.replace(tmp, path)
+        # A temporary file of its own in the same folder (so that the rename is atomic): two
+        # threads or processes writing the same engine at once each rename a complete file.
+        # O_EXCL on a random name, as tempfile.mkstemp does, but with the umask's permissions
+        # (mkstemp's 0600 would hide the engine from the other users of a shared cache).
+        tmp = folder / f".{stem}.{uuid.uuid4().hex}.tmp"
+        handle = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        try:
+            with os.fdopen(handle, "w") as out:
+                out.write(text)
+            os.replace(tmp, path)
+        except BaseException:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+            raise
     return path
 
 

@@ -362,20 +362,22 @@ class TableAtmosphere(Atmosphere):
 
     @classmethod
     def from_csv(
-        cls, path: str | Path, columns: Mapping[str, str] | None = None, **options: Any
+        cls, path: str | Path, columns: Mapping[str, str] | None = None, *, contents: bytes | None = None,
+        **options: Any,
     ) -> TableAtmosphere:
         """Read a profile from a CSV file with a header row (``#`` lines are comments).
 
         ``columns`` maps our names (``altitude``, ``temperature``, ``pressure``,
         ``density``, ``speed_of_sound``, ``dynamic_viscosity``) to the file's header
-        names where they differ; values must be in SI units. Other keyword arguments
-        go to the constructor.
+        names where they differ; values must be in SI units. ``contents``: the file's
+        bytes, already read (``path`` then names it). Other keyword arguments go to the
+        constructor.
         """
         names = {name: name for name in _COLUMNS} | dict(columns or {})
         unknown = set(names) - set(_COLUMNS)
         if unknown:
             raise UnknownNameError(f"unknown column(s) {sorted(unknown)}; known: {list(_COLUMNS)}")
-        table = read_numeric_csv(path, header=True)  # the rules of rigidmotion._csv
+        table = read_numeric_csv(path, header=True, contents=contents)  # the rules of rigidmotion._csv
         header, rows = list(table.header or ()), table.rows
         data: dict[str, list[float]] = {}
         for ours, theirs in names.items():

@@ -86,16 +86,17 @@ class ThrustCurve:
         return (ThrustCurve, (self._times, self._thrusts))
 
     @classmethod
-    def from_csv(cls, path: str | os.PathLike[str]) -> ThrustCurve:
+    def from_csv(cls, path: str | os.PathLike[str], *, contents: bytes | None = None) -> ThrustCurve:
         """Read a curve from a CSV file: two columns, time (s) and thrust (N).
 
         Blank lines and lines starting with ``#`` are skipped; a first row that is
         not numeric is taken as a header; a UTF-8 byte-order mark is allowed; any other
         row must hold finite numbers (:mod:`rigidmotion._csv`). Errors name the file
-        and the line.
+        and the line. ``contents``: the file's bytes, already read (``path`` then names it).
         """
         path = Path(path)
-        table = read_numeric_csv(path, min_columns=2, expect="expected two numbers (time s, thrust N)")
+        table = read_numeric_csv(path, min_columns=2, expect="expected two numbers (time s, thrust N)",
+                                 contents=contents)  # fmt: skip
         times, thrusts = table.column(0), table.column(1)
         try:
             return cls(times, thrusts)

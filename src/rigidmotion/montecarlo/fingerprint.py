@@ -133,11 +133,17 @@ def _path_keys(data: Any, spec: Any, where: str) -> Iterator[tuple[str, str]]:
 def scenario_files(data: Mapping[str, Any], source: Any) -> dict[str, dict[str, str]]:
     """The data files a scenario names, with the SHA-256 of their bytes, by dotted key.
 
-    A file that cannot be read is recorded as ``"unreadable"`` (a later change is
-    still detected).
+    For a source that holds the files it read (:attr:`~rigidmotion.scenario.checks.Source.files`,
+    an ensemble's snapshot), the digest of the very bytes that were parsed; otherwise the
+    file is read and hashed here. A file that cannot be read is recorded as ``"unreadable"``
+    (a later change is still detected).
     """
     files = {}
+    held = getattr(source, "files", None) or {}
     for key, relative in _path_keys(data, SCHEMA, ""):
+        if (relative, "sha256") in held:
+            files[key] = {"file": relative, "sha256": held[(relative, "sha256")]}
+            continue
         try:
             with source.path(relative) as path:
                 digest = _sha256(path.read_bytes())

@@ -12,6 +12,7 @@ kept for building the run.
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import math
 import os
 from collections.abc import Callable, Iterator
@@ -33,8 +34,10 @@ from .validate import Problem, excerpt
 
 #: Longest part of a library error about a named file that a problem quotes.
 _MESSAGE_LENGTH = 300
+#: The digest recorded for a data file whose readings through one source differed (matches none).
+CHANGED_WHILE_READ = "changed while read"
 
-__all__ = ["Source", "check_semantics"]
+__all__ = ["CHANGED_WHILE_READ", "Source", "check_semantics"]
 
 #: Force types that need a 6-DoF body.
 SIX_DOF_FORCES = ("constant_moment", "normal_force", "damping")
@@ -56,7 +59,9 @@ class Source:
     """What the data files read through this source held, by (relative path, how it was read):
     filled on the first read and used instead of reading again, so that every scenario
     validated with this source (an ensemble's dispersed runs) uses the same file
-    contents even if a file changes meanwhile; None (the default) reads every time."""
+    contents even if a file changes meanwhile; None (the default) reads every time.
+    ``(relative path, "sha256")`` holds the SHA-256 of the very bytes that were parsed
+    (:data:`CHANGED_WHILE_READ` if two readings of the file differed)."""
 
     @contextlib.contextmanager
     def path(self, relative: str) -> Iterator[Path]:
@@ -82,7 +87,8 @@ def _inertia(mass: float, cg: Any, tensor: Any, key: str, add: Callable[[str, st
 
 def _read(source: Source, relative: str, key: str, add: Callable[[str, str], None], reader: Any,
           how: str) -> Any:  # fmt: skip
-    """``reader(path)`` for a scenario-relative file, or a problem naming the file.
+    """``reader(path, contents)`` for a scenario-relative file (``contents``: its bytes, read once and
+    hashed into :attr:`Source.files`), or a problem naming the file.
 
     ``how`` names what ``reader`` makes of the file, with every option it applies (the key
     of :attr:`Source.files` with ``relative``): two readings that differ must differ in it.
@@ -104,7 +110,16 @@ def _read_file(source: Source, relative: str, key: str, add: Callable[[str, str]
                 add(key, f"file {name} not found (looked for {excerpt(str(path))}; relative paths are "
                          "relative to the scenario file)")  # fmt: skip
                 return None
-            return reader(path)
+            try:
+                contents = path.read_bytes()
+            except OSError:
+                return reader(path, None)  # the reader reads it again and says why it cannot
+            if source.files is not None:  # the digest of the bytes parsed, not of a later reading
+                digest = hashlib.sha256(contents).hexdigest()
+                known = source.files.setdefault((relative, "sha256"), digest)
+                if known != digest:
+                    source.files[(relative, "sha256")] = CHANGED_WHILE_READ
+            return reader(path, contents)
     except (RigidMotionError, OSError, UnicodeDecodeError, ValueError) as exc:
         text = str(exc) if isinstance(exc, RigidMotionError) else type(exc).__name__
         if len(text) > _MESSAGE_LENGTH:
@@ -198,7 +213,7 @@ def check_environment(data: dict, add: Callable[[str, str], None], source: Sourc
     if atmosphere and atmosphere["model"] == "table" and atmosphere["file"] is not None:
         outside = atmosphere["outside"] or "raise"
         resources["atmosphere"] = _read(source, atmosphere["file"], "environment.atmosphere.file", add,
-                                        lambda p: TableAtmosphere.from_csv(p, outside=outside),
+                                        lambda p, b: TableAtmosphere.from_csv(p, outside=outside, contents=b),
                                         f"table atmosphere, outside={outside!r}")  # fmt: skip
     gravity, position = env["gravity"], data["initial"]["position"]
     if gravity and gravity["model"] != "uniform" and position is not None and gravity["radius"] is not None:
@@ -229,11 +244,15 @@ def check_forces(data: dict, add: Callable[[str, str], None], source: Source, re
             _check_thrust(force, key, kind, body_cg, add, source, resources)
 
 
-def _motor_curve(path: Any) -> ThrustCurve:
+def _motor_curve(path: Any, contents: bytes | None) -> ThrustCurve:
     """The thrust curve of a RASP ``.eng`` or RockSim ``.rse`` file's only motor."""
     from ..motors import load_motor
 
-    return load_motor(path).curve
+    return load_motor(path, contents=contents).curve
+
+
+def _csv_curve(path: Any, contents: bytes | None) -> ThrustCurve:
+    return ThrustCurve.from_csv(path, contents=contents)
 
 
 def _check_thrust(force: dict, key: str, kind: str | None, body_cg: list[float],
@@ -243,7 +262,7 @@ def _check_thrust(force: dict, key: str, kind: str | None, body_cg: list[float],
         add(f"{key}.curve", "give the thrust curve once: curve (a file) or time and thrust arrays, not both")
     elif force["curve"] is not None:
         motor = str(force["curve"]).lower().endswith((".eng", ".rse"))
-        reader = _motor_curve if motor else ThrustCurve.from_csv
+        reader = _motor_curve if motor else _csv_curve
         curve = _read(source, force["curve"], f"{key}.curve", add, reader, "motor" if motor else "thrust csv")
         resources["curves"][key] = curve
     elif force["time"] is None or force["thrust"] is None:
