@@ -19,6 +19,7 @@ import numpy as np
 
 from ._validation import finite_float
 from .errors import InvalidTypeError, InvalidValueError, MassPropertiesError, NonFiniteError
+from .parallel_axis import parallel_axis
 from .vector import Vector, as_vector
 
 __all__ = ["Inertia"]
@@ -123,13 +124,10 @@ def _symmetric_eigenvalues(
 
 
 def _shift_terms(mass: float, d: Vector) -> tuple[float, ...]:
-    """Parallel-axis term ``m (|d|^2 I - d d^T)`` as a row-major 9-tuple."""
-    dx, dy, dz = d
-    return (
-        mass * (dy * dy + dz * dz), -mass * dx * dy, -mass * dx * dz,
-        -mass * dx * dy, mass * (dx * dx + dz * dz), -mass * dy * dz,
-        -mass * dx * dz, -mass * dy * dz, mass * (dx * dx + dy * dy),
-    )  # fmt: skip
+    """Parallel-axis term ``m (|d|^2 I - d d^T)`` (:func:`~rigidmotion.parallel_axis.parallel_axis`)
+    as a row-major 9-tuple."""
+    xx, xy, xz, yy, yz, zz = parallel_axis(mass, *d)
+    return xx, xy, xz, xy, yy, yz, xz, yz, zz
 
 
 class Inertia:

@@ -116,6 +116,36 @@ def test_about_the_cg_is_the_tensor_and_shifts_are_quadratic():
     assert shifted[0, 1] == inertia.tensor[0, 1]  # no change: d_x d_y = 0
 
 
+def _previous_shift_terms(m: float, dx: float, dy: float, dz: float) -> list[float]:
+    """The row-major parallel-axis term as Inertia computed it before the theorem had one
+    definition (the same float operations in the same order): the reference of bit-identity."""
+    return [m * (dy * dy + dz * dz), -m * dx * dy, -m * dx * dz,
+            -m * dx * dy, m * (dx * dx + dz * dz), -m * dy * dz,
+            -m * dx * dz, -m * dy * dz, m * (dx * dx + dy * dy)]  # fmt: skip
+
+
+def test_the_parallel_axis_theorem_has_one_definition_and_its_results_did_not_change():
+    from rigidmotion import parallel_axis as theorem
+    from rigidmotion.forcemodels import formulas
+
+    assert formulas.parallel_axis is theorem.parallel_axis  # the force models' name for the same function
+    assert formulas.parallel_axis_rate is theorem.parallel_axis_rate
+    rng = np.random.default_rng(12)
+    for _ in range(200):
+        mass = float(rng.uniform(0.1, 50.0))
+        cg, point = (Vector(*map(float, rng.normal(0.0, 2.0, 3))) for _ in range(2))
+        inertia = Inertia.from_products(mass, cg, (2.0, 3.0, 4.0), (0.1, -0.2, 0.3))
+        d = point - cg
+        shift = _previous_shift_terms(mass, *d)
+        expected = [a + b for a, b in zip(inertia.tensor.ravel().tolist(), shift, strict=True)]
+        assert inertia.about(point).ravel().tolist() == expected  # bit for bit
+        masses = [float(m) for m in rng.uniform(0.1, 5.0, 4)]
+        points = [Vector(*map(float, rng.normal(0.0, 1.0, 3))) for _ in range(4)]
+        combined = Inertia.from_point_masses(masses, points)
+        terms = [_previous_shift_terms(m, *(p - combined.cg)) for m, p in zip(masses, points, strict=True)]
+        assert combined.tensor.ravel().tolist() == [math.fsum(column) for column in zip(*terms, strict=True)]
+
+
 # ---------------------------------------------------------------------- principal axes
 @PROPERTY
 @given(mass_groups())

@@ -176,6 +176,7 @@ def njit(signature_or_function: Any = None, **options: Any) -> Any:
 _PLAIN = (
     ("rigidmotion.bodies.kernels", ()),
     ("rigidmotion.forcemodels.formulas", ()),
+    ("rigidmotion.parallel_axis", ()),  # re-exported by formulas, registered once, here
     ("rigidmotion.integrate.controllers", ("filter_factor",)),
     ("rigidmotion.integrate.control", ()),
     ("rigidmotion.bodies.layout", ()),

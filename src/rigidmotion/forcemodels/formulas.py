@@ -19,6 +19,10 @@ from __future__ import annotations
 import math
 from bisect import bisect_right
 
+# The parallel-axis theorem is defined beside the inertia tensor, which uses it too (and which
+# this package's modules import); its names are the force models' as well.
+from ..parallel_axis import parallel_axis, parallel_axis_rate  # noqa: F401
+
 __all__ = [
     "air_data",
     "arm_moment",
@@ -29,8 +33,6 @@ __all__ = [
     "lookup",
     "normal_force",
     "parachute_drag_area",
-    "parallel_axis",
-    "parallel_axis_rate",
     "thrust_along_velocity",
 ]
 
@@ -121,36 +123,6 @@ def impulse_and_thrust(
     t0 = times[i]
     thrust = thrusts[i] + (tau - t0) / (times[i + 1] - t0) * (thrusts[i + 1] - thrusts[i])
     return cumulative[i] + 0.5 * (tau - t0) * (thrusts[i] + thrust), thrust
-
-
-def parallel_axis(mass: float, dx: float, dy: float, dz: float) -> tuple[float, ...]:
-    """``m (|d|^2 I - d d^T)`` as 6 unique entries ``(xx, xy, xz, yy, yz, zz)``."""
-    return (
-        mass * (dy * dy + dz * dz),
-        -mass * dx * dy,
-        -mass * dx * dz,
-        mass * (dx * dx + dz * dz),
-        -mass * dy * dz,
-        mass * (dx * dx + dy * dy),
-    )
-
-
-def parallel_axis_rate(
-    mass: float, mass_rate: float, dx: float, dy: float, dz: float, vx: float, vy: float, vz: float
-) -> tuple[float, ...]:
-    """Time derivative of :func:`parallel_axis` for ``d' = v`` and ``m' = mass_rate``.
-
-    ``d/dt [m (|d|^2 I - d d^T)] = m' (|d|^2 I - d d^T) + m (2 (d.v) I - v d^T - d v^T)``.
-    """
-    dot2 = 2.0 * (dx * vx + dy * vy + dz * vz)
-    return (
-        mass_rate * (dy * dy + dz * dz) + mass * (dot2 - 2.0 * dx * vx),
-        -mass_rate * dx * dy - mass * (vx * dy + dx * vy),
-        -mass_rate * dx * dz - mass * (vx * dz + dx * vz),
-        mass_rate * (dx * dx + dz * dz) + mass * (dot2 - 2.0 * dy * vy),
-        -mass_rate * dy * dz - mass * (vy * dz + dy * vz),
-        mass_rate * (dx * dx + dy * dy) + mass * (dot2 - 2.0 * dz * vz),
-    )
 
 
 def air_data(ux: float, uy: float, uz: float, rho: float, sound: float) -> tuple[float, ...]:
