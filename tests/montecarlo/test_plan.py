@@ -43,7 +43,8 @@ def _snapshot(name: str = "sounding-rocket") -> Scenario:
 
 
 def _rows(scenario: Scenario, dispersions: dict, indices: range, plan) -> list[dict]:
-    task = ChunkTask(scenario.data, scenario.source, dispersions, 7, tuple(indices), run_scenarios, plan)
+    task = ChunkTask(data=scenario.data, source=scenario.source, dispersions=dispersions, seed=7,
+                     indices=tuple(indices), runner=run_scenarios, plan=plan)
     nominal = copy.deepcopy(task.data)
     rows = run_chunk(task)
     assert task.data == nominal  # the runs' copies left the nominal data alone
@@ -185,3 +186,39 @@ def test_a_custom_samplers_non_float_draw_gets_the_full_paths_verdict() -> None:
     plan, why = dispersion_plan(scenario, dispersions, "integer-draw")
     assert plan is not None, why
     assert _rows(scenario, dispersions, range(3), plan) == _rows(scenario, dispersions, range(3), None)
+
+
+def test_the_rows_rebuild_the_altitude_model_only_when_a_draw_changes_it() -> None:
+    # Found by probing the build, not from a list of paths: uniform gravity's g changes the
+    # parameters only, the flat-Earth elevation also the altitude the rows' apogees use.
+    scenario = parse_scenario(BOOSTED_THROW, "boost.toml")
+    for path, rebuilds in (("environment.gravity.g", False), ("environment.elevation", True)):
+        dispersions = {"body.mass": Normal(0.1), path: Normal(1.0)}
+        plan, why = dispersion_plan(scenario, dispersions, f"altitude-{path}")
+        assert plan is not None, why
+        assert plan.rebuild_environment is rebuilds
+        assert _rows(scenario, dispersions, range(4), plan) == _rows(scenario, dispersions, range(4), None)
+
+
+def test_why_no_plan_is_used_is_said_once(tmp_path, capsys) -> None:
+    scenario = parse_scenario(BOOSTED_THROW, "boost.toml")
+    dispersions = {"body.mass": Normal(0.1), "integrator.rtol": Normal(0.0)}
+    _, why = dispersion_plan(scenario, dispersions, "why")
+    run_ensemble(scenario, dispersions, 3, 0, tmp_path / "mc.parquet", executor="inprocess", progress=True)
+    err = capsys.readouterr().err
+    assert err.count(f"no dispersion plan: {why})") == 1 and why.startswith("integrator.rtol: ")
+    assert err.index("no dispersion plan") < err.index("montecarlo: 3/3 runs")  # before the progress lines
+
+
+def test_a_targets_bounds_are_the_schemas() -> None:
+    from rigidmotion.montecarlo.plan import Target
+    from rigidmotion.scenario.schema import Key
+    from rigidmotion.scenario.validate import range_problem
+
+    keys = [Key("number", above=0.0), Key("number", minimum=-1.0, maximum=2.0), Key("number")]
+    for key in keys:
+        target = Target(path="p", nominal=1.0, key=key, copies=())
+        for value in (-1.0, -0.5, 0.0, 5e-324, 1.0, 2.0, 2.0000000000000004, float("nan")):
+            assert target.within(value) is (range_problem(value, key) == "")
+    assert not Target(path="p", nominal=1.0, key=keys[0], copies=()).within(0.0)  # above is exclusive
+    assert Target(path="p", nominal=1.0, key=keys[1], copies=()).within(2.0)  # maximum is inclusive

@@ -71,7 +71,7 @@ def run_scenarios(scenarios: Sequence[Scenario]) -> list[Any]:
     return run_batched(scenarios, record_steps=False)  # a row uses the located events and the end only
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ChunkTask:
     """A chunk of runs of one ensemble (picklable: sent to workers)."""
 
@@ -225,12 +225,14 @@ def _launch_site_altitude(data: dict[str, Any], altitude: Callable[[Vector], flo
 def result_columns(result: Any, scenario: Scenario) -> dict[str, Any]:
     """The statistics columns of one run's ``SimulationResult``, from its located events."""
     traj = result.trajectory
-    return event_columns(result.reason, float(traj.t[-1]), int(result.steps), result.events,
-                         scenario.data, scenario.environment().altitude, traj)  # fmt: skip
+    return event_columns(result.events, reason=result.reason, t_final=float(traj.t[-1]),
+                         steps=int(result.steps), data=scenario.data,
+                         altitude=scenario.environment().altitude, traj=traj)  # fmt: skip
 
 
-def event_columns(reason: str, t_final: float, steps: int, events: list[dict[str, Any]], data: dict[str, Any],
-                  altitude: Callable[[Vector], float], traj: Any = None) -> dict[str, Any]:  # fmt: skip
+def event_columns(events: list[dict[str, Any]], *, reason: str, t_final: float, steps: int,
+                  data: dict[str, Any], altitude: Callable[[Vector], float],
+                  traj: Any = None) -> dict[str, Any]:  # fmt: skip
     """The statistics columns of a run that stopped for ``reason`` at ``t_final`` after ``steps``
     steps, from its located ``events`` (with ``"position"`` and ``"velocity"``, or else read
     from the trajectory ``traj``), its scenario ``data`` and its environment's ``altitude``."""

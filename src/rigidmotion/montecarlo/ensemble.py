@@ -61,8 +61,8 @@ _DEFAULT_MAX_PLANNED_CHUNK = 64
 
 def _task(scenario: Scenario, dispersions: Mapping[str, Dispersion], seed: int, indices: Sequence[int],
           runner: Callable[..., list[Any]], plan: Any = None) -> ChunkTask:  # fmt: skip
-    return ChunkTask(scenario.data, scenario.source, dict(dispersions), int(seed), tuple(indices), runner,
-                     plan)  # fmt: skip
+    return ChunkTask(data=scenario.data, source=scenario.source, dispersions=dict(dispersions),
+                     seed=int(seed), indices=tuple(indices), runner=runner, plan=plan)  # fmt: skip
 
 
 def snapshot(scenario: Scenario, files: Mapping[str, Any]) -> Scenario:
@@ -72,8 +72,9 @@ def snapshot(scenario: Scenario, files: Mapping[str, Any]) -> Scenario:
     files: they are read here, once, into the source's :attr:`~rigidmotion.scenario.checks.Source.files`,
     and shipped with each task, so that no run reads a file again (a file edited while
     the ensemble runs cannot give runs different contents). ``files`` are the digests
-    the ensemble's fingerprint recorded; they are taken again after the read, and a
-    file that changed in between is refused.
+    the ensemble's fingerprint recorded; the bytes parsed here are hashed as they are
+    read (not read again to be hashed), and a file whose bytes differ from the
+    fingerprint's is refused.
     """
     source = replace(scenario.source, files={})
     nominal = validated_scenario(scenario.data, source)
@@ -221,9 +222,9 @@ def run_ensemble(scenario: Scenario, dispersions: Mapping[str, Dispersion], runs
     try:
         done = store.done()
         todo = [i for i in range(runs) if i not in done]
-        plan = None
+        plan, why = None, ""
         if runner is run_scenarios and todo:  # a custom runner gets the dispersed scenarios themselves
-            plan, _why = dispersion_plan(scenario, dispersions, fingerprint["sha256"])
+            plan, why = dispersion_plan(scenario, dispersions, fingerprint["sha256"])
         if chunk_size is not None:
             chunks = _chunks(todo, chunk_size)
         elif plan is None:
@@ -233,6 +234,8 @@ def run_ensemble(scenario: Scenario, dispersions: Mapping[str, Dispersion], runs
             chunks = _guided_chunks(todo, _DEFAULT_MAX_PLANNED_CHUNK, _width(runner_obj))
         tasks = (_task(scenario, dispersions, seed, chunk, runner, plan) for chunk in chunks)
         callback, reporter = _progress(progress, runs, runs - len(todo))
+        if plan is None and why and reporter is not None:  # once, before the first progress line
+            reporter.note(f"every run validated and built in full (no dispersion plan: {why})")
         try:
             _stream(runner_obj.imap_unordered(run_chunk, tasks), store, flush_every, callback)
         finally:

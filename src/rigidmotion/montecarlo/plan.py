@@ -49,6 +49,7 @@ import numpy as np
 
 from ..errors import RigidMotionError
 from ..scenario.schema import SCHEMA, ArrayOf, Key, Table, Union
+from ..scenario.validate import range_problem
 from .dispersions import Dispersion, draw_value, get_path
 
 __all__ = ["DispersionPlan", "MappedRun", "Target", "dispersion_plan"]
@@ -63,21 +64,19 @@ _BOUNDED_KINDS = ("number", "numbers", "vector", "vectors", "tensor", "coefficie
 _PROBE_STEPS = (2.0**-10, -(2.0**-11), 2.0**-7, -(2.0**-8))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Target:
-    """One dispersed path: its schema bounds and where the compiled twin copies it."""
+    """One dispersed path: its schema key (whose bounds a drawn value must pass) and where the
+    compiled twin copies it."""
 
     path: str
     nominal: float
-    above: float | None
-    minimum: float | None
-    maximum: float | None
+    key: Key
     copies: tuple[int, ...]
 
     def within(self, value: float) -> bool:
-        """Whether ``value`` passes the schema key's bounds (``above`` exclusive, the others inclusive)."""
-        return ((self.above is None or value > self.above) and (self.minimum is None or value >= self.minimum)
-                and (self.maximum is None or value <= self.maximum))  # fmt: skip
+        """Whether ``value`` passes the schema key's bounds, as the scenario's validation checks them."""
+        return not range_problem(value, self.key)
 
 
 @dataclass(frozen=True)
@@ -91,7 +90,7 @@ class MappedRun:
     resources: dict[str, Any]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class DispersionPlan:
     """Built once per ensemble by :func:`dispersion_plan` (picklable: sent with every task).
 
@@ -109,7 +108,8 @@ class DispersionPlan:
     mass_region : (offset, length, kind) or None
         The mass record that a draw changes (rebuilt from the mass model).
     rebuild_environment : bool
-        A draw changes the altitude model a row's apogee altitude uses.
+        A draw changes the altitude model a row's apogee altitude uses (found by probing, as
+        the copies are: some probe's built environment has another altitude model).
     """
 
     token: str
@@ -227,7 +227,11 @@ def _family(path: str) -> str:
 
 
 def _compiled(data: dict[str, Any], source: Any, paths: list[str]) -> Any:
-    """``(plan, loop key, altitude of a run)`` of the fully validated and built ``data``, or None."""
+    """``(plan, loop key, altitude model)`` of the fully validated and built ``data``, or None.
+
+    The altitude model (what a row's apogee altitudes use) is given by its ``repr``: the class
+    and exact parameters of the library's models (``FlatEarthAltitude(1400.0)``); a model
+    without such a repr compares unequal at every build, which only makes the rows rebuild it."""
     from ..simulation.engines import compiled_arguments
     from .batching import group_key
     from .chunks import validated_scenario
@@ -244,7 +248,7 @@ def _compiled(data: dict[str, Any], source: Any, paths: list[str]) -> Any:
     if plan is None:
         return None
     key = group_key(plan, compiled_arguments(run.simulation, plan), run.simulation.t_end)
-    return plan, key
+    return plan, key, repr(scenario.environment().altitude)
 
 
 def _probes(nominal: float) -> list[float]:
@@ -270,13 +274,13 @@ def dispersion_plan(scenario: Any, dispersions: Mapping[str, Dispersion],
     base = _compiled(data, source, paths)
     if base is None:
         return None, "the scenario does not run on the compiled engine in one piece"
-    plan0, key0 = base
+    plan0 = base[0]
     mass_region = None
     if any(_family(path) == "mass" for path in paths):
         kind, record = _mass_record(data, check_semantics(data, source, set())[0], plan0.six_dof)
         mass_region = (int(plan0.params[H_M_DATA]), len(record), kind)
     seen: set[tuple[str, ...]] = set()
-    targets, families, probed = [], set(), {}
+    targets, families, probed, moves_altitude = [], set(), {}, False
     for path in paths:
         segments = tuple(path.split("."))
         if segments in seen or any(s.isdigit() and s != str(int(s)) for s in segments):
@@ -293,46 +297,48 @@ def dispersion_plan(scenario: Any, dispersions: Mapping[str, Dispersion],
                             mass_region=mass_region)  # fmt: skip
         if isinstance(found, str):
             return None, found
-        copies, family, probed[path] = found
+        copies, family, probed[path], moved = found
         families.add(family)
-        targets.append(Target(path, float(nominal), key.above, key.minimum, key.maximum, copies))
-    rebuild = any(p.startswith(("environment.elevation", "environment.gravity")) for p in paths)
+        moves_altitude |= moved
+        targets.append(Target(path=path, nominal=float(nominal), key=key, copies=copies))
     mass_region = mass_region if "mass" in families else None
-    plan = DispersionPlan(token, tuple(targets), plan0.params, plan0.state, plan0.six_dof,
-                          "state" in families, mass_region, rebuild)  # fmt: skip
+    plan = DispersionPlan(token=token, targets=tuple(targets), params=plan0.params, state=plan0.state,
+                          six_dof=plan0.six_dof, state_from_initial="state" in families,
+                          mass_region=mass_region, rebuild_environment=moves_altitude)  # fmt: skip
     for k in range(2):  # every path at once, at its k-th probe, against the full build
         values = {path: probed[path][k] for path in paths}
         full = _compiled(with_values(data, values), source, paths)
         mapped = plan.map(data, source, values)
-        if full is None or mapped is None or not _same(full, mapped, key0):
+        if full is None or mapped is None or not _same(full, mapped, base, moves_altitude):
             return None, "the draws together compile differently than the plan maps them"
     return plan, "draws mapped to the compiled parameters"
 
 
-def _same(full: Any, mapped: MappedRun, key0: Any) -> bool:
-    plan, key = full
+def _same(full: Any, mapped: MappedRun, base: Any, rebuild_environment: bool) -> bool:
+    plan, key, altitude = full
     same_params = plan.params.shape == mapped.params.shape and np.array_equal(plan.params, mapped.params)
-    return key == key0 and same_params and np.array_equal(plan.state, mapped.state)
+    same_altitude = rebuild_environment or altitude == base[2]  # else a row uses the nominal's
+    return key == base[1] and same_params and np.array_equal(plan.state, mapped.state) and same_altitude
 
 
 def _probe_path(data: dict[str, Any], source: Any, paths: list[str], path: str, *, nominal: float, base: Any,
                 mass_region: tuple[int, int, float] | None) -> tuple[Any, ...] | str:  # fmt: skip
-    """``(copies, family, probe values)`` of ``path`` from two probe compilations, or why the plan
-    cannot map it."""
-    plan0, key0 = base
+    """``(copies, family, probe values, moves the altitude model)`` of ``path`` from two probe
+    compilations, or why the plan cannot map it."""
+    plan0, key0, altitude0 = base
     family = _family(path)
     probes = []
     for value in _probes(nominal):
         full = _compiled(with_values(data, {path: value}), source, paths)
         if full is not None:
-            probes.append((value, full[0], full[1]))
+            probes.append((value, *full))
         if len(probes) == 2:
             break
     if len(probes) < 2:
         return f"{path}: no valid probe value near the nominal {nominal!r}"
     copies: set[int] = set()
     others: set[int] = set()
-    for value, plan, key in probes:
+    for value, plan, key, _ in probes:
         if key != key0 or plan.params.shape != plan0.params.shape:
             return f"{path}: changes the run's options, events or layout, not only its parameters"
         if not np.array_equal(plan.state, plan0.state) and family != "state":
@@ -340,7 +346,7 @@ def _probe_path(data: dict[str, Any], source: Any, paths: list[str], path: str, 
         changed = np.flatnonzero(plan.params != plan0.params)
         copies |= {int(k) for k in changed if plan.params[k] == value}
         others |= {int(k) for k in changed if plan.params[k] != value}
-    for value, plan, _ in probes:  # a copy position holds the value at every probe
+    for value, plan, _, _ in probes:  # a copy position holds the value at every probe
         others |= {k for k in copies if plan.params[k] != value}
     copies -= others
     if others and family != "mass":
@@ -349,4 +355,6 @@ def _probe_path(data: dict[str, Any], source: Any, paths: list[str], path: str, 
         offset, length, _ = mass_region
         if not all(offset <= k < offset + length for k in others):
             return f"{path}: changes parameters outside the mass record"
-    return tuple(sorted(copies)), family if (others or family == "state") else "", [v for v, _, _ in probes]
+    moves_altitude = any(altitude != altitude0 for _, _, _, altitude in probes)
+    kept = family if (others or family == "state") else ""
+    return tuple(sorted(copies)), kept, [probe[0] for probe in probes], moves_altitude

@@ -23,7 +23,7 @@ from ..errors import ModelFaultError
 __all__ = ["run_planned"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class _Nominal:
     """What every planned run of an ensemble shares (built once per worker process)."""
 
@@ -53,9 +53,9 @@ def _nominal(task: Any) -> _Nominal:
         run = scenario.build()
         run.simulation.record_steps = False  # a row uses the located events and the end only
         _, plan = run.simulation.choose_engine()
-        found = _Nominal(plan, compiled_arguments(run.simulation, plan), run.simulation.t_end,
-                         scenario.environment().altitude, copy.deepcopy(task.data),
-                         task.plan.params.copy())  # fmt: skip
+        found = _Nominal(plan=plan, arguments=compiled_arguments(run.simulation, plan),
+                         t_end=run.simulation.t_end, altitude=scenario.environment().altitude,
+                         data=copy.deepcopy(task.data), params=task.plan.params.copy())  # fmt: skip
         _NOMINAL.clear()  # a worker serves one ensemble at a time
         _NOMINAL[task.plan.token] = found
     return found
@@ -103,6 +103,6 @@ def run_planned(task: Any, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
         altitude = nominal.altitude
         if plan.rebuild_environment:
             altitude = build_environment(run.data["environment"], run.resources).altitude
-        row.update(event_columns(reason, float(result.t[-1]), int(result.n_accepted), events, run.data,
-                                 altitude))  # fmt: skip
+        row.update(event_columns(events, reason=reason, t_final=float(result.t[-1]),
+                                 steps=int(result.n_accepted), data=run.data, altitude=altitude))  # fmt: skip
     return full

@@ -95,6 +95,14 @@ class EnsembleProgress:
             if self.already + self.done < self.total:
                 print(self.line(), file=self.stream, flush=True)
 
+    def note(self, text: str) -> None:
+        """One line about the ensemble (``montecarlo: <text>``), above the bar when there is one."""
+        line = f"montecarlo: {text}"
+        if self._bar is not None:
+            self._bar.write(line, file=self.stream)
+        else:
+            print(line, file=self.stream, flush=True)
+
     def close(self) -> None:
         """Close the bar, or print the last line."""
         if self._bar is not None:

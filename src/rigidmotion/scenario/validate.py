@@ -27,7 +27,9 @@ from typing import Any
 from .._validation import did_you_mean
 from .schema import KINDS, SCHEMA, ArrayOf, Key, Table, Union
 
-__all__ = ["EXCERPT_LENGTH", "Problem", "check_schema", "did_you_mean", "excerpt", "toml_type"]
+__all__ = [
+    "EXCERPT_LENGTH", "Problem", "check_schema", "did_you_mean", "excerpt", "range_problem", "toml_type",
+]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -200,7 +202,7 @@ class _Walker:
         if not math.isfinite(number):
             self.add(path, f"must be finite, got {number!r}")
             return None
-        bound = _range_problem(number, key)
+        bound = range_problem(number, key)
         if bound:
             self.add(path, f"{bound}, got {excerpt(value)}{_unit(key)}")
             return None
@@ -303,7 +305,9 @@ class _Walker:
         return table
 
 
-def _range_problem(number: float, key: Key) -> str:
+def range_problem(number: float, key: Key) -> str:
+    """What is wrong with ``number`` for ``key``'s bounds (``above`` exclusive, ``minimum`` and
+    ``maximum`` inclusive; NaN fails every bound), or "" when it is within them."""
     if key.above is not None and not number > key.above:
         return f"must be > {key.above:g}"
     if key.minimum is not None and not number >= key.minimum:
