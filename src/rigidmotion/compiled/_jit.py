@@ -27,12 +27,12 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from ..errors import RigidMotionError
+from ..errors import InvalidTypeError, RigidMotionError
 
 try:
     import numba
     import numpy as np
-    from numba.core import types
+    from numba.core import sigutils, types
     from numba.core.caching import FunctionCache
     from numba.core.errors import ForceLiteralArg, TypingError
     from numba.core.registry import CPUDispatcher
@@ -142,7 +142,7 @@ def njit(signature_or_function: Any = None, **options: Any) -> Any:
         function, signatures = None, None
     elif isinstance(signature_or_function, list):
         function, signatures = None, signature_or_function
-    elif numba.core.sigutils.is_signature(signature_or_function):
+    elif sigutils.is_signature(signature_or_function):
         function, signatures = None, [signature_or_function]
     else:
         function, signatures = signature_or_function, None
@@ -151,7 +151,7 @@ def njit(signature_or_function: Any = None, **options: Any) -> Any:
         if numba.config.DISABLE_JIT:
             return func
         if not inspect.isfunction(func):
-            raise TypeError(f"njit decorates a Python function, got {func!r}")
+            raise InvalidTypeError(f"njit decorates a Python function (def), got {func!r}")
         engine = _ENGINE.get()
         internal = engine is not None and func.__module__ == engine[0] and func.__name__ not in engine[1]
         kind = _InternalDispatcher if internal else _Dispatcher
