@@ -188,11 +188,21 @@ def test_a_custom_samplers_non_float_draw_gets_the_full_paths_verdict() -> None:
     assert _rows(scenario, dispersions, range(3), plan) == _rows(scenario, dispersions, range(3), None)
 
 
+# The same throw from the surface of a point-mass Earth (radius 6371008.8 m).
+ORBITAL_THROW = BOOSTED_THROW.replace("position = [0.0, 0.0, 1.0]", "position = [0.0, 0.0, 6371009.8]")
+ORBITAL_THROW = ORBITAL_THROW.replace("[environment.atmosphere]",
+                                      '[environment.gravity]\nmodel = "point_mass"\n[environment.atmosphere]')
+
+
 def test_the_rows_rebuild_the_altitude_model_only_when_a_draw_changes_it() -> None:
-    # Found by probing the build, not from a list of paths: uniform gravity's g changes the
-    # parameters only, the flat-Earth elevation also the altitude the rows' apogees use.
-    scenario = parse_scenario(BOOSTED_THROW, "boost.toml")
-    for path, rebuilds in (("environment.gravity.g", False), ("environment.elevation", True)):
+    # Found by probing the build, not from a list of paths: the flat-Earth elevation and the
+    # sphere's radius move the altitude the rows' apogees use; mu (parameters only) does not,
+    # nor does the elevation on a spherical Earth, where altitudes are above the sphere.
+    flat, spherical = parse_scenario(BOOSTED_THROW, "boost.toml"), parse_scenario(ORBITAL_THROW, "orbit.toml")
+    cases = ((flat, "environment.elevation", True), (spherical, "environment.gravity.radius", True),
+             (spherical, "environment.gravity.mu", False),
+             (spherical, "environment.elevation", False))  # fmt: skip
+    for scenario, path, rebuilds in cases:
         dispersions = {"body.mass": Normal(0.1), path: Normal(1.0)}
         plan, why = dispersion_plan(scenario, dispersions, f"altitude-{path}")
         assert plan is not None, why

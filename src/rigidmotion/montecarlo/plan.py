@@ -248,7 +248,7 @@ def _compiled(data: dict[str, Any], source: Any, paths: list[str]) -> Any:
     if plan is None:
         return None
     key = group_key(plan, compiled_arguments(run.simulation, plan), run.simulation.t_end)
-    return plan, key, repr(scenario.environment().altitude)
+    return plan, key, repr(scenario.environment().altitude_function)
 
 
 def _probes(nominal: float) -> list[float]:
