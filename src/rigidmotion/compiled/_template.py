@@ -1,10 +1,13 @@
 """Template of the generated engine modules (private): edit here, never the generated files.
 
 :func:`rigidmotion.compiled.engine.make_engine` copies this file into the engine
-cache folder once per (model, probes, kind), replacing each line marked ``# @model``,
-``# @probes`` and ``# @six_dof`` exactly once, so that numba caches the whole loop
-on disk with the model inlined (numba cannot cache a function that receives a
-jitted function as an argument). The step control is the core's
+cache folder once per (model, probes, kind, features), replacing each line marked
+``# @model``, ``# @probes``, ``# @six_dof`` and ``# @features`` exactly once, so that
+numba caches the whole loop on disk with the model inlined (numba cannot cache a
+function that receives a jitted function as an argument). The features
+(:class:`~rigidmotion.compiled._loop.Features`) are module constants tested alone in
+an ``if`` (``if EVENTS:``), which numba's dead-branch pruning resolves before type
+inference: the code of a part that is off is never typed nor compiled. The step control is the core's
 (:mod:`rigidmotion.integrate.control`), the layout and chart the bodies'
 (:mod:`rigidmotion.bodies.layout`); this file holds only the stepper (stage sums
 as scalar loops) and the driver loop. Numba-compiled code: arguments are untyped.
@@ -55,6 +58,8 @@ from rigidmotion.integrate.control import (
 
 model, probes = inlined(model), inlined(probes)  # their bodies in the loop: no call, no counts
 six_dof = True  # @six_dof
+ADAPTIVE, EVENTS, OUTPUT_TIMES = True, True, True  # @features
+DENSE = EVENTS or OUTPUT_TIMES  # the dense output is needed by one or the other
 N = 12 if six_dof else 6  # integration array
 NP = 13 if six_dof else 6  # physical state
 MODEL_OUTPUTS = 24
@@ -69,8 +74,9 @@ def rhs(t, y, q0, p, k, row):
     Inlined (into :func:`evaluate` and the stage loop only); it writes a row of ``k``
     by index rather than through a view, so the hot loop passes no array to a call.
     The physical state ``s`` and the model's outputs ``out`` are :func:`scratch` buffers
-    of this call site (zeroed once per run, then reused as ``out`` always was): with the
-    model inlined, the compiler keeps them in registers.
+    on the stack of the function this is inlined into, zeroed on every entry to that
+    function (not between the calls inside it: the model writes every entry it uses, as
+    ``out`` always required); with the model inlined, the compiler keeps them in registers.
     """
     s, out = scratch(NP), scratch(MODEL_OUTPUTS)
     if six_dof:
@@ -137,11 +143,19 @@ def stages(t, h, y, q0, p, k, a, c, first, last, ytmp):
 @njit(inline="always")
 def combine(start, h, weights, k, m, out):
     """``out = start + sum_{l<m} (h weights[l]) k[l]``, term by term (as :func:`stages`)."""
-    for j in range(N):
+    combine_rows(start, h, weights, k, m, out, N)
+
+
+@njit(inline="always")
+def combine_rows(start, h, weights, k, m, out, width):
+    """:func:`combine` over rows of ``width`` entries: each entry gets the same operations in the
+    same order whatever the width, so a row that holds several bodies' states side by side
+    (the lanes of :func:`lane_block`) gives each body what :func:`combine` gives it alone."""
+    for j in range(width):
         out[j] = start[j]
     for col in range(m):
         w = h * weights[col]
-        for j in range(N):
+        for j in range(width):
             out[j] += w * k[col, j]
 
 
@@ -158,6 +172,40 @@ def estimate(h, weights, k, m, out):
 
 
 @njit(inline="always")
+def evaluations(first, n_stages, stage):
+    """Derivative evaluations an attempt counts: ``f(t, y)`` unless ``first`` (it is in ``k[0]``),
+    and the other ``n_stages - 1`` unless stage 0 faulted (``stage`` the faulting stage, -1: none)."""
+    return (1 - first) + (n_stages - 1 if stage != 0 else 0)
+
+
+@njit(inline="always")
+def solution(y, h, k, tab, ytmp, ynew, width):
+    """``ynew``, the solution at the end of a step of ``h`` whose stages are in ``k``: the last
+    stage's state ``ytmp`` for an FSAL method, else ``y + sum (h b) k`` (rows of ``width``)."""
+    if tab.fsal:
+        for j in range(width):
+            ynew[j] = ytmp[j]
+    else:
+        combine_rows(y, h, tab.b, k, tab.stages, ynew, width)
+
+
+@njit(inline="always")
+def finite_end(ynew, k_last):
+    """Whether the new state ``ynew`` and the last stage's derivative ``k_last`` are finite."""
+    total = 0.0
+    for i in range(N):
+        total += ynew[i] + k_last[i]
+    return math.isfinite(total)
+
+
+@njit(inline="always")
+def new_state(y, h, k, tab, ytmp, ynew):
+    """:func:`solution` into ``ynew``; returns :func:`finite_end` of it."""
+    solution(y, h, k, tab, ytmp, ynew, N)
+    return finite_end(ynew, k[tab.stages - 1])
+
+
+@njit(inline="always")
 def try_step(t, h, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first, counts):
     """One attempt of ``h``: ``(err, fault, t_fault, finite)``; ``ynew`` the new integration array.
 
@@ -166,26 +214,19 @@ def try_step(t, h, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive
     ``counts[1]`` (nfev) counts ``f(t, y)`` and the other ``stages - 1``, as before the fold.
     """
     fault, t_fault, stage = stages(t, h, y, q0, p, k, tab.a, tab.c, first, tab.stages, ytmp)
-    counts[1] += (1 - first) + (tab.stages - 1 if stage != 0 else 0)
+    counts[1] += evaluations(first, tab.stages, stage)
     if fault != 0.0:
         return math.inf, fault, t_fault, True
     m = tab.stages
-    if tab.fsal:
-        for j in range(N):
-            ynew[j] = ytmp[j]
-    else:
-        combine(y, h, tab.b, k, m, ynew)
-    total = 0.0
-    for i in range(N):
-        total += ynew[i] + k[m - 1, i]
-    if not adaptive:
-        return 0.0, 0.0, t, math.isfinite(total)
-    estimate(h, tab.e, k, m, err_vec)
-    if tab.has_low:
-        estimate(h, tab.e_low, k, m, ytmp)
-    # The core's error_norm, written into buffers (see _loop.error_norm_into and its test).
-    err = error_norm_into(err_vec, y, ynew, config, work[0], work[1], ytmp, tab.has_low)
-    return err, 0.0, t, math.isfinite(total)
+    finite = new_state(y, h, k, tab, ytmp, ynew)
+    if ADAPTIVE and adaptive:  # a module constant first: pruned when off (see the module docstring)
+        estimate(h, tab.e, k, m, err_vec)
+        if tab.has_low:
+            estimate(h, tab.e_low, k, m, ytmp)
+        # The core's error_norm, written into buffers (see _loop.error_norm_into and its test).
+        err = error_norm_into(err_vec, y, ynew, config, work[0], work[1], ytmp, tab.has_low)
+        return err, 0.0, t, finite
+    return 0.0, 0.0, t, finite
 
 
 @njit(inline="always")
@@ -199,7 +240,7 @@ def take_step(t, h, t_end, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, 
     the core's :func:`retry_step`; a step that does not advance ``t`` is refused.
     Inlined into :func:`integrate` (its one caller): the hot loop passes no array to a call.
     """
-    if adaptive:
+    if ADAPTIVE and adaptive:
         h = math.copysign(min(max(abs(h), config.min_step), config.max_step), h)
     rejected = 0
     while True:
@@ -214,20 +255,21 @@ def take_step(t, h, t_end, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, 
             return h, h_try, t_new, err, rejected, int(Status.MODEL_FAULT.value), t_fault
         if not finite:
             return h, h_try, t_new, err, rejected, int(Status.NON_FINITE.value), t
-        if err <= 1.0:
+        if err <= 1.0:  # always without step control (err = 0)
             return h, h_try, t_new, err, rejected, 0, t
-        rejected += 1
-        counts[0] += 1
-        h, status = retry_step(t, h_try, err, config)
-        if status != Status.OK:
-            return h, h_try, t_new, err, rejected, int(status.value), t
+        if ADAPTIVE:
+            rejected += 1
+            counts[0] += 1
+            h, status = retry_step(t, h_try, err, config)
+            if status != Status.OK:
+                return h, h_try, t_new, err, rejected, int(status.value), t
 
 
 @njit
 def start_step(t, t_end, y, q0, p, k, config, ytmp, spec, counts):
     """The signed first step: ``spec.first_step`` or the core's automatic first step."""
     direction = 1.0 if t_end > t else -1.0
-    if spec.first_step > 0.0:
+    if not ADAPTIVE or spec.first_step > 0.0:  # fixed steps: the step is given (prepare checks it)
         return math.copysign(spec.first_step, direction)
     span = min(config.max_step, abs(t_end - t))
     h0 = first_step_trial(y, k[0], config, span)
@@ -398,9 +440,9 @@ def record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows, n_
 @njit(inline="always")
 def needs_dense(t_old, t_new, spec, pending):
     """Whether the step needs its dense output (events to check, or an output time inside)."""
-    if spec.events.shape[0]:
+    if EVENTS and spec.events.shape[0]:
         return True
-    if pending < spec.output_times.shape[0]:
+    if OUTPUT_TIMES and pending < spec.output_times.shape[0]:
         t = spec.output_times[pending]
         return (t_old < t <= t_new) if t_new > t_old else (t_new <= t < t_old)
     return False
@@ -413,20 +455,23 @@ def after_step(t_old, t_new, h, y, ynew, q0, p, s, vals, k, tab, spec, g, hits, 
 
     ``cnt``: [n_rows, n_events found, next output time, end stage valid] (updated).
     """
-    crossed = spec.events.shape[0] > 0 and any_crossing(t_new, ynew, q0, p, s, vals, spec, g)
+    crossed = False
+    if EVENTS:
+        crossed = spec.events.shape[0] > 0 and any_crossing(t_new, ynew, q0, p, s, vals, spec, g)
     t_stop, status = t_new, 0
     cnt[3] = 0
-    if crossed or needs_dense(t_old, t_new, spec, cnt[2]):
+    if DENSE and (crossed or needs_dense(t_old, t_new, spec, cnt[2])):
         coef = dense_stages(t_old, h, y, q0, p, k, tab, counts)
         if counts[2] != 0.0:
             return rows, ev, t_old, int(Status.MODEL_FAULT.value)
         cnt[3] = 1
-        if crossed:
+        if EVENTS and crossed:
             ev, cnt[1], t_stop, stopped = record_events(t_old, t_new, y, ynew, coef, q0, p, s, vals, spec, g,
                                                         hits, ev, cnt[1])  # fmt: skip
             status = int(Status.EVENT.value) if stopped else 0
-        rows, cnt[0], cnt[2] = record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows,
-                                              cnt[0], cnt[2])  # fmt: skip
+        if OUTPUT_TIMES:
+            rows, cnt[0], cnt[2] = record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows,
+                                                  cnt[0], cnt[2])  # fmt: skip
     if status or ((spec.record_steps or t_new == spec.t_end) and rows[cnt[0] - 1, 0] != t_new):
         sample(t_stop, ynew, q0, p, s, vals, spec.n_probes)
         rows = push(rows, cnt[0], -1.0, t_stop, s, vals, spec.n_probes)
@@ -436,8 +481,7 @@ def after_step(t_old, t_new, h, y, ynew, q0, p, s, vals, k, tab, spec, g, hits, 
 
 @njit
 def start(state0, p, spec, tab, k, y, q0, s, vals, g):
-    """Set up the run at ``t0``: chart, first record, event values, ``f(t0, y0)``; returns
-    ``(rows, fault)``."""
+    """Set up the run at ``t0``: chart, first record, event values; returns the records ``rows``."""
     if six_dof:
         chart_from_physical(state0, y, q0)
     else:
@@ -447,8 +491,9 @@ def start(state0, p, spec, tab, k, y, q0, s, vals, g):
     rows = np.empty((cap, 1 + NP + spec.n_probes))
     sample(spec.t0, y, q0, p, s, vals, spec.n_probes)
     rows = push(rows, 0, -1.0, spec.t0, s, vals, spec.n_probes)
-    g_values(spec.events, spec.t0, s, vals, g[0])
-    return rows, evaluate(spec.t0, y, q0, p, k, 0)
+    if EVENTS:
+        g_values(spec.events, spec.t0, s, vals, g[0])
+    return rows
 
 
 @njit
@@ -496,9 +541,11 @@ def work_arrays(store, n_stages, n_probes, n_events):
 def quiet_step(t_old, t_new, spec, pending):
     """Whether an accepted step needs nothing of :func:`after_step` (no events, no output time
     inside, no record): the common step of a run that records only its end."""
-    if spec.events.shape[0] or spec.record_steps or t_new == spec.t_end:
+    if spec.record_steps or t_new == spec.t_end:
         return False
-    return not needs_dense(t_old, t_new, spec, pending)
+    if DENSE:
+        return not needs_dense(t_old, t_new, spec, pending)  # True with any event
+    return True
 
 
 @njit
@@ -518,15 +565,21 @@ def integrate(state0, p, spec, config, tab):
     ev = np.empty((2, 2 + NP + spec.n_probes))
     cnt = np.zeros(4, dtype=np.int64)
     cnt[0] = 1
-    rows, counts[2] = start(state0, p, spec, tab, k, y, q0, s, vals, g)
-    counts[1] = 1
+    rows = start(state0, p, spec, tab, k, y, q0, s, vals, g)
     t, t_end = spec.t0, spec.t_end
-    status = int(Status.MODEL_FAULT.value) if counts[2] != 0.0 else 0
+    status = 0
+    # Without step control, f(t0, y0) is the first step's stage 0 (take_step with first = 0: the
+    # same value, count and fault report), so that the model is compiled into the stage loop only.
+    f_valid = False
+    if ADAPTIVE:  # the automatic first step needs f(t0, y0) before the first step
+        counts[2] = evaluate(t, y, q0, p, k, 0)
+        counts[1] = 1
+        f_valid = True
+        status = int(Status.MODEL_FAULT.value) if counts[2] != 0.0 else 0
     if status == 0:
         h = start_step(t, t_end, y, q0, p, k, config, ytmp, spec, counts)
     err1 = err2 = 1.0
     n_acc = 0
-    f_valid = True
     while status == 0 and t != t_end:
         if n_acc >= spec.max_steps:
             status = int(Status.MAX_STEPS.value)
@@ -540,7 +593,7 @@ def integrate(state0, p, spec, config, tab):
         if status:
             t = t_fail
             break
-        if spec.adaptive:
+        if ADAPTIVE and spec.adaptive:
             factor = accept_factor(err, err1, err2, config)
             err2, err1 = err1, err
             h = next_step(h, h_try, factor, rejected, config)
@@ -603,6 +656,199 @@ def integrate_batch(states, params, spec, config, tab):
         events[i] = e
         for j in range(INFO_SIZE):
             info[i, j] = body_info[j]
+    flat_rows, row_starts = _stacked(rows, 1 + NP + spec.n_probes)
+    flat_events, event_starts = _stacked(events, 2 + NP + spec.n_probes)
+    return flat_rows, row_starts, flat_events, event_starts, info
+
+
+# -- lanes: a block of bodies in lockstep (fixed-step batches) --------------------------------
+#
+# One body's step is a chain of dependent operations (each stage needs the one before), and
+# its stage sums are short loops over one body's N components. The bodies of a fixed-step
+# batch share their steps (the same t0, dt and t_end), so a thread can advance a block of
+# them in lockstep (:func:`lane_block`), the layout of :mod:`rigidmotion.compiled.blocked`:
+# the block's states and stages are stored component-major with the body (lane) innermost,
+# ``y[j * m + lane]``, so that each stage sum is one :func:`combine_rows` over the whole
+# block (one vector loop), and the model is evaluated for each lane in turn, the lanes'
+# independent chains interleaved in one loop. Every body's work is the single-body loop's
+# own code: :func:`combine_rows` (the one stage sum), :func:`rhs` (on strided views of its
+# lane), :func:`finite_end`, ``begin_step``, and for records, output times and events
+# :func:`after_step` on a copy of its rows in the single-body layout; each entry gets the
+# float operations it gets alone, so the results are bit-identical. This is the one lane
+# loop; an adaptive run (a step size per body) takes :func:`integrate_batch`.
+
+
+@njit(inline="always")
+def lane_work(store, m, n_stages, n_probes, n_events):
+    """The work arrays of ``m`` lanes as borrowed views of ``store``: the block's states
+    ``yb, ytb, ynb (N, m)`` and stages ``kb (stages, N, m)`` (lane innermost; ``yb[:, lane]``
+    is a lane's state, a strided view made without the division that slicing a flat row by
+    ``m`` would need), and one row per lane in the single-body layout, ``k (m, n_stages, N),
+    y, ynew (m, N), q0 (m, 4), s (m, NP), vals (m, n_probes), g (m, 2, n_events),
+    hits (m, n_events), counts (m, 3)``."""
+    w = N * m
+    yb, ytb, ynb = part(store, 0, (N, m)), part(store, w, (N, m)), part(store, 2 * w, (N, m))
+    kb = part(store, 3 * w, (n_stages, N, m))
+    base = 3 * w + n_stages * w
+    k = part(store, base, (m, n_stages, N))
+    base += n_stages * w
+    y, ynew = part(store, base, (m, N)), part(store, base + w, (m, N))
+    base += 2 * w
+    q0, s = part(store, base, (m, 4)), part(store, base + 4 * m, (m, NP))
+    base += m * (4 + NP)
+    vals, g = part(store, base, (m, n_probes)), part(store, base + m * n_probes, (m, 2, n_events))
+    base += m * (n_probes + 2 * n_events)
+    hits, counts = part(store, base, (m, n_events)), part(store, base + m * n_events, (m, 3))
+    return yb, ytb, ynb, kb, k, y, ynew, q0, s, vals, g, hits, counts
+
+
+@njit(inline="always")
+def lane_size(m, n_stages, n_probes, n_events):
+    """Entries of the store of :func:`lane_work`."""
+    return 3 * N * m + 2 * n_stages * N * m + 2 * N * m + m * (4 + NP + n_probes + 3 * n_events + 3)
+
+
+@njit(inline="always")
+def to_lane(yb, kb, lane, y, k, rows):
+    """Copy lane ``lane`` of the block's ``yb`` and stage rows ``0 .. rows - 1`` of ``kb`` into the
+    single-body layout ``y``, ``k``."""
+    for j in range(N):
+        y[j] = yb[j, lane]
+    for r in range(rows):
+        for j in range(N):
+            k[r, j] = kb[r, j, lane]
+
+
+@njit
+def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
+    """Bodies ``lo .. hi - 1`` of a fixed-step batch in lockstep (see above): each one's rows
+    into ``rows[i]``, events into ``events[i]`` and info into ``info[i]``, as :func:`integrate`
+    returns them for it alone. A body that stops (a fault, a non-finite state, a terminal
+    event) leaves the block; the others go on."""
+    _, spec, config, tab = local_records(params[lo], spec, config, tab)
+    states, params = borrowed(states), borrowed(params)
+    m, n_stages, n_probes, n_events = hi - lo, tab.total_stages, spec.n_probes, spec.events.shape[0]
+    store = np.zeros(lane_size(m, n_stages, n_probes, n_events))
+    yb, ytb, ynb, kb, k, y, ynew, q0, s, vals, g, hits, counts = lane_work(store, m, n_stages, n_probes,
+                                                                          n_events)  # fmt: skip
+    w = N * m  # the block's rows: yb, ytb, ynb and kb as flat rows, for the stage sums
+    yf, ytf, ynf = part(store, 0, (w,)), part(store, w, (w,)), part(store, 2 * w, (w,))
+    kr = part(store, 3 * w, (n_stages, w))
+    cnt = np.zeros((m, 4), dtype=np.int64)  # each lane's cnt of integrate()
+    lanes = np.zeros((m, 3), dtype=np.int64)  # each lane's status, accepted steps, f(t, y) in k[0]
+    times = np.empty(m)  # the time each body reached (or of its failure)
+    t, t_end = spec.t0, spec.t_end
+    h = 0.0
+    running = 0
+    for lane in range(m):
+        body = lo + lane
+        events[body] = np.empty((2, 2 + NP + n_probes))
+        rows[body], counts[lane, 2] = start(states[body], params[body], spec, tab, k[lane], y[lane], q0[lane],
+                                            s[lane], vals[lane], g[lane])  # fmt: skip
+        for j in range(N):
+            yb[j, lane], kb[0, j, lane] = y[lane, j], k[lane, 0, j]
+        cnt[lane, 0], counts[lane, 1], times[lane], lanes[lane, 2] = 1, 1, t, 1
+        lanes[lane, 0] = int(Status.MODEL_FAULT.value) if counts[lane, 2] != 0.0 else 0
+        if lanes[lane, 0] == 0:
+            running += 1
+            h = start_step(t, t_end, y[lane], q0[lane], params[body], k[lane], config, ynew[lane], spec,
+                           counts[lane])  # the fixed step, the same for every lane
+    n_acc = 0
+    while running > 0 and t != t_end:
+        if n_acc >= spec.max_steps:
+            stop_lanes(lanes, times, int(Status.MAX_STEPS.value), t)
+            break
+        if six_dof:
+            for lane in range(m):
+                if lanes[lane, 0] == 0:
+                    begin_step(yb[:, lane], q0[lane], kb[0, :, lane], lanes[lane, 2] == 1)
+        h_try, t_new = clip_step(t, h, t_end)
+        if t_new == t:
+            stop_lanes(lanes, times, int(Status.STALLED.value), t)
+            break
+        for i in range(tab.stages):  # each stage for every lane before the next
+            combine_rows(yf, h_try, tab.a[i], kr, i, ytf, w)  # the block's stage sums: one vector loop
+            t_stage = t + tab.c[i] * h_try
+            for lane in range(m):
+                if lanes[lane, 0] != 0 or i < lanes[lane, 2]:
+                    continue
+                fault = rhs(t_stage, ytb[:, lane], q0[lane], params[lo + lane], kb[:, :, lane], i)
+                if fault != 0.0:
+                    lanes[lane, 0], times[lane] = int(Status.MODEL_FAULT.value), t_stage
+                    counts[lane, 2] = fault
+                    counts[lane, 1] += evaluations(lanes[lane, 2], tab.stages, i)
+        solution(yf, h_try, kr, tab, ytf, ynf, w)
+        for lane in range(m):
+            if lanes[lane, 0] != 0:
+                continue
+            counts[lane, 1] += evaluations(lanes[lane, 2], tab.stages, -1)
+            if not finite_end(ynb[:, lane], kb[tab.stages - 1, :, lane]):
+                lanes[lane, 0], times[lane] = int(Status.NON_FINITE.value), t
+                continue
+            t_stop = t_new
+            cnt[lane, 3] = 0
+            if not quiet_step(t, t_new, spec, cnt[lane, 2]):
+                body = lo + lane
+                to_lane(yb, kb, lane, y[lane], k[lane], tab.stages)
+                to_lane(ynb, kb, lane, ynew[lane], k[lane], 0)
+                rows[body], events[body], t_stop, status = after_step(
+                    t, t_new, h_try, y[lane], ynew[lane], q0[lane], params[body], s[lane], vals[lane],
+                    k[lane], tab, spec, g[lane], hits[lane], rows[body], events[body], cnt[lane],
+                    counts[lane],
+                )  # fmt: skip
+                lanes[lane, 0] = status  # 0, an event that stops the body, or a fault
+                if status == int(Status.MODEL_FAULT.value):
+                    continue
+            fresh = tab.fsal or (cnt[lane, 3] == 1 and tab.end_stage >= 0)
+            lanes[lane, 2] = 1 if fresh else 0
+            if fresh and cnt[lane, 3] == 1:  # the dense output's end stage (or last stage), in k
+                last = tab.stages - 1 if tab.fsal else tab.end_stage
+                for j in range(N):
+                    kb[0, j, lane] = k[lane, last, j]
+            elif fresh:
+                for j in range(N):
+                    kb[0, j, lane] = kb[tab.stages - 1, j, lane]
+            times[lane] = t_stop
+            lanes[lane, 1] += 1
+        for j in range(w):  # the stopped lanes' entries are not used again
+            yf[j] = ynf[j]
+        t = t_new
+        n_acc += 1
+        running = 0
+        for lane in range(m):
+            if lanes[lane, 0] == 0:
+                running += 1
+    for lane in range(m):
+        body = lo + lane
+        info[body, 0], info[body, 1] = float(lanes[lane, 0]), float(lanes[lane, 1])
+        info[body, 2] = counts[lane, 0]
+        info[body, 3], info[body, 4], info[body, 5] = counts[lane, 1], times[lane], counts[lane, 2]
+        rows[body] = rows[body][: cnt[lane, 0]].copy()
+        events[body] = events[body][: cnt[lane, 1]].copy()
+    keep_alive(store)  # the borrowed views are not used after this
+
+
+@njit
+def stop_lanes(lanes, times, status, t):
+    """Stop every running lane with ``status`` at ``t`` (a limit all the block's bodies reach together)."""
+    for lane in range(lanes.shape[0]):
+        if lanes[lane, 0] == 0:
+            lanes[lane, 0], times[lane] = status, t
+
+
+@njit(parallel=True)
+def integrate_lanes(states, params, spec, config, tab, width):
+    """:func:`integrate_batch` for a fixed-step run: blocks of ``width`` bodies in lockstep
+    (:func:`lane_block`), the blocks in parallel over the cores. Returns what
+    :func:`integrate_batch` returns, bit for bit."""
+    n = states.shape[0]
+    rows, events = List(), List()
+    for _ in range(n):
+        rows.append(np.empty((0, 0)))
+        events.append(np.empty((0, 0)))
+    info = np.empty((n, INFO_SIZE))
+    for b in prange((n + width - 1) // width):
+        lane_block(states, params, b * width, min(n, (b + 1) * width), spec, config, tab, rows, events, info)
     flat_rows, row_starts = _stacked(rows, 1 + NP + spec.n_probes)
     flat_events, event_starts = _stacked(events, 2 + NP + spec.n_probes)
     return flat_rows, row_starts, flat_events, event_starts, info

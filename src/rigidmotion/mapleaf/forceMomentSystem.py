@@ -35,6 +35,13 @@ def _compat_vector(value: Any, name: str) -> Vector:
     return Vector._fromCore(core_vector(value, name))
 
 
+def _zero() -> Vector:
+    """A new zero :class:`Vector` (the default location and moment)."""
+    result = _new_object(Vector)
+    result.X = result.Y = result.Z = 0.0
+    return result
+
+
 def _make(force: Vector, location: Vector, moment: Vector) -> ForceMomentSystem:
     result = _new_object(ForceMomentSystem)
     result.force, result.location, result.moment = force, location, moment
@@ -63,9 +70,16 @@ class ForceMomentSystem:
     __slots__ = ("force", "location", "moment")
 
     def __init__(self, force: Any, location: Any = None, moment: Any = None) -> None:
-        self.force = _compat_vector(force, "force")
-        self.location = Vector(0, 0, 0) if location is None else _compat_vector(location, "location")
-        self.moment = Vector(0, 0, 0) if moment is None else _compat_vector(moment, "moment")
+        # The given Vectors themselves are kept (not copies), as in MAPLEAF.
+        self.force = force if type(force) is Vector else _compat_vector(force, "force")
+        if location is None:
+            self.location = _zero()
+        else:
+            self.location = location if type(location) is Vector else _compat_vector(location, "location")
+        if moment is None:
+            self.moment = _zero()
+        else:
+            self.moment = moment if type(moment) is Vector else _compat_vector(moment, "moment")
 
     def _core(self) -> _CoreForceMomentSystem:
         return _CoreForceMomentSystem(
@@ -97,11 +111,27 @@ class ForceMomentSystem:
         return _make(self.force, point, self._momentAt(point))
 
     def __add__(self, other: Any) -> Any:
-        """The sum, expressed at ``self.location``."""
+        """The sum, expressed at ``self.location``.
+
+        ``self.moment + other._momentAt(self.location)`` and ``self.force + other.force``,
+        in one pass on the floats (the same operations in the same order).
+        """
         if not isinstance(other, ForceMomentSystem):
             return NotImplemented
-        moment = other._momentAt(self.location)
-        return _make(self.force + other.force, self.location, self.moment + moment)
+        location, force, moment = self.location, other.force, other.moment
+        there = other.location
+        ax, ay, az = there.X - location.X, there.Y - location.Y, there.Z - location.Z
+        fx, fy, fz = force.X, force.Y, force.Z
+        mine, own = self.moment, self.force
+        total_moment = _new_object(Vector)
+        total_moment.X = mine.X + (moment.X + (ay * fz - az * fy))
+        total_moment.Y = mine.Y + (moment.Y + (az * fx - ax * fz))
+        total_moment.Z = mine.Z + (moment.Z + (ax * fy - ay * fx))
+        total_force = _new_object(type(own))
+        total_force.X = own.X + fx
+        total_force.Y = own.Y + fy
+        total_force.Z = own.Z + fz
+        return _make(total_force, location, total_moment)
 
     def __neg__(self) -> ForceMomentSystem:
         return _make(-self.force, self.location, -self.moment)

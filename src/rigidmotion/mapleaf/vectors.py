@@ -109,8 +109,10 @@ class Vector:
             except TypeError:
                 x = None
             if not (type(x) is float and type(y) is float and type(z) is float):
-                self._initSlow(X, Y, Z)
-                return
+                if not (isinstance(x, float) and isinstance(y, float) and isinstance(z, float)):
+                    self._initSlow(X, Y, Z)
+                    return
+                x, y, z = float(x), float(y), float(z)  # float subclasses (NumPy's float64)
         total = x + y + z
         if total - total != 0.0:  # a non-finite component (found and named one by one)
             self._initSlow(X, Y, Z)
@@ -332,6 +334,9 @@ class Vector:
         return self._core().angle_to(core_vector(other))
 
 
+_vectorInit = Vector.__init__
+
+
 class AngularVelocity(Vector):
     """A rate vector in rad/s: its direction is the axis, its length the rate.
 
@@ -355,10 +360,10 @@ class AngularVelocity(Vector):
     def __init__(
         self, axisOfRotation: Any = None, angularVel: Any = None, rotationVector: Any = None
     ) -> None:
-        given = (axisOfRotation is not None, angularVel is not None, rotationVector is not None)
-        if given == (True, True, True):
-            Vector.__init__(self, axisOfRotation, angularVel, rotationVector)
+        if rotationVector is not None and angularVel is not None and axisOfRotation is not None:
+            _vectorInit(self, axisOfRotation, angularVel, rotationVector)  # three components
             return
+        given = (axisOfRotation is not None, angularVel is not None, rotationVector is not None)
         if given == (True, True, False):
             core = _CoreAngularVelocity.from_axis_rate(
                 core_vector(axisOfRotation, "axisOfRotation"), angularVel

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import importlib
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -34,6 +35,7 @@ __all__ = [
     "ENGINES",
     "EngineChoice",
     "check_engine",
+    "choose_engine",
     "compiled_arguments",
     "compiled_events",
     "compiled_result",
@@ -86,12 +88,16 @@ def compiled_unavailable() -> str | None:
     return None
 
 
-def select_engine(engine: str, body: Any, events: Any, probes: Any) -> tuple[EngineChoice, Any]:
-    """``(choice, plan)``: the engine for a run and, for the compiled one, its plan.
+def choose_engine(engine: str, build: Callable[[], Any]) -> tuple[EngineChoice, Any]:
+    """``(choice, plan)``: the engine for a run and, for the compiled one, what ``build()`` returned.
 
-    ``engine="compiled"`` raises :class:`~rigidmotion.errors.NotCompilable` (or a
-    :class:`~rigidmotion.errors.RigidMotionError` without numba) where ``"auto"``
-    falls back to the Python path.
+    The one engine choice of the library (:func:`select_engine` for a
+    :class:`~rigidmotion.simulation.Simulation`, :meth:`F16Flight.run
+    <rigidmotion.verify.aircraft.F16Flight.run>` for the F-16): ``build`` makes what the
+    compiled engine runs, or raises :class:`~rigidmotion.errors.NotCompilable` saying why
+    it cannot; it is called only when numba can run. ``engine="compiled"`` raises that error
+    (or a :class:`~rigidmotion.errors.RigidMotionError` without numba) where ``"auto"``
+    falls back to the Python path, :attr:`EngineChoice.reason` saying why in one line.
     """
     if check_engine(engine) == "python":
         return EngineChoice("python", "engine='python' was asked for"), None
@@ -100,11 +106,8 @@ def select_engine(engine: str, body: Any, events: Any, probes: Any) -> tuple[Eng
         if engine == "compiled":
             raise RigidMotionError(f"engine='compiled' cannot run: {missing}")
         return EngineChoice("python", missing), None
-    from ..compiled.twin import compile_plan
-
     try:
-        _check_integrator(getattr(body, "integrator", None))
-        plan = compile_plan(body, events=events, probes=probes)
+        plan = build()
     except NotCompilable as exc:
         if engine == "compiled":
             raise
@@ -112,21 +115,38 @@ def select_engine(engine: str, body: Any, events: Any, probes: Any) -> tuple[Eng
     return EngineChoice("compiled", "numba"), plan
 
 
-def load_engine(plan: Any) -> None:
-    """Load (and on the first run ever, compile) the engine of ``plan`` now rather than inside the run.
+def select_engine(engine: str, body: Any, events: Any, probes: Any) -> tuple[EngineChoice, Any]:
+    """``(choice, plan)``: the engine for a run of ``body`` and, for the compiled one, its plan
+    (:func:`~rigidmotion.compiled.twin.compile_plan`; the choice is :func:`choose_engine`'s)."""
+
+    def build() -> Any:
+        from ..compiled.twin import compile_plan
+
+        _check_integrator(getattr(body, "integrator", None))
+        return compile_plan(body, events=events, probes=probes)
+
+    return choose_engine(engine, build)
+
+
+def load_engine(plan: Any, simulation: Any) -> None:
+    """Load (and on the first run ever, compile) the engine that runs ``simulation`` with ``plan``
+    now rather than inside the run: the engine of the features the run needs (step control,
+    events, output times), which the run then finds loaded.
 
     The command line calls it before starting its clock, so that the printed run time
     measures the run.
     """
-    from ..compiled import simulate_compiled
+    from ..compiled import engine_of_run, simulate_compiled
 
     # One fixed step of a millisecond: the first call of a cached engine in a process loads its
     # machine code (~0.4 s); the run then measures the integration alone. A fault of the model
     # in that millisecond is left for the run itself to report.
-    with contextlib.suppress(RigidMotionError):
+    with contextlib.suppress(RigidMotionError):  # a bad option is the run's to report
+        arguments = compiled_arguments(simulation, plan)
+        engine_of_run(plan.model, plan.state, plan.params, simulation.t_end, **arguments)  # says it compiles
         simulate_compiled(plan.model, plan.state, plan.params, plan.t0 + 1e-3, probes=plan.probes_function,
                           n_probes=len(plan.probe_names), six_dof=plan.six_dof, t0=plan.t0, method="RK4",
-                          dt=1e-3)  # fmt: skip
+                          dt=1e-3, progress=False)  # fmt: skip
 
 
 def _check_integrator(integrator: Any) -> None:
