@@ -6,6 +6,7 @@ See ``docs/compiled.md``. Needs numba (the ``compiled`` extra).
 
 from __future__ import annotations
 
+from ._jit import njit
 from ._loop import ALL_FEATURES, Features
 from .api import GROUND_IMPACT, CompiledResult, apogee, engine_for, engine_of_run, simulate_compiled
 from .batch import BatchResult, pad_parameters, simulate_batch
@@ -24,6 +25,7 @@ __all__ = [
     "engine_for",
     "engine_of_run",
     "make_engine",
+    "njit",
     "no_probes",
     "pad_parameters",
     "simulate_batch",

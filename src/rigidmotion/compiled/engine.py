@@ -21,24 +21,26 @@ parts it needs (or one already loaded that covers them), so a fixed-step run wit
 events compiles neither step control nor the event search. The
 file name and its first line carry a key derived from every source compiled into
 the engine (the template, the modules registered in :mod:`rigidmotion.compiled._jit`,
-and the modules of the model and probes with everything they import from their own
-package); a cached file is checked against the expected text before it is imported.
+and the modules of the model and probes with every module they reach that is not the
+standard library or installed in site-packages: see
+:func:`~rigidmotion.compiled._jit.source_modules`); a cached file is checked against the
+expected text before it is imported.
 """
 
 from __future__ import annotations
 
+import contextlib
 import glob
-import hashlib
 import importlib.util
 import os
 import sys
-from collections.abc import Iterable
+import uuid
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
 from ..errors import InvalidTypeError, InvalidValueError, RigidMotionError
-from ._jit import engine_module, plain_modules, require_numba
+from ._jit import compiled_dependencies, engine_module, require_numba, source_key
 from ._loop import ALL_FEATURES, Features
 
 __all__ = [
@@ -100,25 +102,6 @@ def _origin(function: Any, what: str, signature: str) -> tuple[str, str]:
     return module, name
 
 
-def _closure(module_name: str) -> set[str]:
-    """``module_name`` and every module of its own top-level package that it uses, recursively."""
-    package = module_name.split(".")[0]
-    seen: set[str] = set()
-    todo = [module_name]
-    while todo:
-        name = todo.pop()
-        if name in seen or name not in sys.modules:
-            continue
-        seen.add(name)
-        for value in vars(sys.modules[name]).values():
-            target = getattr(getattr(value, "py_func", value), "__module__", None)
-            if isinstance(value, ModuleType):
-                target = value.__name__
-            if isinstance(target, str) and target.split(".")[0] == package and target not in seen:
-                todo.append(target)
-    return seen
-
-
 def _substitute(template: str, replacements: dict[str, str]) -> str:
     for marker, line in _MARKERS.items():
         count = template.count(line)
@@ -128,27 +111,6 @@ def _substitute(template: str, replacements: dict[str, str]) -> str:
             )
         template = template.replace(line, replacements[marker])
     return template
-
-
-def compiled_dependencies(*module_names: str) -> set[str]:
-    """Every module whose source compiled code importing ``module_names`` can run: the
-    plain-float modules numba inlines, the jit helpers and the loop, and each named module
-    with the modules of its package it uses (recursively; they must be imported)."""
-    modules = set(plain_modules()) | {"rigidmotion.compiled._jit", "rigidmotion.compiled._loop"}
-    for name in module_names:
-        modules |= _closure(name)
-    return modules
-
-
-def source_key(text: str, modules: Iterable[str]) -> str:
-    """SHA-256 of ``text`` and of the source of every module in ``modules``: the key of a
-    generated module whose machine code numba caches (numba checks only the file itself)."""
-    digest = hashlib.sha256(text.encode())
-    for dependency in sorted(modules):
-        path = getattr(sys.modules.get(dependency), "__file__", None)
-        if path is not None:
-            digest.update(dependency.encode() + b"\0" + Path(path).read_bytes())
-    return digest.hexdigest()
 
 
 def engine_source(model: Any, six_dof: bool, probes: Any = None,
@@ -179,9 +141,20 @@ def write_checked(folder: Path, stem: str, text: str) -> Path:
     except (OSError, UnicodeDecodeError):
         current = None
     if current != text:  # missing, stale or tampered with: numba's cache keys on its mtime
-        tmp = folder / f".{stem}.{os.getpid()}.tmp"
-        tmp.write_text(text)
-        os.replace(tmp, path)
+        # A temporary file of its own in the same folder (so that the rename is atomic): two
+        # threads or processes writing the same engine at once each rename a complete file.
+        # O_EXCL on a random name, as tempfile.mkstemp does, but with the umask's permissions
+        # (mkstemp's 0600 would hide the engine from the other users of a shared cache).
+        tmp = folder / f".{stem}.{uuid.uuid4().hex}.tmp"
+        handle = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        try:
+            with os.fdopen(handle, "w") as out:
+                out.write(text)
+            os.replace(tmp, path)
+        except BaseException:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+            raise
     return path
 
 
