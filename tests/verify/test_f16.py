@@ -374,14 +374,15 @@ def test_the_compiled_model_is_the_python_forces_bit_for_bit() -> None:
     case = f16_check_case("13.4")
     flight = case.flight()
     trajectory = flight.run(24.0, 1.0, engine="python")
+    law = flight.as_flown(trajectory).forces.controller  # the track placed at the step, as flown
     model = compiled_model(flight)
     for i in (0, 5, 19, 20, 21, 24):
         t, state = float(trajectory.t[i]), trajectory.state_at(i)
         start, end = next(g for g in flight.segments(24.0) if g[0] <= t < g[1] or t == g[1] == 24.0)
         s = np.array([*state.position, *state.velocity, *state.orientation, *state.angular_velocity])
         out = np.zeros(24)
-        model(t, s, parameters(flight, start, end), out)
-        forces = flight.forces.with_controller(flight.forces.controller.during(start, end))
+        model(t, s, parameters(flight, start, end, law), out)
+        forces = flight.forces.with_controller(law.during(start, end))
         loads = forces(t, state)
         assert out[0:3].tolist() == list(loads.force) and out[3:6].tolist() == list(loads.moment), t
         assert out[6:9].tolist() == list(case.earth.gravity.acceleration(state.position))

@@ -32,6 +32,7 @@ the CG.
 from __future__ import annotations
 
 import bisect
+import copy
 import itertools
 import math
 from dataclasses import dataclass
@@ -316,6 +317,38 @@ class F16Flight(EciFlight):
         bounds = [0.0, *cuts, duration]
         return tuple(itertools.pairwise(bounds))
 
+    def placed_controller(self, controller: Any, t: float, position: Any,
+                          placed: list[float] | None = None) -> tuple[Any, list[float] | None]:  # fmt: skip
+        """``controller`` as flown from the segment boundary ``t`` (s) on, the aircraft at ECI
+        ``position`` (m) there, and the placement so far (``placed``, or ``[t, latitude_deg,
+        longitude_deg]`` of a line placed now): ``controller.placed(t, latitude_deg, longitude_deg)``
+        (a course line placed at its engagement, :class:`~rigidmotion.verify.autopilot.CourseLine`)
+        for a controller that has it, with the geodetic position :meth:`F16Forces.condition`
+        computes. Both engines call this at their segment boundaries and at the end (a sample at the
+        engagement), so they place the line alike; the run's ``metadata["course_line_placed"]``."""
+        place = getattr(controller, "placed", None)
+        if place is None:
+            return controller, placed
+        r_ecef = eci_to_ecef(_vector(position), t, self.earth.rotation_rate)
+        latitude, longitude, _ = self.earth.geodetic(r_ecef)
+        moved = place(t, math.degrees(latitude), math.degrees(longitude))
+        if moved is controller:
+            return controller, placed
+        return moved, [t, moved.course_line.latitude_deg, moved.course_line.longitude_deg]
+
+    def as_flown(self, trajectory: Trajectory) -> F16Flight:
+        """This flight with the controller it had at the end of ``trajectory`` (the course line
+        placed where :meth:`run` placed it, ``metadata["course_line_placed"]`` = ``[t, latitude,
+        longitude]``, deg), for loads recomputed from the samples (:func:`~.columns.study_columns`)."""
+        placed = trajectory.metadata.get("course_line_placed")
+        if placed is None:
+            return self
+        t, latitude, longitude = placed
+        controller = self.forces.controller.placed(t, latitude, longitude)  # type: ignore[attr-defined]
+        flown = copy.copy(self)
+        flown.forces = self.forces.with_controller(controller)  # type: ignore[attr-defined]
+        return flown
+
     def run(self, duration: float, sample_interval: float = 0.1, *, engine: str = "auto") -> Trajectory:
         """Fly for ``duration`` s from t = 0, recording every ``sample_interval`` s (and at the end).
 
@@ -334,7 +367,11 @@ class F16Flight(EciFlight):
         so a command step falls on a step boundary and no Runge-Kutta stage of the steps
         before it sees the new command, nor any stage after it the old one (the recorded
         samples use the controller itself, whose steps are right-continuous: at a command
-        time the loads are the new command's, as the published simulators print them).
+        time the loads are the new command's, as the published simulators print them). A
+        controller with ``during`` is flown so even in one segment (a flight ending at a command
+        time sees no new command), as on the compiled engine. At each boundary (and at the end)
+        :meth:`placed_controller` places a course line due there from the state reached (13.4);
+        ``metadata["course_line_placed"]`` says where, for :meth:`as_flown`.
         """
         def plan() -> Any:  # called only where numba can run
             from .compiled_f16 import compiled_plan
@@ -348,12 +385,13 @@ class F16Flight(EciFlight):
             return run_compiled(self, duration, sample_interval, plan=compiled, reason=choice.reason)
         duration, times = run_times(duration, sample_interval)
         segments = self.segments(duration)
-        if len(segments) == 1:
+        controller = self.forces.controller
+        if len(segments) == 1 and not hasattr(controller, "during"):
             return Simulation(self.body(), duration, output_times=times, record_steps=False, engine="python",
                               metadata={"engine_reason": choice.reason}).run()  # fmt: skip
-        controller = self.forces.controller
-        state, t_all, rows = self.initial_state(), [], []
+        state, t_all, rows, placed = self.initial_state(), [], [], None
         for start, end in segments:
+            controller, placed = self.placed_controller(controller, start, state.position, placed)
             forces = self.forces.with_controller(controller.during(start, end))  # type: ignore[attr-defined]
             body = RigidBody(state, forces, self.vehicle.inertia, method=self.method, t0=start,
                              gravity=self.earth.gravity, **self.options)  # fmt: skip
@@ -366,9 +404,16 @@ class F16Flight(EciFlight):
             if abs(body.time - end) > 1e-9 * max(1.0, end):
                 raise InvalidValueError(f"the segment to t = {end!r} s ended at t = {body.time!r} s")
             state = body.state
+        _, placed = self.placed_controller(controller, duration, state.position, placed)  # a sample there
         metadata = {"engine": "python", "engine_reason": choice.reason,
                     "segments": [list(s) for s in segments]}  # fmt: skip
+        if placed is not None:
+            metadata["course_line_placed"] = placed
         return Trajectory.from_states(t_all, rows, metadata=metadata)
+
+
+def _vector(position: Any) -> Vector:
+    return position if isinstance(position, Vector) else Vector(*(float(x) for x in position))
 
 
 def is_sample_time(t: float, times: list[float]) -> bool:

@@ -17,7 +17,8 @@ the integrator: a continuous-time feedback law, the DAVE-ML model read by
   (geodetic latitude and longitude, longitude in (-180, 180]);
 * for ``F16_control.dml`` with a :class:`CourseLine`, the lateral deviation ``latOffset``
   (ft, + right of the desired track): the distance right of the line of constant course
-  through a reference point, minus the line's offset (a :class:`Step` in check-case 13.4).
+  through a reference point, minus the line's offset (a :class:`Step` in check-case 13.4,
+  whose reference point is the aircraft's position at the step: ``placed_at_engagement``).
 
 The outputs ``el``, ``ail``, ``rdr`` (deg) and ``PWR`` (%) are the
 :class:`~rigidmotion.verify.aircraft.F16Controls`, with the limits the file declares.
@@ -45,7 +46,7 @@ from ..daveml.model import DaveModel
 from ..earth.constants import FT
 from ..earth.models import EarthModel
 from ..earth.navigation import rhumb_line_offset
-from ..errors import InvalidTypeError, UnknownNameError
+from ..errors import InvalidTypeError, InvalidValueError, UnknownNameError
 from .aircraft import F16Condition, F16Controls
 
 __all__ = ["FEEDBACK_INPUTS", "NAVIGATION_INPUTS", "CourseLine", "F16ControlLaw", "Step"]
@@ -109,6 +110,16 @@ class CourseLine:
     1e-7 deg/s), so their deviation signal was zero before the step, where the distance from
     the line would already have banked the aircraft by a tenth of a degree (the trim's
     Coriolis drift, about a foot).
+
+    ``placed_at_engagement`` (check-case 13.4): the reference point is the aircraft's
+    position at ``engaged_at``, not ``(latitude_deg, longitude_deg)``, so the deviation at
+    the step is exactly ``-offset_ft``: the package README's 13.4 run, whose
+    ``lateralDeviationError`` "is driven by the step (initially in the amount -2,000 ft ...)",
+    and the published data, which fit a track 2,000 ft right of the aircraft's position at
+    20 s and not of the line through the start point (2.56 ft apart then: the trim's drift;
+    ``docs/verification.md``). The flight places the line at that segment boundary
+    (:meth:`F16ControlLaw.placed`); an unplaced line refuses to give a deviation after
+    ``engaged_at`` rather than use the wrong reference.
     """
 
     earth: EarthModel
@@ -117,9 +128,15 @@ class CourseLine:
     course_deg: float
     offset_ft: float | Step = 0.0
     engaged_at: float | None = None
+    placed_at_engagement: bool = False
     _radii: tuple[float, float] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        if self.placed_at_engagement and (self.engaged_at is None or not self.engaged_at > 0.0):
+            raise InvalidValueError(
+                f"a course line placed at engagement needs engaged_at > 0 s, got {self.engaged_at!r} "
+                "(to start on the line at t = 0, give the start point as the reference point)"
+            )
         lat = math.radians(self.latitude_deg)
         a, f = self.earth.ellipsoid.semi_major_axis, self.earth.ellipsoid.flattening  # type: ignore[attr-defined]
         e2 = f * (2.0 - f)
@@ -130,10 +147,21 @@ class CourseLine:
         """``latOffset``: ft right of the (offset) desired track, at time ``t``."""
         if self.engaged_at is not None and t < self.engaged_at:
             return 0.0
+        if self.placed_at_engagement:
+            raise InvalidValueError(
+                f"the course line engaged at t = {self.engaged_at!r} s has not been placed at the "
+                "aircraft's position there (F16ControlLaw.placed, done by F16Flight.run)"
+            )
         m, n = self._radii
         right = rhumb_line_offset(latitude_deg, longitude_deg, self.latitude_deg, self.longitude_deg, m, n,
                                   math.radians(self.course_deg)) / FT  # fmt: skip
         return right - _value(self.offset_ft, t)
+
+    def through(self, latitude_deg: float, longitude_deg: float) -> CourseLine:
+        """This line through the reference point ``(latitude_deg, longitude_deg)`` (deg), placed."""
+        return replace(self, latitude_deg=finite_float(latitude_deg, "latitude_deg"),
+                       longitude_deg=finite_float(longitude_deg, "longitude_deg"),
+                       placed_at_engagement=False)  # fmt: skip
 
     @property
     def radii(self) -> tuple[float, float]:
@@ -149,6 +177,8 @@ class CourseLine:
         """This line with the offset and engagement it has inside ``(start, end)``, held constant."""
         mid = 0.5 * (start + end)
         engaged = self.engaged_at is None or mid >= self.engaged_at
+        if engaged and self.placed_at_engagement:
+            self.deviation_ft(mid, self.latitude_deg, self.longitude_deg)  # raises: not placed
         return replace(self, offset_ft=_value(self.offset_ft, mid), engaged_at=None if engaged else math.inf)
 
 
@@ -247,6 +277,19 @@ class F16ControlLaw:
         law = copy.copy(self)
         law.commands = {name: _value(command, mid) for name, command in self.commands.items()}
         law.course_line = None if self.course_line is None else self.course_line.during(start, end)
+        return law
+
+    def placed(self, t: float, latitude_deg: float, longitude_deg: float) -> F16ControlLaw:
+        """This law with its course line placed at the aircraft's position (deg) at ``t`` (s).
+
+        The line moves only when it is :attr:`CourseLine.placed_at_engagement` and ``t`` is its
+        ``engaged_at`` (a segment boundary of the flight); otherwise the law is returned as is.
+        """
+        line = self.course_line
+        if line is None or not line.placed_at_engagement or t != line.engaged_at:
+            return self
+        law = copy.copy(self)
+        law.course_line = line.through(latitude_deg, longitude_deg)
         return law
 
     def inputs(self, t: float, k: F16Condition) -> dict[str, float]:

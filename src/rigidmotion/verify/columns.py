@@ -129,6 +129,7 @@ def study_columns(flight: EciFlight, trajectory: Any) -> dict[str, np.ndarray]:
     Returns a dict from the names of :data:`STUDY_COLUMNS` (in that order) to float64
     arrays, one value per sample.
     """
+    flight = flight.as_flown(trajectory)  # the controller it flew (a course line placed in flight)
     rows = [_row(flight, float(t), trajectory.state_at(i)) for i, t in enumerate(trajectory.t)]
     table = np.array(rows, dtype=np.float64).reshape(len(rows), len(STUDY_COLUMNS))
     return {name: table[:, j].copy() for j, name in enumerate(STUDY_COLUMNS)}

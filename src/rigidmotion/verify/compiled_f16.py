@@ -224,10 +224,12 @@ def compiled_plan(flight: F16Flight) -> Any:
     return compiled_model(flight)
 
 
-def parameters(flight: F16Flight, start: float, end: float) -> np.ndarray:
-    """The parameter vector of ``flight``'s model for the segment ``(start, end)``."""
+def parameters(flight: F16Flight, start: float, end: float, law: F16ControlLaw | None = None) -> np.ndarray:
+    """The parameter vector of ``flight``'s model for the segment ``(start, end)``, flown by
+    ``law`` (default the flight's; :func:`run_compiled` gives it placed,
+    :meth:`F16Flight.placed_controller`)."""
     earth, ellipsoid, gravity = _earth(flight)
-    law = _law(flight).during(start, end)
+    law = (_law(flight) if law is None else law).during(start, end)
     f16 = flight.forces.f16
     m = f16.mass_properties(flight.forces.cg_pct_mac)
     t = flight.vehicle.inertia.tensor_tuple
@@ -270,10 +272,12 @@ def run_compiled(flight: F16Flight, duration: float, sample_interval: float = 0.
     state = np.array([*s.position, *s.velocity, *s.orientation, *s.angular_velocity], dtype=np.float64)
     t_all: list[float] = []
     rows: list[np.ndarray] = []
+    law, placed = _law(flight), None
     for start, end in flight.segments(duration):
+        law, placed = flight.placed_controller(law, start, state[0:3], placed)
         inside = [t for t in times if start < t < end]
         try:
-            result = simulate_compiled(model, state, parameters(flight, start, end), end, t0=start,
+            result = simulate_compiled(model, state, parameters(flight, start, end, law), end, t0=start,
                                        method="RK4", dt=flight.options["first_step"],
                                        output_times=inside or None, record_steps=False)  # fmt: skip
         except ModelFaultError as exc:
@@ -285,7 +289,10 @@ def run_compiled(flight: F16Flight, duration: float, sample_interval: float = 0.
                 t_all.append(t)
                 rows.append(row)
         state = result.states[-1].copy()
+    _, placed = flight.placed_controller(law, duration, state[0:3], placed)  # a sample at the step
     s = np.array(rows)
     segments = [list(x) for x in flight.segments(duration)]
     metadata = {"engine": "compiled", "engine_reason": reason, "segments": segments}
+    if placed is not None:
+        metadata["course_line_placed"] = placed
     return Trajectory(t_all, s[:, 0:3], s[:, 3:6], s[:, 6:10], s[:, 10:13], metadata=metadata)

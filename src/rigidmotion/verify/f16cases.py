@@ -162,7 +162,8 @@ class F16CheckCase:
         if self.track_offset_ft is not None:
             engaged = self.track_offset_ft.at if isinstance(self.track_offset_ft, Step) else None
             line = CourseLine(self.earth, self.latitude_deg, self.longitude_deg, self.course_deg,
-                              self.track_offset_ft, engaged)  # fmt: skip
+                              self.track_offset_ft, engaged,
+                              placed_at_engagement=engaged is not None)  # fmt: skip
         return F16ControlLaw(model, commands, line)
 
     def flight(self, damping_rates: str = "air", **options: Any) -> F16Flight:

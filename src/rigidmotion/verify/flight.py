@@ -438,6 +438,12 @@ class EciFlight:
         return RigidBody(self.initial_state(t0), self.forces, self.vehicle.inertia, method=self.method,
                          t0=t0, gravity=self.earth.gravity, **self.options)  # fmt: skip
 
+    def as_flown(self, trajectory: Trajectory) -> EciFlight:
+        """The flight as it flew ``trajectory``, for loads recomputed from its samples: this one (a
+        flight that changes its forces in flight, :class:`~rigidmotion.verify.aircraft.F16Flight`,
+        says how)."""
+        return self
+
     def run(self, duration: float, sample_interval: float = 0.1) -> Trajectory:
         """Fly for ``duration`` s from t = 0, recording every ``sample_interval`` s (and at the end).
 
