@@ -44,6 +44,12 @@ def test_profile_wind_interpolates_linearly_between_levels():
     assert wind.velocity(0.0, ORIGIN, 5000.0) == Vector(22.0, -7.0, 1.0)
 
 
+def test_profile_wind_repr_names_its_levels():
+    # repr(Environment) shows its wind: this raised AttributeError (a field that no longer exists)
+    wind = ProfileWind([0.0, 100.0, 1000.0], [(0, 0, 0), (4, 2, 0), (22, -7, 1)])
+    assert repr(wind) == "ProfileWind(<3 levels from 0.0 to 1000.0 m>, outside='clamp')"
+
+
 def test_profile_wind_strict_policy_and_bad_tables():
     strict = ProfileWind([0.0, 10.0], [(0, 0, 0), (1, 0, 0)], outside="raise")
     with pytest.raises(TableError, match=r"x = 11.0 is outside the table range \[0.0, 10.0\]"):

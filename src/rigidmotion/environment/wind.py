@@ -127,7 +127,7 @@ class ProfileWind(WindModel):
 
     def __repr__(self) -> str:
         lo, hi = self._table.bounds
-        levels = f"{len(self._winds)} levels from {lo!r} to {hi!r} m"
+        levels = f"{len(self._columns[0])} levels from {lo!r} to {hi!r} m"
         return f"ProfileWind(<{levels}>, outside={self._table.outside!r})"
 
 
