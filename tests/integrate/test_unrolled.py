@@ -116,7 +116,7 @@ def test_generated_source_follows_the_tableau():
     assert source.count("fun(") == 4
     assert "fun(t + 0.5 * h, (y0 + p0 * k1_0," in source  # stage 3 reads stage 2 only
     midpoint = float_step_source(get_tableau("RK2Midpoint"), 1)
-    assert "+ sum(r0)" in midpoint  # stage 1 has weight 0: its values are checked apart
+    assert "+ sum((k0_0,))" in midpoint  # stage 1 has weight 0: its values are checked apart
 
 
 def test_fsal_reuses_the_last_stage():
@@ -222,6 +222,42 @@ def test_bad_values_are_library_errors():
     integ = Integrator(lambda t, y: -y, 0.0, [1.0], method="RK4", float_fun=raising)
     with pytest.raises(TypeError, match="the model's own error"):  # not converted
         integ.step(0.1)
+
+
+def test_a_fun_that_reuses_its_list_leaves_the_stored_stages_intact():
+    """The stored stages (dense output) are the values, not the list fun returned: a fun that fills and
+    returns one buffer of its own gave the dense output its last call's values (0.965279 for
+    cos 0.25 = 0.968912, silently). Both paths interpolate the same stages; their states agree to the
+    module's per-step bound, 4 m eps S with m = 5 and S <= 2 here (|y| <= 1, |h k| <= 0.2) over 3
+    steps: 3 * 4 * 5 * 2 * eps < 3e-14, and the interpolant's weights are below 1 in sum."""
+    buffer = [0.0, 0.0]
+
+    def oscillator(t, y):  # y'' = -y into one list, returned every call
+        buffer[0], buffer[1] = y[1], -y[0]
+        return buffer
+
+    floats = Integrator(lambda t, y: np.array([y[1], -y[0]]), 0.0, [1.0, 0.0], method="RK4",
+                        float_fun=oscillator)  # fmt: skip
+    rows = Integrator(lambda t, y: np.array([y[1], -y[0]]), 0.0, [1.0, 0.0], method="RK4")
+    for _ in range(3):
+        floats.advance(0.1)
+        rows.step(0.1)
+    assert floats.float_steps
+    assert abs(floats.dense_output()(0.25)[0] - rows.dense_output()(0.25)[0]) <= 3e-14
+    assert abs(floats.dense_output()(0.25)[0] - math.cos(0.25)) < 1e-5  # RK4's dense output, h = 0.1
+
+
+def test_a_bad_value_after_the_first_step_is_a_library_error():
+    calls = []
+
+    def turns_complex(t, y):
+        calls.append(t)
+        return (complex(-y[0], 0.0),) if len(calls) > 4 else (-y[0],)
+
+    integ = Integrator(lambda t, y: -y, 0.0, [1.0], method="RK4", float_fun=turns_complex)
+    integ.advance(0.1)  # 4 calls of floats: checked once
+    with pytest.raises(CallbackError, match="must return 1 Python floats, got a complex"):
+        integ.advance(0.1)
 
 
 def test_non_finite_stages_are_named():

@@ -95,10 +95,13 @@ def float_step_source(tableau: ButcherTableau, n: int) -> str:
         lines.append(f"    {_names(f'k{i}_', n)} = r{i}")  # also checks the length of every stage
     if not tableau.fsal:
         lines.append(f"    new = [{', '.join(combination(b))}]")
+    # The stages are returned as tuples of the unpacked locals, not the objects fun returned: a fun
+    # that fills and returns one list of its own would otherwise leave every stored stage (dense
+    # output, the FSAL derivative) holding its last call's values.
+    stage_tuples = [f"({_names(f'k{i}_', n)})" for i in range(s)]
     unweighted = [i for i in range(s) if b[i] == 0.0]
-    total = "sum(new)" + "".join(f" + sum(r{i})" for i in unweighted)
-    stages = ", ".join(f"r{i}" for i in range(s))
-    lines.append(f"    return new, ({stages},), {total}")
+    total = "sum(new)" + "".join(f" + sum({stage_tuples[i]})" for i in unweighted)
+    lines.append(f"    return new, ({', '.join(stage_tuples)},), {total}")
     return "\n".join(lines) + "\n"
 
 
@@ -254,7 +257,7 @@ class FloatPath:
                 raise error from exc
             raise
         self._nfev += floats.evaluations if f is None else floats.evaluations - 1
-        if not floats.checked:
+        if not floats.checked or type(total) is not float:  # a later complex or NumPy value: not a float sum
             floats.check_values(stages, t, h)
         if total - total != 0.0:  # inf or nan: name the stage and components (else an overflowing sum)
             buf = self._bufs[self._which]
@@ -263,7 +266,7 @@ class FloatPath:
             self._check_finite(t, h, self._which, np.array(y_new, dtype=np.float64))
         floats.last = (y, stages, t, t_new, h)
         floats.y = y_new
-        floats.f = stages[-1] if floats.fsal else None
+        floats.f = list(stages[-1]) if floats.fsal else None  # a list, as begin_step is documented to get
         self._t = t_new
         self._n_accepted += 1
         return _new(StepInfo, (t, t_new, h, math.nan, self._h_next, 0))
