@@ -160,3 +160,22 @@ def test_two_threads_writing_one_engine_file_do_not_collide(
     assert errors == []
     assert (tmp_path / "rm_engine_test.py").read_text() == text
     assert not list(tmp_path.glob(".rm_engine_test*"))  # no temporary left behind
+
+
+def test_the_per_function_key_follows_an_edit_and_reload(user_modules: tuple[Path, str, str]) -> None:
+    """The key numba's per-function cache entries carry (``_jit._module_key``, memoized per process)
+    is computed again after an edit and ``importlib.reload``: the reload keeps the module's names,
+    and the old memo (keyed on the namespace's size alone) kept the old key, so numba would load
+    the old machine code (review finding)."""
+    from rigidmotion.compiled import _jit
+
+    folder, model, helpers = user_modules
+    before = _jit._module_key(model)
+    helper_file = folder / f"{helpers}.py"
+    helper_file.write_text(HELPER.format(factor="3.0"))  # the same size as "2.0": the mtime tells
+    stat = helper_file.stat()
+    os.utime(helper_file, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))
+    importlib.reload(sys.modules[helpers])
+    importlib.reload(sys.modules[model])
+    assert _jit._module_key(model) != before
+    assert _jit._module_key(model) == _jit.source_key("", _jit.source_modules(model))

@@ -172,3 +172,15 @@ def test_a_loaded_engine_that_covers_a_run_is_reused() -> None:
     assert make_engine(standard_model, False, needs=Features(False, False, False), progress=False) is loaded
     assert make_engine(standard_model, False, needs=Features(True, True, False), progress=False) is loaded
     forget_engines()
+
+
+@pytest.mark.parametrize("needs", [("a", "e", True), (True, False), 3, None])
+def test_needs_that_is_not_three_bools_is_a_library_error(needs) -> None:
+    # Before, a truthy non-bool was stored as an engine key, and every later make_engine call for
+    # the model failed in sum(features) with a raw TypeError; a wrong length raised one at once.
+    from rigidmotion.compiled.engine import make_engine
+    from rigidmotion.compiled.models import standard_model
+    from rigidmotion.errors import InvalidTypeError
+
+    with pytest.raises(InvalidTypeError, match="needs must be a Features record or 3 bools"):
+        make_engine(standard_model, True, progress=False, needs=needs)

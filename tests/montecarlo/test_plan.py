@@ -226,9 +226,18 @@ def test_a_targets_bounds_are_the_schemas() -> None:
     from rigidmotion.scenario.validate import range_problem
 
     keys = [Key("number", above=0.0), Key("number", minimum=-1.0, maximum=2.0), Key("number")]
-    for key in keys:
+    values = (-1.0, -0.5, 0.0, 5e-324, 1.0, 2.0, 2.0000000000000004, float("nan"))
+    # Expected verdicts written out (within is range_problem itself, so comparing the two could not
+    # fail): above 0 exclusive; [-1, 2] inclusive; NaN fails every bound; no bounds, nothing fails
+    # (a non-finite draw takes the full path before any bound is asked).
+    expected = [
+        (False, False, False, True, True, True, True, False),
+        (True, True, True, True, True, True, False, False),
+        (True, True, True, True, True, True, True, True),
+    ]
+    for key, verdicts in zip(keys, expected, strict=True):
         target = Target(path="p", nominal=1.0, key=key, copies=())
-        for value in (-1.0, -0.5, 0.0, 5e-324, 1.0, 2.0, 2.0000000000000004, float("nan")):
-            assert target.within(value) is (range_problem(value, key) == "")
+        assert tuple(target.within(value) for value in values) == verdicts, key
+        assert all((range_problem(v, key) == "") is ok for v, ok in zip(values, verdicts, strict=True))
     assert not Target(path="p", nominal=1.0, key=keys[0], copies=()).within(0.0)  # above is exclusive
     assert Target(path="p", nominal=1.0, key=keys[1], copies=()).within(2.0)  # maximum is inclusive

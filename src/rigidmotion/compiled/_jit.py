@@ -20,6 +20,7 @@ import contextvars
 import hashlib
 import inspect
 import math
+import os
 import sys
 import sysconfig
 from collections.abc import Iterable, Iterator
@@ -431,19 +432,37 @@ def source_key(text: str, modules: Iterable[str]) -> str:
     return digest.hexdigest()
 
 
-# module name -> (size of its namespace when hashed, digest of source_modules(module))
-_MODULE_KEYS: dict[str, tuple[int, str]] = {}
+# module name -> (size of its namespace, stamps of the files hashed, the modules, their digest)
+_MODULE_KEYS: dict[str, tuple[int, tuple[Any, ...], set[str], str]] = {}
+
+
+def _stamps(modules: Iterable[str]) -> tuple[Any, ...]:
+    """``(name, file, mtime_ns, size)`` of each module's source file: what an edit changes."""
+    stamps = []
+    for name in sorted(modules):
+        path = getattr(sys.modules.get(name), "__file__", None)
+        try:
+            stat = os.stat(path) if path is not None else None
+        except OSError:
+            stat = None
+        stamps.append((name, path, None if stat is None else (stat.st_mtime_ns, stat.st_size)))
+    return tuple(stamps)
 
 
 def _module_key(name: str) -> str:
-    """:func:`source_key` of :func:`source_modules` of module ``name``, once per process (again
-    if its namespace has grown since, as while the module is still being imported)."""
+    """:func:`source_key` of :func:`source_modules` of module ``name``, memoized per process:
+    computed again when the module's namespace has changed size (as while it is still being
+    imported) or a file of its closure has a new modification time or size (an edit followed
+    by ``importlib.reload``, which keeps the names: the old digest would let numba load the old
+    machine code)."""
     size = len(vars(sys.modules[name])) if name in sys.modules else -1
     known = _MODULE_KEYS.get(name)
-    if known is None or known[0] != size:
-        known = size, source_key("", source_modules(name))
+    if known is None or known[0] != size or _stamps(known[2]) != known[1]:
+        modules = source_modules(name)
+        stamps = _stamps(modules)
+        known = size, stamps, modules, source_key("", modules)
         _MODULE_KEYS[name] = known
-    return known[1]
+    return known[3]
 
 
 if HAVE_NUMBA:

@@ -34,6 +34,7 @@ import glob
 import importlib.util
 import os
 import sys
+import threading
 import uuid
 from pathlib import Path
 from types import ModuleType
@@ -70,6 +71,7 @@ ENTRY_POINTS = ("integrate", "integrate_batch", "integrate_lanes")
 _ENGINES: dict[tuple[Any, Any, bool, Features], ModuleType] = {}
 # (model, probes, six_dof, needs, entry) -> the engine chosen for it (announced or known compiled).
 _CHOSEN: dict[tuple[Any, Any, bool, Features, str], ModuleType] = {}
+_LOCK = threading.RLock()  # guards _ENGINES, _CHOSEN and the import of an engine module
 # What the first-compile message quotes: the CPU time of cold compiles that
 # benchmarks/bench_compiled.py --start-only measured (docs/compiled.md: 14.7-19.9 s for the standard
 # model's fixed-step engines, 52.2 s for its engine of every feature, 66.9 s for the built-in
@@ -171,7 +173,7 @@ def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool
     one line says so on standard error unless ``progress=False``.
     """
     if type(needs) is not Features:
-        needs = Features(*needs)
+        needs = _features(needs)
     chosen = (model, probes, bool(six_dof), needs, entry)
     engine = _CHOSEN.get(chosen)
     if engine is not None:
@@ -179,22 +181,34 @@ def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool
     if entry not in ENTRY_POINTS:
         names = ", ".join(repr(name) for name in ENTRY_POINTS)
         raise InvalidValueError(f"entry must be one of {names}, got {entry!r}")
-    loaded = [(sum(features), features) for (m, pr, six, features) in _ENGINES
-              if (m, pr, six) == chosen[:3] and features.covers(needs)]  # fmt: skip
-    features = min(loaded)[1] if loaded else needs
-    memo = (model, probes, bool(six_dof), features)
-    engine = _ENGINES.get(memo)
-    if engine is None:
-        engine = _load(model, six_dof, probes, features)
-        _ENGINES[memo] = engine
-    dispatcher = getattr(engine, entry)
-    if progress and not dispatcher.overloads and not _on_disk(dispatcher, engine.__name__, cache_folder()):
-        label = getattr(model, "__name__", repr(model))
-        print(f"compiling the compiled engine for {label} once (numba: {_COMPILE_MEASURED}; several "
-              f"minutes of wall time when the cores are shared; cached in {cache_folder()} for next time)",
-              file=sys.stderr)  # fmt: skip
-    _CHOSEN[chosen] = engine
+    with _LOCK:  # threads: one writer of the memo dicts, and no thread sees a half-imported engine
+        loaded = [(sum(features), features) for (m, pr, six, features) in _ENGINES
+                  if (m, pr, six) == chosen[:3] and features.covers(needs)]  # fmt: skip
+        features = min(loaded)[1] if loaded else needs
+        memo = (model, probes, bool(six_dof), features)
+        engine = _ENGINES.get(memo)
+        if engine is None:
+            engine = _load(model, six_dof, probes, features)
+            _ENGINES[memo] = engine
+        dispatcher = getattr(engine, entry)
+        folder = cache_folder()
+        if progress and not dispatcher.overloads and not _on_disk(dispatcher, engine.__name__, folder):
+            label = getattr(model, "__name__", repr(model))
+            print(f"compiling the compiled engine for {label} once (numba: {_COMPILE_MEASURED}; several "
+                  f"minutes of wall time when the cores are shared; cached in {folder} for next time)",
+                  file=sys.stderr)  # fmt: skip
+        _CHOSEN[chosen] = engine
     return engine
+
+
+def _features(needs: Any) -> Features:
+    """``needs`` as a :class:`Features` record: three bools (adaptive, events, output_times)."""
+    values = tuple(needs) if isinstance(needs, (tuple, list)) else None
+    if values is None or len(values) != len(Features._fields) or any(type(v) is not bool for v in values):
+        fields = Features._fields
+        raise InvalidTypeError(f"needs must be a Features record or {len(fields)} bools {fields}, "
+                               f"got {needs!r}")  # fmt: skip
+    return Features(*values)
 
 
 def _load(model: Any, six_dof: bool, probes: Any, features: Features) -> ModuleType:
@@ -208,8 +222,12 @@ def _load(model: Any, six_dof: bool, probes: Any, features: Features) -> ModuleT
     spec = importlib.util.spec_from_file_location(stem, path)
     engine = importlib.util.module_from_spec(spec)
     sys.modules[stem] = engine
-    with engine_module(stem, ENTRY_POINTS):  # the loop's other functions get no Python entry wrappers
-        spec.loader.exec_module(engine)
+    try:
+        with engine_module(stem, ENTRY_POINTS):  # the loop's other functions get no Python entry wrappers
+            spec.loader.exec_module(engine)
+    except BaseException:
+        sys.modules.pop(stem, None)  # not a half-built module for the next call
+        raise
     return engine
 
 
