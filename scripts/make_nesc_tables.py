@@ -38,6 +38,9 @@ explained in ``data/README.md``:
   11, the same flight without them; linear between its 0.1-s samples) moved by
   +-:data:`COMMAND_TIME_TOLERANCE`: the sample plus ``0.005 s x`` its forward and backward
   slope; for the attitude and the vectors the largest angle or distance over those ends. The
+  tube starts at the case's first command step (:func:`first_command_time`): before it there
+  is no step to be early or late for, and the autopilot's engagement at t = 0 is judged on the
+  spread alone (``sim_02``'s engagement transient would otherwise widen t = 0 by its slope). The
   ends are rounded outward to :data:`TUBE_DIGITS` significant digits;
 * a published value that is not the quantity the column names is converted to it where the
   conversion is exact (:data:`CONVERSIONS`: ``sim_02``'s F-16 moments, printed about the
@@ -65,7 +68,9 @@ from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
 from pathlib import Path
 
 from rigidmotion.quaternion import Quaternion
+from rigidmotion.verify.autopilot import Step
 from rigidmotion.verify.columns import STUDY_COLUMNS
+from rigidmotion.verify.f16cases import f16_check_case
 
 CASES = ("1", "2", "3", "4", "5", "6", "7", "8", "9", "10", "11", "13.1", "13.2", "13.3", "13.4")
 GRID_STEP = 1.0  # s; the tabulated times are the multiples of it (see the module notes)
@@ -255,6 +260,17 @@ def published_value(case: str, simulator: str, columns: dict[str, list[float]], 
     return None
 
 
+def first_command_time(case: str) -> float:
+    """The time of the first command step of F-16 check-case ``case`` (its :class:`Step` commands,
+    track offset or airspeed step; :mod:`rigidmotion.verify.f16cases`)."""
+    flight = f16_check_case(case)
+    steps = [*flight.commands.values(), flight.track_offset_ft, flight.keas_step]
+    times = [step.at for step in steps if isinstance(step, Step)]
+    if not times:
+        raise SystemExit(f"case {case} has a time tube but no command step")
+    return min(times)
+
+
 class CaseData:
     """The published simulators of one case, sampled with the exclusions applied."""
 
@@ -264,6 +280,8 @@ class CaseData:
         self.sims = sims
         self.unperturbed = unperturbed
         """The same flight without the case's commands (:data:`UNPERTURBED`), for the time tube."""
+        self.first_command = first_command_time(case) if unperturbed is not None else math.inf
+        """The time of the case's first command step: the tube starts there (module notes)."""
         ends = sorted((columns["time"][-1] for columns in sims.values()), reverse=True)
         if len(ends) < 2:
             raise SystemExit(f"case {case}: fewer than two simulators")
@@ -299,8 +317,8 @@ class CaseData:
         ``-dt x backward slope`` and ``+dt x forward slope``; 0 (the sample) is always an end.
         """
         ends = [0.0]
-        if self.unperturbed is None:
-            return ends
+        if self.unperturbed is None or t < self.first_command - 1e-9:
+            return ends  # before the first command step the response has no step to be early or late for
 
         def response(u: float) -> float | None:
             ours, base = self.sample(simulator, quantity, u), self.unperturbed.sample(simulator, quantity, u)
@@ -483,7 +501,8 @@ def header_lines(case: str, files: list[Path]) -> list[str]:
             f"  and of its response to the commands (case {case} minus case {base}, linear between its",
             f"  {step}-s samples) moved by +-{dt} s (half a 0.01-s step: the simulators' timing of a",
             f"  command step); ends rounded outward to {TUBE_DIGITS} significant digits; attitude and",
-            "  vectors: the largest angle or distance over the ends",
+            "  vectors: the largest angle or distance over the ends; from the first command step at",
+            f"  {first_command_time(case):g} s on (before it, the samples alone)",
         ]
     lines += [f"source: {f.name} sha256={sha256(f)}" for f in files]
     for conversion in CONVERSIONS:

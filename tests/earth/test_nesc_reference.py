@@ -274,7 +274,7 @@ def test_the_exclusions_rest_on_the_published_evidence():
     ("13.1", "bodyAngularRateWrtEi_deg_s_Pitch", 5.0),  # the altitude step: a kink at 5 s
     ("13.1", "aero_bodyForce_lbf_Z", 7.0),
     ("13.3", "aero_bodyMoment_ftlbf_N", 16.0),  # sim_02's moment moved to the CG is in the tube
-    ("13.4", "trueAirspeed_nmi_h", 0.0),  # sim_04's derived airspeed; no sample before t = 0
+    ("13.4", "trueAirspeed_nmi_h", 20.0),  # sim_04's derived airspeed, at the lateral step
 ])  # fmt: skip
 def test_the_time_tube_is_the_response_moved_by_half_a_step(case, quantity, t):
     # Recomputed from the published rows: each simulator's sample plus the response to the
@@ -309,6 +309,30 @@ def test_the_time_tube_is_the_response_moved_by_half_a_step(case, quantity, t):
     assert min(lows) - 1e-11 * abs(min(lows)) <= band.minimum <= min(lows)
     assert max(highs) <= band.maximum <= max(highs) + 1e-11 * abs(max(highs))
     assert band.spread > load_nesc_reference(case).value(quantity, t).spread
+
+
+# The first command step of each case with a tube (verify.f16cases: the altitude and airspeed
+# steps at 5 s, the heading step at 15 s, the lateral step at 20 s).
+FIRST_STEP = {"13.1": 5.0, "13.2": 5.0, "13.3": 15.0, "13.4": 20.0}
+
+
+@pytest.mark.parametrize("case", sorted(FIRST_STEP))
+def test_the_time_tube_starts_at_the_first_command_step(case):
+    # Before the step there is nothing to be early or late for: the tube is the samples' band
+    # (min and max). It used to start at t = 0, where sim_02's engagement transient widened the
+    # rolling moment's band from 0.1 to 656 ft lbf, so that no t = 0 load could fail.
+    reference = load_nesc_reference(case)
+    for t in (0.0, 1.0, FIRST_STEP[case] - 1.0):  # the tables are on a 1-s grid
+        for quantity in ("aero_bodyMoment_ftlbf_L", "aero_bodyMoment_ftlbf_N", "trueAirspeed_nmi_h"):
+            band, plain = reference.value(TUBE + quantity, t), reference.value(quantity, t)
+            # the table rounds the tube's ends outward to 12 significant digits
+            low, high = plain.minimum, plain.maximum
+            assert low - 1e-11 * abs(low) <= band.minimum <= low, (quantity, t)
+            assert high <= band.maximum <= high + 1e-11 * abs(high), (quantity, t)
+    t = FIRST_STEP[case] + 1.0
+    after = [reference.value(TUBE + q, t).spread > reference.value(q, t).spread
+             for q in ("aero_bodyMoment_ftlbf_L", "aero_bodyMoment_ftlbf_N", "trueAirspeed_nmi_h")]
+    assert any(after)  # and after it the tube is wider somewhere
 
 
 @pytest.mark.parametrize("case", CASES)
