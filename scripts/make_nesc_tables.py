@@ -314,9 +314,11 @@ class CaseData:
 
         The response to the commands is the case minus its unperturbed flight; its
         piecewise-linear interpolant moved by +-:data:`COMMAND_TIME_TOLERANCE` gives the ends
-        ``-dt x backward slope`` and ``+dt x forward slope``; 0 (the sample) is always an end.
+        ``-dt x backward slope`` and ``+dt x forward slope``: always ``[0, forward, backward]``
+        (0 is the sample itself), a direction without a neighbouring sample giving 0, so that
+        scalars, vectors and the attitude use the same ends.
         """
-        ends = [0.0]
+        ends = [0.0, 0.0, 0.0]
         if self.unperturbed is None or t < self.first_command - 1e-9:
             return ends  # before the first command step the response has no step to be early or late for
 
@@ -330,11 +332,11 @@ class CaseData:
         now = response(t)
         if now is None:
             return ends
-        for direction in (1.0, -1.0):
+        for k, direction in ((1, 1.0), (2, -1.0)):
             u = t + direction * TUBE_SAMPLE_STEP
             neighbour = response(u) if u >= 0.0 else None
             if neighbour is not None:
-                ends.append(COMMAND_TIME_TOLERANCE * (neighbour - now) / TUBE_SAMPLE_STEP)
+                ends[k] = COMMAND_TIME_TOLERANCE * (neighbour - now) / TUBE_SAMPLE_STEP
         return ends
 
     def quantities(self) -> list[str]:
@@ -416,12 +418,9 @@ def scalar_tube_rows(data: CaseData, t: float, quantities: list[str]) -> list[li
 
 def _ends(data: CaseData, simulator: str, components: tuple[str, ...], values: list[float],
           t: float) -> list[list[float]]:  # fmt: skip
-    """The simulator's sample of a vector (or Euler triple) and its tube's two time ends."""
+    """The simulator's sample of a vector (or Euler triple) and its tube's two time ends (in that order)."""
     offsets = [data.tube_offsets(simulator, c, t) for c in components]
-    ends = [list(values)]
-    if all(len(o) == 3 for o in offsets):  # the sample, then the forward and the backward end
-        ends += [[v + o[k] for v, o in zip(values, offsets, strict=True)] for k in (1, 2)]
-    return ends
+    return [[v + o[k] for v, o in zip(values, offsets, strict=True)] for k in (0, 1, 2)]
 
 
 def vector_tube_rows(data: CaseData, t: float, quantities: list[str]) -> list[list[str]]:

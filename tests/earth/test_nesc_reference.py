@@ -448,3 +448,15 @@ HEADER = "time_s,quantity,count,median,min,max,spread,simulators"
 def test_malformed_tables_are_rejected(text, message):
     with pytest.raises(TableError, match=message):
         _parse("9", "bad.csv", text)
+
+
+@pytest.mark.parametrize("case", sorted(FIRST_STEP))
+def test_vectors_have_a_tube_at_the_last_sample_as_scalars_do(case):
+    # At the last time only the backward end exists; the vectors and the attitude used to need
+    # both ends and had no tube there while the scalars had one (review finding).
+    reference = load_nesc_reference(case)
+    last = reference.times[-1]
+    for name in ("eiPositionDistanceToFarthest_ft",):  # the attitude too, but its largest angle need not grow
+        plain = reference.value(name, last).maximum
+        # wider than the outward rounding of the tube's ends (12 significant digits: < 1e-11 relative)
+        assert reference.value(TUBE + name, last).maximum > plain * (1.0 + 1e-10), name
