@@ -634,6 +634,25 @@ def _stacked(parts, width):
     return flat, starts
 
 
+@njit
+def batch_results(n):
+    """The per-body results a batch fills in: typed lists of ``n`` rows and events arrays (set by
+    each body's thread) and the ``(n, INFO_SIZE)`` info."""
+    rows, events = List(), List()
+    for _ in range(n):
+        rows.append(np.empty((0, 0)))
+        events.append(np.empty((0, 0)))
+    return rows, events, np.empty((n, INFO_SIZE))
+
+
+@njit
+def stacked_results(rows, events, info, spec):
+    """A batch's return value from :func:`batch_results` once filled (see :func:`integrate_batch`)."""
+    flat_rows, row_starts = _stacked(rows, 1 + NP + spec.n_probes)
+    flat_events, event_starts = _stacked(events, 2 + NP + spec.n_probes)
+    return flat_rows, row_starts, flat_events, event_starts, info
+
+
 @njit(parallel=True)
 def integrate_batch(states, params, spec, config, tab):
     """:func:`integrate` for every row of ``states``/``params``, in parallel over the bodies.
@@ -645,20 +664,14 @@ def integrate_batch(states, params, spec, config, tab):
     0.24 s to list 10,000 rows, and as much again to make the results).
     """
     n = states.shape[0]
-    rows, events = List(), List()
-    for _ in range(n):
-        rows.append(np.empty((0, 0)))
-        events.append(np.empty((0, 0)))
-    info = np.empty((n, INFO_SIZE))
+    rows, events, info = batch_results(n)
     for i in prange(n):
         r, e, body_info = integrate(states[i], params[i], spec, config, tab)
         rows[i] = r
         events[i] = e
         for j in range(INFO_SIZE):
             info[i, j] = body_info[j]
-    flat_rows, row_starts = _stacked(rows, 1 + NP + spec.n_probes)
-    flat_events, event_starts = _stacked(events, 2 + NP + spec.n_probes)
-    return flat_rows, row_starts, flat_events, event_starts, info
+    return stacked_results(rows, events, info, spec)
 
 
 # -- lanes: a block of bodies in lockstep (fixed-step batches) --------------------------------
@@ -843,13 +856,7 @@ def integrate_lanes(states, params, spec, config, tab, width):
     (:func:`lane_block`), the blocks in parallel over the cores. Returns what
     :func:`integrate_batch` returns, bit for bit."""
     n = states.shape[0]
-    rows, events = List(), List()
-    for _ in range(n):
-        rows.append(np.empty((0, 0)))
-        events.append(np.empty((0, 0)))
-    info = np.empty((n, INFO_SIZE))
+    rows, events, info = batch_results(n)
     for b in prange((n + width - 1) // width):
         lane_block(states, params, b * width, min(n, (b + 1) * width), spec, config, tab, rows, events, info)
-    flat_rows, row_starts = _stacked(rows, 1 + NP + spec.n_probes)
-    flat_events, event_starts = _stacked(events, 2 + NP + spec.n_probes)
-    return flat_rows, row_starts, flat_events, event_starts, info
+    return stacked_results(rows, events, info, spec)
