@@ -32,7 +32,7 @@ from ..states import (
 from ..vector import Vector
 from ._base import _Body, callback_name, check_callback_result_finite
 from .equations import SixDoFEquations, ThreeDoFEquations
-from .kernels import chart_attitude, chart_rate
+from .kernels import chart_rate
 from .layout import (
     CHART_SIZE_SIX_DOF,
     GROUPS_SIX_DOF,
@@ -65,26 +65,13 @@ class _ChartBody(_Body):
             groups += [(name, _size_of(value)) for name, value in template.variables.items()]
         chart = self._chart_of(rigid, template)
         if self._six_dof and template is None:
-            self._accelerations = equations.accelerations
+            # the fused chart rates, centred at self._q0 (re-centred in place by every step)
+            self._rhs_floats = equations.chart_rates(self._q0)  # type: ignore[method-assign]
             self._rhs = self._rhs_six_dof  # type: ignore[method-assign]
-            self._rhs_floats = self._rhs_floats_six_dof  # type: ignore[method-assign]
         else:
             self._rhs_floats = self._rhs  # type: ignore[method-assign]  (it takes any sequence of floats)
         recentre = self._recentre if self._six_dof else None
         self._init_integrator(chart, t0, method, groups, self._options, recentre)
-
-    # ------------------------------------------------------------------ copies
-    def __getstate__(self) -> dict[str, Any]:
-        """The body's attributes less the equations' ``accelerations`` function (a closure over
-        the original equations: a copy or an unpickled body rebuilds it from its own)."""
-        state = self.__dict__.copy()
-        state.pop("_accelerations", None)
-        return state
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__dict__.update(state)
-        if self._six_dof and self._variables is None:
-            self._accelerations = self._equations.accelerations
 
     # ------------------------------------------------------------------ state objects
     def _flat_rigid(self, y: list[float], q0: Any = None) -> list[float]:
@@ -138,7 +125,8 @@ class _ChartBody(_Body):
         flat = list(rigid)
         if self._six_dof:
             chart = [0.0] * CHART_SIZE_SIX_DOF
-            self._q0 = [0.0] * 4  # the chart centre, changed in place by every step's re-centring
+            if getattr(self, "_q0", None) is None:  # one list for the body's life: its fused rates read it
+                self._q0 = [0.0] * 4  # the chart centre, changed in place by every step's re-centring
             chart_from_physical(flat, chart, self._q0)
         else:
             chart = flat
@@ -148,28 +136,13 @@ class _ChartBody(_Body):
 
     # ------------------------------------------------------------------ right-hand side
     def _rhs_six_dof(self, t: float, y: np.ndarray) -> tuple[float, ...]:
-        """:meth:`_rhs_floats_six_dof` on the Integrator's array."""
-        return self._rhs_floats_six_dof(t, y.tolist())
-
-    def _rhs_floats_six_dof(self, t: float, y: Any) -> tuple[float, ...]:
-        """Fast path of :meth:`_rhs` for a 6-DoF body without extra variables, on floats.
+        """The fused chart rates (``SixDoFEquations.chart_rates``) on the Integrator's array.
 
         The same formulas on the same floats as :meth:`_rhs` (``physical_from_chart``,
-        ``SixDoFEquations.rates``, ``chart_rate``), unrolled: no intermediate lists. At
-        ``theta = 0`` (every step's first stage) the attitude is ``q0`` and the chart rate
-        is ``w`` itself, exactly (``chart_rate``'s parallel case: ``theta x w = 0``).
+        ``SixDoFEquations.rates``, ``chart_rate``) without intermediate lists; a tuple, which
+        NumPy stores faster than a list.
         """
-        rx, ry, rz, vx, vy, vz, tx, ty, tz, wx, wy, wz = y
-        qw, qx, qy, qz = self._q0
-        if tx == 0.0 and ty == 0.0 and tz == 0.0:
-            state = _new(RigidBodyState, (rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz))
-            ax, ay, az, dwx, dwy, dwz = self._accelerations(t, state, state)
-            return (vx, vy, vz, ax, ay, az, wx, wy, wz, dwx, dwy, dwz)  # a tuple: NumPy stores it faster
-        qw, qx, qy, qz = chart_attitude(qw, qx, qy, qz, tx, ty, tz)
-        state = _new(RigidBodyState, (rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz))
-        ax, ay, az, dwx, dwy, dwz = self._accelerations(t, state, state)
-        dtx, dty, dtz = chart_rate(tx, ty, tz, wx, wy, wz)
-        return (vx, vy, vz, ax, ay, az, dtx, dty, dtz, dwx, dwy, dwz)
+        return self._rhs_floats(t, y.tolist())
 
     def _rhs(self, t: float, y: Any) -> list[float]:
         """The right-hand side on the integration array (or any sequence of floats)."""

@@ -28,11 +28,14 @@ from ..errors import CallbackError, InvalidTypeError
 from ..forces import ForceMomentSystem
 from ..inertia import Inertia
 from ..inertia_rate import ZERO_RATE, InertiaRate
+from ..states import RigidBodyState
 from ..vector import Vector, as_vector
 from ._base import callback_name, check_callback_result_finite
 from .constraints import LaunchRail
 from .kernels import (
     angular_acceleration,
+    chart_attitude,
+    chart_rate,
     holding_moment,
     inverse_symmetric,
     principal_angular_acceleration,
@@ -40,7 +43,9 @@ from .kernels import (
     rotate,
 )
 
-__all__ = ["SixDoFEquations", "ThreeDoFEquations", "equations_of"]
+__all__ = ["FusedRates", "SixDoFEquations", "ThreeDoFEquations", "equations_of"]
+
+_new = tuple.__new__
 
 _ZERO6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 _ZERO3 = (0.0, 0.0, 0.0)
@@ -119,16 +124,16 @@ class SixDoFEquations:
             raise InvalidTypeError(
                 f"inertia must be an Inertia or a callable inertia(t, state), got {inertia!r}"
             )
-        self._fused = _fused_accelerations(self)
+        self._fused = FusedRates(self)
 
     def __getstate__(self) -> dict[str, Any]:
-        """The slots less ``accelerations`` (a closure: copies and unpickled objects rebuild their own)."""
+        """The slots less the fused rates (copies and unpickled objects rebuild their own)."""
         return {name: getattr(self, name) for name in self.__slots__ if name != "_fused"}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         for name, value in state.items():
             setattr(self, name, value)
-        self._fused = _fused_accelerations(self)
+        self._fused = FusedRates(self)
 
     @property
     def forces(self) -> Any:
@@ -187,20 +192,26 @@ class SixDoFEquations:
     def rates(self, t: float, s: tuple[float, ...], state: Any) -> tuple[float, ...]:
         """The 12 physical rates at flat state ``s`` (13 values); ``state`` goes to callbacks.
 
-        Order: dr/dt (3), dv/dt (3), body rates w (3), dw/dt (3).
+        Order: dr/dt (3), dv/dt (3), body rates w (3), dw/dt (3) (:meth:`FusedRates.rates`).
         """
-        ax, ay, az, dwx, dwy, dwz = self._fused(t, s, state)
-        return (s[3], s[4], s[5], ax, ay, az, s[10], s[11], s[12], dwx, dwy, dwz)
+        return self._fused.rates(t, s, state)
 
     @property
     def accelerations(self) -> Any:
         """``accelerations(t, s, state) -> (dv/dt, dw/dt)`` (6 floats) at flat state ``s`` (13 values).
 
-        ``state`` goes to the callbacks. A function built once for this body's options
-        (see :func:`_fused_accelerations`): every body's right-hand side calls it once
-        per stage, so a body keeps it rather than looking it up.
+        ``state`` goes to the callbacks (:meth:`FusedRates.accelerations`).
         """
-        return self._fused
+        return self._fused.accelerations
+
+    def chart_rates(self, centre: list[float]) -> Any:
+        """``rates(t, y)``: the 12 rates of the integration array ``y`` on the chart centred at ``centre``.
+
+        ``centre`` is the chart centre ``q0`` (a list of 4 floats the caller re-centres in
+        place); see :meth:`FusedRates.rates` without a state. A bound method (copies and
+        pickles of its owner rebuild it).
+        """
+        return FusedRates(self, centre).rates
 
 
 class ThreeDoFEquations:
@@ -285,71 +296,131 @@ class ThreeDoFEquations:
         return (s[3], s[4], s[5], ax, ay, az)
 
 
-def _fused_accelerations(equations: SixDoFEquations) -> Any:
-    """The function ``(t, s, state) -> (dv/dt, dw/dt)`` of ``equations`` (see the module docstring).
+class FusedRates:
+    """The rates of a 6-DoF body in one function, :meth:`rates`, built once for its equations' options.
 
-    Every body's right-hand side calls it once per stage, so what does not change
-    during a run is bound once, here, as closure variables: the force callback, the
-    gravity term, the rail and constant mass properties (with ``1 / m`` and, for a
-    principal tensor with ``J' = 0``, the choice of the short form of the angular
-    acceleration: :func:`~.kernels.principal_axes`). The same operations on the same
-    floats as evaluating every term per call, so the results are the same to the bit.
-    The force callback's result is checked inline (what
-    :meth:`SixDoFEquations.force_moment` checks, with its messages): a
-    ForceMomentSystem whose 9 values sum to a finite number (a sum is non-finite iff
-    an entry is, or the entries overflow; both are reported).
+    Every right-hand side of a 6-DoF body calls it once per stage, so what does not
+    change during a run is bound once, here: the force callback, the gravity term, the
+    rail and constant mass properties (with ``1 / m`` and, for a principal tensor with
+    ``J' = 0``, the choice of the short form of the angular acceleration:
+    :func:`~.kernels.principal_axes`). The same operations on the same floats as
+    evaluating every term per call, so the results are the same to the bit. The force
+    callback's result is checked inline (what :meth:`SixDoFEquations.force_moment`
+    checks, with its messages): a ForceMomentSystem whose 9 values sum to a finite
+    number (a sum is non-finite iff an entry is, or the entries overflow; both are
+    reported).
+
+    Parameters
+    ----------
+    equations : SixDoFEquations
+        The equations (callbacks and options) the rates are of.
+    centre : list of 4 floats, optional
+        The attitude chart's centre ``q0`` for :meth:`rates` without a ``state``: a
+        body's list, which its chart re-centring updates in place (read at every call).
+
+    A copied or unpickled object is rebuilt from its copied equations and centre, so it
+    calls its own callbacks.
     """
-    forces = equations._forces
-    constant = equations._constant
-    mass_properties = equations.mass_properties
-    not_a_system = equations._not_a_system
-    constraint = equations._constraint
-    gravity = equations._gravity
-    gravity_at = gravity.at if gravity.model is not None else None
-    g_constant = gravity.constant
-    short = False  # the principal short form, chosen once (constant mass properties only)
-    if constant is not None:
-        _, cg0, j0, j_inv0, j_dot0 = constant
-        inv_m0 = 1.0 / constant[0]
-        short = principal_axes(j0, j_dot0)
-        j_diagonal, j_inv_diagonal = (j0[0], j0[3], j0[5]), (j_inv0[0], j_inv0[3], j_inv0[5])
 
-    def accelerations(t: float, s: Any, state: Any) -> tuple[float, float, float, float, float, float]:
-        if constant is None:
-            mass, (cx, cy, cz), j, j_inv, j_dot = mass_properties(t, state)
-            inv_m = 1.0 / mass
+    __slots__ = (
+        "_equations", "centre", "cg", "constant", "constraint", "forces", "g_constant", "gravity_at",
+        "inv_m", "j", "j_diagonal", "j_dot", "j_inv", "j_inv_diagonal", "mass_properties", "not_a_system",
+        "short",
+    )  # fmt: skip
+
+    def __init__(self, equations: SixDoFEquations, centre: Any = None) -> None:
+        self._equations = equations
+        self.centre = centre
+        self.forces = equations._forces
+        self.mass_properties = equations.mass_properties
+        self.not_a_system = equations._not_a_system
+        self.constraint = equations._constraint
+        gravity = equations._gravity
+        self.gravity_at = gravity.at if gravity.model is not None else None
+        self.g_constant = gravity.constant
+        constant = equations._constant
+        self.constant = constant is not None
+        self.short = False  # the principal short form, chosen once (constant mass properties only)
+        if constant is not None:
+            _, self.cg, self.j, self.j_inv, self.j_dot = constant
+            self.inv_m = 1.0 / constant[0]
+            self.short = principal_axes(self.j, self.j_dot) and self.constraint is None
+            self.j_diagonal = (self.j[0], self.j[3], self.j[5])
+            self.j_inv_diagonal = (self.j_inv[0], self.j_inv[3], self.j_inv[5])
+
+    def __getstate__(self) -> tuple[Any, Any]:
+        return self._equations, self.centre
+
+    def __setstate__(self, state: tuple[Any, Any]) -> None:
+        self.__init__(*state)
+
+    def rates(self, t: float, y: Any, state: Any = None) -> tuple[float, ...]:
+        """The 12 rates of a 6-DoF body: dr/dt (3), dv/dt (3), the attitude's rate (3), dw/dt (3).
+
+        With ``state`` (what the callbacks get), ``y`` is the physical state (13 floats:
+        r, v, q, w) and the attitude's rate is the body rate ``w``
+        (:meth:`SixDoFEquations.rates`). Without, ``y`` is the integration array on the
+        attitude chart (12 floats: r, v, theta, w; :mod:`~rigidmotion.bodies.layout`)
+        centred at :attr:`centre`: the attitude is ``q0 exp(theta)`` (``chart_attitude``),
+        the callbacks get that ``RigidBodyState``, and the attitude's rate is the chart rate
+        ``Jr(theta)^-1 w`` (``chart_rate``). At ``theta = 0`` (every step's first stage) the
+        attitude is ``q0`` and the chart rate ``w`` itself, exactly (``chart_rate``'s parallel
+        case: ``theta x w = 0``). One function for both, so that a body's float path makes
+        one call per stage besides its callbacks and kernels.
+        """
+        if state is None:
+            rx, ry, rz, vx, vy, vz, tx, ty, tz, wx, wy, wz = y
+            qw, qx, qy, qz = self.centre
+            if tx == 0.0 and ty == 0.0 and tz == 0.0:
+                dtx, dty, dtz = wx, wy, wz
+            else:
+                qw, qx, qy, qz = chart_attitude(qw, qx, qy, qz, tx, ty, tz)
+                dtx, dty, dtz = chart_rate(tx, ty, tz, wx, wy, wz)
+            state = _new(RigidBodyState, (rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz))
         else:
-            cx, cy, cz = cg0
-            inv_m = inv_m0
-        fms = forces(t, state)
+            rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz = y  # one unpack: cheaper than subscripts
+            dtx, dty, dtz = wx, wy, wz
+        if self.constant:
+            cx, cy, cz = self.cg
+            inv_m = self.inv_m
+        else:
+            mass, (cx, cy, cz), j, j_inv, j_dot = self.mass_properties(t, state)
+            inv_m = 1.0 / mass
+        fms = self.forces(t, state)
         if type(fms) is not ForceMomentSystem and not isinstance(fms, ForceMomentSystem):
-            raise not_a_system(fms)
+            raise self.not_a_system(fms)
         (fx, fy, fz), (lx, ly, lz), (mx, my, mz) = fms
         total = fx + fy + fz + lx + ly + lz + mx + my + mz
         if total - total != 0.0:  # inf or nan
-            check_callback_result_finite((*fms[0], *fms[1], *fms[2]), forces, t, "force-moment system")
+            check_callback_result_finite((*fms[0], *fms[1], *fms[2]), self.forces, t, "force-moment system")
         ax, ay, az = lx - cx, ly - cy, lz - cz
         if ax != 0.0 or ay != 0.0 or az != 0.0:
             mx += ay * fz - az * fy
             my += az * fx - ax * fz
             mz += ax * fy - ay * fx
-        rx, ry, rz, _, _, _, qw, qx, qy, qz, wx, wy, wz = s  # one unpack: cheaper than 7 subscripts
-        gx, gy, gz = g_constant if gravity_at is None else gravity_at(t, rx, ry, rz)
+        gravity_at = self.gravity_at
+        gx, gy, gz = self.g_constant if gravity_at is None else gravity_at(t, rx, ry, rz)
         ax, ay, az = rotate(qw, qx, qy, qz, fx, fy, fz)
         ax, ay, az = ax * inv_m + gx, ay * inv_m + gy, az * inv_m + gz
-        if short and constraint is None:
-            dwx, dwy, dwz = principal_angular_acceleration(j_diagonal, j_inv_diagonal, wx, wy, wz, mx, my, mz)
-            return ax, ay, az, dwx, dwy, dwz
-        if constant is not None:
-            j, j_inv, j_dot = j0, j_inv0, j_dot0
+        if self.short:
+            dwx, dwy, dwz = principal_angular_acceleration(
+                self.j_diagonal, self.j_inv_diagonal, wx, wy, wz, mx, my, mz
+            )
+            return vx, vy, vz, ax, ay, az, dtx, dty, dtz, dwx, dwy, dwz
+        if self.constant:
+            j, j_inv, j_dot = self.j, self.j_inv, self.j_dot
+        constraint = self.constraint
         if constraint is not None:  # the rail's reaction moment holds the rates (zero on a rail)
             mx, my, mz = holding_moment(j, j_dot, wx, wy, wz)
         dwx, dwy, dwz = angular_acceleration(j, j_inv, j_dot, wx, wy, wz, mx, my, mz)
         if constraint is not None:
-            ax, ay, az = constraint.acceleration(ax, ay, az, s)
-        return ax, ay, az, dwx, dwy, dwz
+            ax, ay, az = constraint.acceleration(ax, ay, az, y)
+        return vx, vy, vz, ax, ay, az, dtx, dty, dtz, dwx, dwy, dwz
 
-    return accelerations
+    def accelerations(self, t: float, s: Any, state: Any) -> tuple[float, float, float, float, float, float]:
+        """``(dv/dt, dw/dt)`` (6 floats) at the physical state ``s`` (13 floats) (see :meth:`rates`)."""
+        r = self.rates(t, s, state)
+        return r[3], r[4], r[5], r[9], r[10], r[11]
 
 
 def _check_constraint(constraint: Any) -> Any:

@@ -42,33 +42,51 @@ __all__ = [
     "rotate_inverse",
 ]
 
-# Below this angle the series forms are used: their first omitted terms are below
-# 1e-18 relative there, so they are exact in double precision.
-_SERIES_ANGLE_EXP = 1e-4
-_SERIES_ANGLE_CHART = 1e-2
+# Below this squared angle |theta|^2 (|theta| < 0.063 rad) the chart's kernels use
+# their Taylor series in a2 = |theta|^2, with no sqrt, sin, cos or division (a step
+# of 1 ms turns a body by less than this up to 63 rad/s). The series are summed to
+# a2^3; the first omitted terms, relative to the value at this bound (checked with
+# mpmath), are 2.5e-18 for cos(a/2) (a2^4 / 10321920), 2.8e-18 for sin(a/2)/a
+# (a2^4 / 92897280 of 1/2) and 6.4e-17 for c(a) (a2^4 / 47900160 of 1/12), all below
+# half an ulp (eps/2 = 1.1e-16), so the series are the closed forms to rounding.
+_SERIES_ANGLE2 = 4e-3
 # theta x omega below this fraction of |theta||omega| is round-off: theta is parallel
 # to omega and the exact rate is omega itself.
 _PARALLEL_TOLERANCE = 1e-15
 
 
 def exp_rotation(tx: float, ty: float, tz: float) -> tuple[float, float, float, float]:
-    """Unit quaternion of the rotation vector ``theta`` (the exponential map)."""
-    angle = math.sqrt(tx * tx + ty * ty + tz * tz)
-    if angle < _SERIES_ANGLE_EXP:
-        a2 = angle * angle
-        k = 0.5 - a2 / 48.0
-        c = 1.0 - a2 / 8.0
-    else:
-        k = math.sin(0.5 * angle) / angle
-        c = math.cos(0.5 * angle)
-    return c, tx * k, ty * k, tz * k
+    """Unit quaternion of the rotation vector ``theta`` (the exponential map): ``1 * exp(theta)``.
+
+    The values are those of the formula in :func:`chart_attitude` (a product with the unit
+    quaternion is exact; a zero component may lose its sign).
+    """
+    return chart_attitude(1.0, 0.0, 0.0, 0.0, tx, ty, tz)
 
 
 def chart_attitude(
     qw: float, qx: float, qy: float, qz: float, tx: float, ty: float, tz: float
 ) -> tuple[float, float, float, float]:
-    """``q0 * exp(theta)``: the attitude at chart coordinate ``theta``."""
-    ew, ex, ey, ez = exp_rotation(tx, ty, tz)
+    """``q0 * exp(theta)``: the attitude at chart coordinate ``theta``.
+
+    ``exp(theta) = (cos(a/2), theta sin(a/2)/a)`` with ``a = |theta|``, written into the
+    product (one call per attitude). Below ``a^2 = 4e-3`` both factors are their series
+    in ``a^2`` (see ``_SERIES_ANGLE2``: exact to rounding there):
+    ``cos(a/2) = 1 - a^2/8 + a^4/384 - a^6/46080`` and
+    ``sin(a/2)/a = 1/2 - a^2/48 + a^4/3840 - a^6/645120``.
+
+    >>> [round(c, 15) + 0.0 for c in chart_attitude(1.0, 0.0, 0.0, 0.0, 0.0, 0.0, math.pi)]  # half a turn
+    [0.0, 0.0, 0.0, 1.0]
+    """
+    a2 = tx * tx + ty * ty + tz * tz
+    if a2 < _SERIES_ANGLE2:
+        ew = 1.0 - a2 * (0.125 - a2 * ((1.0 / 384.0) - a2 * (1.0 / 46080.0)))
+        k = 0.5 - a2 * ((1.0 / 48.0) - a2 * ((1.0 / 3840.0) - a2 * (1.0 / 645120.0)))
+    else:
+        angle = math.sqrt(a2)
+        ew = math.cos(0.5 * angle)
+        k = math.sin(0.5 * angle) / angle
+    ex, ey, ez = tx * k, ty * k, tz * k
     return (
         qw * ew - qx * ex - qy * ey - qz * ez,
         qw * ex + qx * ew + qy * ez - qz * ey,
@@ -80,18 +98,27 @@ def chart_attitude(
 def chart_rate(
     tx: float, ty: float, tz: float, wx: float, wy: float, wz: float
 ) -> tuple[float, float, float]:
-    """``d(theta)/dt = Jr(theta)^-1 omega`` (see the module docstring)."""
+    """``d(theta)/dt = Jr(theta)^-1 omega`` (see the module docstring).
+
+    Below ``a^2 = 4e-3`` (``_SERIES_ANGLE2``) ``c`` is its series to ``a^6``
+    (``1/12 + a^2/720 + a^4/30240 + a^6/1209600``). There ``theta`` parallel to
+    ``omega`` needs no test: ``theta x omega`` of round-off size (below ``1e-15 a |w|``)
+    changes the rate by less than ``(0.5 + a/12) 1e-15 a |w| < 3.2e-17 |w|``, below
+    half an ulp of ``|w|``, and an exact zero leaves ``w`` exact. Above, the round-off
+    of ``theta x omega`` would be multiplied by a ``c`` that grows without bound towards
+    ``a = 2 pi``, so a parallel ``theta`` (``_PARALLEL_TOLERANCE``) returns ``w`` itself.
+    """
     ux = ty * wz - tz * wy
     uy = tz * wx - tx * wz
     uz = tx * wy - ty * wx
     a2 = tx * tx + ty * ty + tz * tz
-    w2 = wx * wx + wy * wy + wz * wz
-    u2 = ux * ux + uy * uy + uz * uz
-    if u2 <= (_PARALLEL_TOLERANCE * _PARALLEL_TOLERANCE) * a2 * w2:
-        return wx, wy, wz
-    if a2 < _SERIES_ANGLE_CHART * _SERIES_ANGLE_CHART:
-        c = 1.0 / 12.0 + a2 * (1.0 / 720.0 + a2 / 30240.0)
+    if a2 < _SERIES_ANGLE2:
+        c = (1.0 / 12.0) + a2 * ((1.0 / 720.0) + a2 * ((1.0 / 30240.0) + a2 * (1.0 / 1209600.0)))
     else:
+        w2 = wx * wx + wy * wy + wz * wz
+        u2 = ux * ux + uy * uy + uz * uz
+        if u2 <= (_PARALLEL_TOLERANCE * _PARALLEL_TOLERANCE) * a2 * w2:
+            return wx, wy, wz
         half = 0.5 * math.sqrt(a2)
         c = (1.0 - half * math.cos(half) / math.sin(half)) / a2
     vx = ty * uz - tz * uy
