@@ -393,8 +393,8 @@ class FusedRates:
         total = fx + fy + fz + lx + ly + lz + mx + my + mz
         if total - total != 0.0:  # inf or nan
             check_callback_result_finite((*fms[0], *fms[1], *fms[2]), self.forces, t, "force-moment system")
-        ax, ay, az = lx - cx, ly - cy, lz - cz
-        if ax != 0.0 or ay != 0.0 or az != 0.0:
+        if lx != cx or ly != cy or lz != cz:  # (finite: checked) the force acts off the CG: move it there
+            ax, ay, az = lx - cx, ly - cy, lz - cz
             mx += ay * fz - az * fy
             my += az * fx - ax * fz
             mz += ax * fy - ay * fx

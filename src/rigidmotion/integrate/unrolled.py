@@ -13,9 +13,12 @@ method without an error estimate when it is given the right-hand side on floats
 
 The arithmetic is the generic stepper's (:class:`~rigidmotion.integrate.stepper.RKStepper`):
 stage arguments ``y + sum_j (h a_ij) k_j`` and ``y_new = y + sum_j (h b_j) k_j``
-with the same products, summed left to right, where NumPy's dot product may sum
-in another order or fuse a multiply and an add; so the two agree to rounding
-(``tests/integrate/test_unrolled.py`` bounds the difference).
+with the same factors ``h a_ij``, summed left to right, the stages of equal weight
+added before their product (``y + (h/6) (k1 + k4) + (h/3) (k2 + k3)`` for RK4: six
+operations a component instead of eight), where NumPy's dot product may sum in
+another order or fuse a multiply and an add. Every term still passes through at
+most ``s + 1`` roundings, so the two agree to rounding
+(``tests/integrate/test_unrolled.py`` derives the bound).
 
 >>> from rigidmotion.integrate import get_tableau
 >>> step = float_step(get_tableau("RK4"), 1)
@@ -41,8 +44,7 @@ from .tableau import ButcherTableau
 __all__ = ["MAX_FLOAT_SIZE", "FloatPath", "FloatSteps", "StepInfo", "float_step", "float_step_source"]
 
 _new = tuple.__new__
-_copysign = math.copysign
-_INF = math.inf
+_NAN = math.nan
 
 #: Largest state the float path takes. Measured (RK4 on ``y' = -y``, the right-hand side a list
 #: comprehension on floats against ``-y`` on the array; 2 cores under load ~12): a float step
@@ -79,8 +81,17 @@ def float_step_source(tableau: ButcherTableau, n: int) -> str:
         return products[value]
 
     def combination(row: list[float]) -> list[str]:  # y + sum_j (h row_j) k_j, component by component
-        terms = [(times_h(weight), j) for j, weight in enumerate(row) if weight != 0.0]
-        return [f"y{i}" + "".join(f" + {p} * k{j}_{i}" for p, j in terms) for i in range(n)]
+        groups: dict[float, list[int]] = {}  # the stages of each distinct non-zero weight, in order
+        for j, weight in enumerate(row):
+            if weight != 0.0:
+                groups.setdefault(weight, []).append(j)
+        terms = [(times_h(weight), stages) for weight, stages in groups.items()]
+
+        def term(p: str, stages: list[int], i: int) -> str:
+            ks = " + ".join(f"k{j}_{i}" for j in stages)
+            return f" + {p} * ({ks})" if len(stages) > 1 else f" + {p} * {ks}"
+
+        return [f"y{i}" + "".join(term(p, stages, i) for p, stages in terms) for i in range(n)]
 
     lines.append(f"    r0 = fun(t, ({_names('y', n)})) if f is None else f")
     lines.append(f"    {_names('k0_', n)} = r0")
@@ -228,11 +239,8 @@ class FloatPath:
 
     def _step_floats(self, floats: FloatSteps, h: Any, t_bound: Any) -> StepInfo:
         """A fixed step on floats: :meth:`_step_fixed` with the generated step (see ``float_fun``)."""
-        if t_bound is None and type(h) is float and h != 0.0 and h - h == 0.0:  # a finite float h
-            bound = _copysign(_INF, h)
-        else:
+        if t_bound is not None or type(h) is not float or h == 0.0 or h - h != 0.0:  # else a finite float h
             h, t_bound, _ = self._direction_and_h(h, t_bound)
-            bound = _copysign(_INF, h) if t_bound is None else t_bound
         y = floats.y
         if y is None:  # the rows hold the state (after construction, reset or dense output): take it
             buf = self._bufs[self._which]
@@ -245,7 +253,10 @@ class FloatPath:
             raise _limits.max_steps_error(self, h)
         t = self._t
         self._h_next = h
-        h, t_new = clip_step(t, h, bound)
+        if t_bound is None:  # clip_step(t, h, +-inf): never clipped
+            t_new = t + h
+        else:
+            h, t_new = clip_step(t, h, t_bound)
         if t_new == t:
             self._settle()
             raise _limits.step_failure(self, Status.STALLED, t, h, h, math.nan, self._which, None)
@@ -269,7 +280,7 @@ class FloatPath:
         floats.f = list(stages[-1]) if floats.fsal else None  # a list, as begin_step is documented to get
         self._t = t_new
         self._n_accepted += 1
-        return _new(StepInfo, (t, t_new, h, math.nan, self._h_next, 0))
+        return _new(StepInfo, (t, t_new, h, _NAN, self._h_next, 0))
 
     def _settle(self) -> None:
         """Write the float path's state back to the NumPy rows: the current state and derivative in the
