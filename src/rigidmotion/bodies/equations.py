@@ -341,6 +341,7 @@ class FusedRates:
         constant = equations._constant
         self.constant = constant is not None
         self.short = False  # the principal short form, chosen once (constant mass properties only)
+        self.cg = None
         if constant is not None:
             _, self.cg, self.j, self.j_inv, self.j_dot = constant
             self.inv_m = 1.0 / constant[0]
@@ -380,11 +381,11 @@ class FusedRates:
         else:
             rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz = y  # one unpack: cheaper than subscripts
             dtx, dty, dtz = wx, wy, wz
-        if self.constant:
-            cx, cy, cz = self.cg
+        cg = self.cg  # a tuple of 3 floats, None unless the mass properties are constant
+        if cg is not None:
             inv_m = self.inv_m
         else:
-            mass, (cx, cy, cz), j, j_inv, j_dot = self.mass_properties(t, state)
+            mass, cg, j, j_inv, j_dot = self.mass_properties(t, state)
             inv_m = 1.0 / mass
         fms = self.forces(t, state)
         if type(fms) is not ForceMomentSystem and not isinstance(fms, ForceMomentSystem):
@@ -393,7 +394,8 @@ class FusedRates:
         total = fx + fy + fz + lx + ly + lz + mx + my + mz
         if total - total != 0.0:  # inf or nan
             check_callback_result_finite((*fms[0], *fms[1], *fms[2]), self.forces, t, "force-moment system")
-        if lx != cx or ly != cy or lz != cz:  # (finite: checked) the force acts off the CG: move it there
+        if (lx, ly, lz) != cg:  # (finite: checked) the force acts off the CG: move it there
+            cx, cy, cz = cg
             ax, ay, az = lx - cx, ly - cy, lz - cz
             mx += ay * fz - az * fy
             my += az * fx - ax * fz

@@ -106,12 +106,13 @@ def float_step_source(tableau: ButcherTableau, n: int) -> str:
         lines.append(f"    {_names(f'k{i}_', n)} = r{i}")  # also checks the length of every stage
     if not tableau.fsal:
         lines.append(f"    new = [{', '.join(combination(b))}]")
-    # The stages are returned as tuples of the unpacked locals, not the objects fun returned: a fun
-    # that fills and returns one list of its own would otherwise leave every stored stage (dense
-    # output, the FSAL derivative) holding its last call's values.
-    stage_tuples = [f"({_names(f'k{i}_', n)})" for i in range(s)]
+    # The stages are returned as tuples: the tuple fun returned (immutable), else a tuple of the
+    # unpacked locals, not the object fun returned: a fun that fills and returns one list of its own
+    # would otherwise leave every stored stage (dense output, the FSAL derivative) holding its last
+    # call's values.
+    stage_tuples = [f"(r{i} if type(r{i}) is tuple else ({_names(f'k{i}_', n)}))" for i in range(s)]
     unweighted = [i for i in range(s) if b[i] == 0.0]
-    total = "sum(new)" + "".join(f" + sum({stage_tuples[i]})" for i in unweighted)
+    total = "sum(new)" + "".join(f" + sum(({_names(f'k{i}_', n)}))" for i in unweighted)
     lines.append(f"    return new, ({', '.join(stage_tuples)},), {total}")
     return "\n".join(lines) + "\n"
 
