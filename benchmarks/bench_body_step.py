@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 import time
 
@@ -274,6 +275,7 @@ def main() -> None:
     global _clock
     _clock = time.process_time if args.clock == "cpu" else time.perf_counter
     mapleaf = mapleaf_timer()
+    load_before = os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan
     ours, floor, chart, rows, adaptive, plain, theirs = [], [], [], [], [], [], []
     for _ in range(args.repeats):  # interleaved, so that every variant sees the same machine load
         ours_s, ours_state = time_rigidmotion(args.steps, 0.001)
@@ -291,9 +293,10 @@ def main() -> None:
     )
     ratios = sorted(a / b for a, b in zip(ours, floor, strict=True))  # each repeat's pair saw the same load
     gap = max(abs(a - b) for a, b in zip(ours_state, floor_state, strict=True))
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan
     print(
         f"RK4 step, 6-DoF body, trivial Python force callback ({args.clock} time, medians of "
-        f"{args.repeats} interleaved repeats)"
+        f"{args.repeats} interleaved repeats; load average {load_before:.1f} before, {load:.1f} after)"
     )
     print(f"  rigidmotion.RigidBody          {ours_us:8.2f} us/step")
     print(f"  pure-Python floor (inlined)    {floor_us:8.2f} us/step   ratio ours/floor = "

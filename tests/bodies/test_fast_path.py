@@ -254,9 +254,9 @@ class CountingForces:
 @pytest.mark.parametrize("clone", [copy.deepcopy, lambda value: pickle.loads(pickle.dumps(value))],
                          ids=["deepcopy", "pickle"])  # fmt: skip
 def test_a_copied_body_calls_its_own_callbacks(clone):
-    """The fused accelerations are a closure over the equations' callbacks: a copy (or an
-    unpickled body or equations object) must rebuild it over its own callbacks, not keep
-    calling the original's. Its rates are the original's, bit for bit."""
+    """The fused rates (``FusedRates``) hold the equations' callbacks: a copy (or an unpickled
+    body or equations object) must rebuild them over its own callbacks, not keep calling the
+    original's. Its rates are the original's, bit for bit."""
     equations = SixDoFEquations(CountingForces(), INERTIA, Vector(0.0, 0.0, -9.81))
     twin = clone(equations)
     state = start()
