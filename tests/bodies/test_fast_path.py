@@ -268,3 +268,23 @@ def test_a_copied_body_calls_its_own_callbacks(clone):
     copied = clone(original)
     copied.step(0.01)  # 4 stages: the copy's force model only
     assert (equations_of(copied).forces.calls, equations_of(original).forces.calls) == (calls + 4, calls)
+
+
+@pytest.mark.parametrize("clone", [copy.deepcopy, lambda value: pickle.loads(pickle.dumps(value))],
+                         ids=["deepcopy", "pickle"])  # fmt: skip
+def test_a_copied_body_integrates_on_its_own_chart_centre(clone):
+    """The fused rates read the body's chart centre ``q0`` (re-centred in place every step): a
+    copy's must read the copy's, so the copy and the original, stepped alike from the same
+    state, stay equal to the bit, and stepping one leaves the other where it was."""
+    original = RigidBody(start(), aero_like, INERTIA, method="RK4", gravity=Vector(0.0, 0.0, -9.81))
+    for _ in range(3):
+        original.step(0.01)
+    copied = clone(original)
+    before = original.state
+    for _ in range(5):
+        copied.step(0.01)
+    assert original.state == before  # the copy's steps moved neither the original's state nor its centre
+    for _ in range(5):
+        original.step(0.01)
+    assert tuple(copied.state) == tuple(original.state)
+    assert copied.integrator.y.tolist() == original.integrator.y.tolist()
