@@ -449,7 +449,7 @@ class Integrator(FloatPath):
         """Take one (accepted) step; see the class docstring for the contract."""
         floats = self._floats
         if floats is not None:
-            t_old, t, h, error, h_next, _ = self._step_floats(floats, h, t_bound)
+            t_old, t, h, error, h_next, _ = self.advance(h, t_bound)
             return _new(StepResult, (t_old, t, h, np.array(floats.y, dtype=np.float64), error, h_next, 0))
         if t_bound is None and type(h) is float and h != 0.0 and h - h == 0.0:  # a finite float h
             direction = 0.0

@@ -220,7 +220,7 @@ class StepInfo(NamedTuple):
 class FloatPath:
     """The :class:`~rigidmotion.integrate.Integrator`'s float path (a mixin: its methods on floats).
 
-    :meth:`_step_floats` is the Integrator's fixed step (``_step_fixed``) with the stages
+    :meth:`advance` on floats is the Integrator's fixed step (``_step_fixed``) with the stages
     computed by the generated step on the :class:`FloatSteps` state: the same checks
     (``h`` and ``t_bound``, the ``begin_step`` hook, ``max_steps``, clipping at the bound
     and a step that does not advance, the callback's values, non-finite stages named by
@@ -236,10 +236,7 @@ class FloatPath:
         if floats is None:
             t_old, t, h, _, error, h_next, rejected = self.step(h, t_bound)
             return _new(StepInfo, (t_old, t, h, error, h_next, rejected))
-        return self._step_floats(floats, h, t_bound)
-
-    def _step_floats(self, floats: FloatSteps, h: Any, t_bound: Any) -> StepInfo:
-        """A fixed step on floats: :meth:`_step_fixed` with the generated step (see ``float_fun``)."""
+        # a fixed step on floats: Integrator._step_fixed with the generated step (see ``float_fun``)
         if t_bound is not None or type(h) is not float or h == 0.0 or h - h != 0.0:  # else a finite float h
             h, t_bound, _ = self._direction_and_h(h, t_bound)
         y = floats.y
