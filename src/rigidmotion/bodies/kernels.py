@@ -46,7 +46,7 @@ __all__ = [
 # their Taylor series in a2 = |theta|^2, with no sqrt, sin, cos or division (a step
 # of 1 ms turns a body by less than this up to 63 rad/s). The series are summed to
 # a2^3; the first omitted terms, relative to the value at this bound (checked with
-# mpmath), are 2.5e-18 for cos(a/2) (a2^4 / 10321920), 2.8e-18 for sin(a/2)/a
+# mpmath), are 2.5e-17 for cos(a/2) (a2^4 / 10321920), 2.8e-18 for sin(a/2)/a
 # (a2^4 / 92897280 of 1/2) and 6.4e-17 for c(a) (a2^4 / 47900160 of 1/12), all below
 # half an ulp (eps/2 = 1.1e-16), so the series are the closed forms to rounding.
 _SERIES_ANGLE2 = 4e-3
