@@ -336,6 +336,28 @@ class F16Flight(EciFlight):
             return controller, placed
         return moved, [t, moved.course_line.latitude_deg, moved.course_line.longitude_deg]
 
+    def command_steps(self, duration: float, times: list[float]) -> tuple[float, ...]:
+        """The controller's ``switch_times`` in ``(0, duration]`` that are sample ``times``: the
+        samples of a run that are two-valued (two rows, :meth:`run`)."""
+        switches = getattr(getattr(self.forces, "controller", None), "switch_times", None)
+        steps = switches() if switches is not None else ()
+        return tuple(t for t in steps if 0.0 < t <= duration and is_sample_time(t, times))
+
+    def as_flown_before(self, t: float) -> F16Flight:
+        """This flight with the commands held just before ``t`` (s): its controller as flown in the
+        segment that ends at ``t`` (``controller.during(start, t)``), for the loads of the left
+        limit at a command step (:func:`~.columns.study_columns`); itself for a controller without
+        ``during`` (constant commands)."""
+        controller = self.forces.controller  # type: ignore[attr-defined]
+        during = getattr(controller, "during", None)
+        if during is None:
+            return self
+        switches = getattr(controller, "switch_times", None)
+        start = max((s for s in (switches() if switches is not None else ()) if s < t), default=0.0)
+        flown = copy.copy(self)
+        flown.forces = self.forces.with_controller(during(start, t))  # type: ignore[attr-defined]
+        return flown
+
     def as_flown(self, trajectory: Trajectory) -> F16Flight:
         """This flight with the controller it had at the end of ``trajectory`` (the course line
         placed where :meth:`run` placed it, ``metadata["course_line_placed"]`` = ``[t, latitude,
@@ -365,13 +387,23 @@ class F16Flight(EciFlight):
         The flight is integrated in :meth:`segments`: each from the state where the previous
         one ended, by the controller's commands inside it (``controller.during(start, end)``),
         so a command step falls on a step boundary and no Runge-Kutta stage of the steps
-        before it sees the new command, nor any stage after it the old one (the recorded
-        samples use the controller itself, whose steps are right-continuous: at a command
-        time the loads are the new command's, as the published simulators print them). A
-        controller with ``during`` is flown so even in one segment (a flight ending at a command
-        time sees no new command), as on the compiled engine. At each boundary (and at the end)
-        :meth:`placed_controller` places a course line due there from the state reached (13.4);
-        ``metadata["course_line_placed"]`` says where, for :meth:`as_flown`.
+        before it sees the new command, nor any stage after it the old one. A controller with
+        ``during`` is flown so even in one segment (a flight ending at a command time sees no
+        new command), as on the compiled engine.
+
+        **A command step at a sample time gives two samples at that time**
+        (:meth:`command_steps`; the :class:`~rigidmotion.simulation.Trajectory` convention of an
+        event, the state before and the state after), on both engines: the state is an integral
+        and the same in both, but the loads and every output of the controls jump there. The
+        first is the left limit (:func:`~.columns.study_columns` gives it the loads of the old
+        command, :meth:`as_flown_before`), the second the right limit (the new command's: the
+        controller's steps are right-continuous). The published simulators print either side at
+        a step (``rigidmotion.verify.compare``'s notes), so both are kept. Each step is also an
+        event ``{"name": "command_step", "time": t}`` in ``metadata["events"]``.
+
+        At each boundary (and at the end) :meth:`placed_controller` places a course line due there
+        from the state reached (13.4); ``metadata["course_line_placed"]`` says where, for
+        :meth:`as_flown`.
         """
         def plan() -> Any:  # called only where numba can run
             from .compiled_f16 import compiled_plan
@@ -389,6 +421,7 @@ class F16Flight(EciFlight):
         if len(segments) == 1 and not hasattr(controller, "during"):
             return Simulation(self.body(), duration, output_times=times, record_steps=False, engine="python",
                               metadata={"engine_reason": choice.reason}).run()  # fmt: skip
+        steps = self.command_steps(duration, times)
         state, t_all, rows, placed = self.initial_state(), [], [], None
         for start, end in segments:
             controller, placed = self.placed_controller(controller, start, state.position, placed)
@@ -404,9 +437,10 @@ class F16Flight(EciFlight):
             if abs(body.time - end) > 1e-9 * max(1.0, end):
                 raise InvalidValueError(f"the segment to t = {end!r} s ended at t = {body.time!r} s")
             state = body.state
+            repeat_at_step(t_all, rows, end, steps)
         _, placed = self.placed_controller(controller, duration, state.position, placed)  # a sample there
         metadata = {"engine": "python", "engine_reason": choice.reason,
-                    "segments": [list(s) for s in segments]}  # fmt: skip
+                    "segments": [list(s) for s in segments], "events": step_events(steps)}  # fmt: skip
         if placed is not None:
             metadata["course_line_placed"] = placed
         return Trajectory.from_states(t_all, rows, metadata=metadata)
@@ -421,6 +455,25 @@ def is_sample_time(t: float, times: list[float]) -> bool:
     reaches an output time by a step that ends there, which may round it by a few ulps)."""
     i = bisect.bisect_left(times, t)
     return any(abs(t - times[j]) <= 1e-9 * max(1.0, abs(times[j])) for j in (i - 1, i) if 0 <= j < len(times))
+
+
+def repeat_at_step(t_all: list[float], rows: list[Any], end: float, steps: tuple[float, ...]) -> None:
+    """At a command step ``end`` (one of ``steps``, :meth:`F16Flight.command_steps`) append the
+    right-limit sample: the state is continuous, so it is the left-limit sample just recorded, at
+    the same time to the bit (the Python path's next segment starts from the body's state, which
+    differs from the recorded sample by rounding: one ulp of the rates at 13.1's step). Both
+    engines' loops call it after each segment."""
+    if end not in steps:
+        return
+    if not t_all or abs(t_all[-1] - end) > 1e-9 * max(1.0, end):
+        raise InvalidValueError(f"the command step at t = {end!r} s has no sample there to repeat")
+    t_all.append(t_all[-1])
+    rows.append(rows[-1])
+
+
+def step_events(steps: tuple[float, ...]) -> list[dict[str, Any]]:
+    """The ``metadata["events"]`` of a run's command steps (marked on plots)."""
+    return [{"name": "command_step", "time": t} for t in steps]
 
 
 def run_times(duration: float, sample_interval: float) -> tuple[float, list[float]]:

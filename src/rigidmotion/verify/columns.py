@@ -127,10 +127,19 @@ def study_columns(flight: EciFlight, trajectory: Any) -> dict[str, np.ndarray]:
     """The study's columns of an ECI ``trajectory`` flown by ``flight``.
 
     Returns a dict from the names of :data:`STUDY_COLUMNS` (in that order) to float64
-    arrays, one value per sample.
+    arrays, one value per sample. At a time that repeats (an event, or an F-16's command
+    step: :meth:`F16Flight.run <rigidmotion.verify.aircraft.F16Flight.run>`) the first
+    sample is the left limit, its loads those of the flight just before that time
+    (:meth:`EciFlight.as_flown_before <rigidmotion.verify.flight.EciFlight.as_flown_before>`:
+    the old command's), and the last the right limit (the new command's).
     """
     flight = flight.as_flown(trajectory)  # the controller it flew (a course line placed in flight)
-    rows = [_row(flight, float(t), trajectory.state_at(i)) for i, t in enumerate(trajectory.t)]
+    times = trajectory.t.tolist()
+    rows = []
+    for i, t in enumerate(times):
+        left = i + 1 < len(times) and times[i + 1] == t  # not the last sample at a repeated time
+        flown = flight.as_flown_before(t) if left else flight
+        rows.append(_row(flown, t, trajectory.state_at(i)))
     table = np.array(rows, dtype=np.float64).reshape(len(rows), len(STUDY_COLUMNS))
     return {name: table[:, j].copy() for j, name in enumerate(STUDY_COLUMNS)}
 

@@ -81,6 +81,24 @@ and ``sim_05``, and those that follow the geocentric one, 0.7% slower in pitch; 
 median lies with the second group and we sit with the first, 3e-9 deg beyond ``sim_04``
 at 10 s, that is on the boundary of the published ball.)
 
+**A command step's sample is two-valued.** The loads, and every output computed from the
+controls, jump at a command step (the state, an integral, does not): at such a time our
+trajectory has two rows, the left limit (the old command's loads) and the right limit (the new
+one's; :meth:`F16Flight.run <rigidmotion.verify.aircraft.F16Flight.run>`), and a reference
+sample there is compared with the **nearer** of the two (:func:`values_at`), because the
+published simulators print either side, and not the same side in every case (their
+``aero_bodyForce_lbf_Y``, ``aero_bodyMoment_ftlbf_L`` and ``_N`` at the step):
+
+* 13.1 and 13.2 (step at 5.0 s, Z force and pitching moment): ``sim_04`` and ``sim_05`` print
+  the new command's loads at 5.0 s (right limit), ``sim_02`` the old ones (left limit);
+* 13.3 (15.0 s): ``sim_04`` and ``sim_05`` the right limit, ``sim_02`` the left;
+* 13.4 (20.0 s): ``sim_02`` and ``sim_05`` the left limit (the old command's trim loads);
+  ``sim_04`` neither (L = -46,256 ft lbf, of the opposite sign to its 20.1-s value).
+
+Everywhere else (one row per time, the usual case) nothing changes: the rule chooses between
+our two values of one instant, never between instants, and the reference tables hold the
+published samples as printed (``scripts/make_nesc_tables.py``).
+
 Relative floors (:data:`RELATIVE_FLOORS`) cover the one model constant the simulators do
 not share: the gas constant of air. At t = 0 of case 1 all six see the same temperature,
 and their ``speedOfSound^2 / (1.4 T)`` ranges from 287.05242 to 287.05516 J/(kg K), 9.5e-6
@@ -117,6 +135,7 @@ __all__ = [
     "QuantityComparison",
     "compare_with_reference",
     "value_at",
+    "values_at",
 ]
 
 ATTITUDE = "attitude"
@@ -257,12 +276,8 @@ class CaseComparison:
         return tuple(q.quantity for q in self.quantities if not q.passed)
 
 
-def value_at(columns: Mapping[str, Any], name: str, time: float) -> float:
-    """The value of column ``name`` at the sample within 1e-6 s of ``time`` (s).
-
-    >>> value_at({"time": [0.0, 0.1], "x": [1.0, 2.0]}, "x", 0.1)
-    2.0
-    """
+def _rows_at(columns: Mapping[str, Any], name: str, time: float) -> tuple[np.ndarray, np.ndarray]:
+    """The values of column ``name`` and the indices of the rows within 1e-6 s of ``time``."""
     t = finite_float(time, "time")
     if name not in columns:
         raise TableError(f"the trajectory has no column {name!r}")
@@ -273,7 +288,30 @@ def value_at(columns: Mapping[str, Any], name: str, time: float) -> float:
             f"the trajectory has no sample at t = {t!r} s (it covers {float(times[0])!r} to "
             f"{float(times[-1])!r} s)"
         )
-    return float(np.asarray(columns[name], dtype=np.float64)[hits[0]])
+    return np.asarray(columns[name], dtype=np.float64), hits
+
+
+def values_at(columns: Mapping[str, Any], name: str, time: float) -> tuple[float, ...]:
+    """Every value of column ``name`` at ``time`` (s): one, or at a command step (a time that
+    repeats) the left and the right limit, in row order (the module notes).
+
+    >>> values_at({"time": [4.9, 5.0, 5.0, 5.1], "x": [0.0, 0.0, 7.0, 7.0]}, "x", 5.0)
+    (0.0, 7.0)
+    """
+    values, hits = _rows_at(columns, name, time)
+    return tuple(float(values[i]) for i in hits)
+
+
+def value_at(columns: Mapping[str, Any], name: str, time: float) -> float:
+    """The value of column ``name`` at the sample within 1e-6 s of ``time`` (s); at a repeated
+    time the last (the right limit: right-continuous, as :meth:`Trajectory.at
+    <rigidmotion.simulation.Trajectory.at>`).
+
+    >>> value_at({"time": [0.0, 0.1], "x": [1.0, 2.0]}, "x", 0.1)
+    2.0
+    """
+    values, hits = _rows_at(columns, name, time)
+    return float(values[hits[-1]])
 
 
 def _band(reference: NescReferenceTable, name: str, t: float) -> ReferenceValue:
@@ -282,33 +320,47 @@ def _band(reference: NescReferenceTable, name: str, t: float) -> ReferenceValue:
     return reference.value(tube if tube in reference.quantities else name, t)
 
 
-def _attitude_point(reference: NescReferenceTable, columns: Mapping[str, Any], t: float) -> Deviation:
-    roll, pitch, yaw = (math.radians(value_at(columns, name, t)) for name in _EULER)
+def _column(columns: Mapping[str, Any], name: str, row: int) -> float:
+    return float(np.asarray(columns[name], dtype=np.float64)[row])
+
+
+def _attitude_point(reference: NescReferenceTable, columns: Mapping[str, Any], t: float,
+                    row: int) -> Deviation:  # fmt: skip
+    roll, pitch, yaw = (math.radians(_column(columns, name, row)) for name in _EULER)
     ours = Quaternion.from_euler(roll, pitch, yaw)
     angle = math.degrees((reference.attitude(t).conjugate() * ours).angle())
     spread = _band(reference, "attitudeAngleFromReference_deg", t).maximum
     return Deviation(t, angle, 0.0, angle, spread, spread + FLOORS[ATTITUDE])
 
 
-def _vector_point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str,
-                  t: float) -> Deviation:  # fmt: skip
+def _vector_point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str, t: float,
+                  row: int) -> Deviation:  # fmt: skip
     components = VECTOR_QUANTITIES[name]
-    ours = [value_at(columns, c, t) for c in components]
+    ours = [_column(columns, c, row) for c in components]
     median = [reference.value(c, t).median for c in components]
     distance = math.dist(ours, median)
     spread = _band(reference, _DIAMETER[name], t).maximum
     return Deviation(t, distance, 0.0, distance, spread, spread + FLOORS[name])
 
 
-def _point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str, t: float) -> Deviation:
+def _row_point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str, t: float,
+               row: int) -> Deviation:  # fmt: skip
     if name == ATTITUDE:
-        return _attitude_point(reference, columns, t)
+        return _attitude_point(reference, columns, t, row)
     if name in VECTOR_QUANTITIES:
-        return _vector_point(reference, columns, name, t)
-    ours = value_at(columns, name, t)
+        return _vector_point(reference, columns, name, t, row)
+    ours = _column(columns, name, row)
     ref = _band(reference, name, t)
     allowed = ref.spread + FLOORS[name] + RELATIVE_FLOORS.get(name, 0.0) * abs(ref.median)
     return Deviation(t, ours, ref.median, abs(ours - ref.median), ref.spread, allowed)
+
+
+def _point(reference: NescReferenceTable, columns: Mapping[str, Any], name: str, t: float) -> Deviation:
+    """``name`` at ``t``: of our rows at ``t`` (two at a command step), the one nearer the
+    reference (module notes)."""
+    _, rows = _rows_at(columns, "time", t)
+    points = [_row_point(reference, columns, name, t, int(row)) for row in rows]
+    return min(points, key=lambda point: point.deviation)
 
 
 def _available(columns: Mapping[str, Any], name: str) -> bool:
@@ -321,7 +373,7 @@ def _tabulated(reference: NescReferenceTable, name: str) -> bool:
 
 
 def compare_with_reference(
-    case: int | str,
+    case: int | str | NescReferenceTable,
     columns: Mapping[str, Any],
     times: Iterable[float] | None = None,
     require_all: bool = True,
@@ -330,15 +382,17 @@ def compare_with_reference(
 
     Parameters
     ----------
-    case : int or str
-        A check-case with a shipped reference table (1 ... 11, "13.1" ... "13.4").
+    case : int, str or NescReferenceTable
+        A check-case with a shipped reference table (1 ... 11, "13.1" ... "13.4"), or the
+        table itself (:func:`~rigidmotion.earth.load_nesc_reference`'s, or one built from other data).
     columns : mapping
         Column name -> values, with ``time`` and the study's names
         (:func:`~rigidmotion.verify.columns.study_columns`, or
         :func:`~rigidmotion.verify.columns.read_study_csv` of any file in that format).
     times : iterable of float, optional
         Compared times, s (tabulated reference times: whole seconds). Default: every
-        tabulated time; the trajectory must have a sample at each.
+        tabulated time; the trajectory must have a sample at each (two at a command step:
+        the nearer one is judged, per quantity; module notes).
     require_all : bool
         Raise :class:`~rigidmotion.errors.TableError` if a quantity of the reference has no
         column in the trajectory (default); False lists such quantities in
@@ -351,7 +405,7 @@ def compare_with_reference(
     >>> [q.quantity for q in result.quantities], result.passed
     (['altitudeMsl_ft'], True)
     """
-    reference = load_nesc_reference(case)
+    reference = case if isinstance(case, NescReferenceTable) else load_nesc_reference(case)
     times = reference.times if times is None else tuple(finite_float(t, "time") for t in times)
     results, missing = [], []
     for name in COMPARED_QUANTITIES:

@@ -60,7 +60,16 @@ from ..earth.constants import FT, LBF
 from ..environment import ConstantWind, J2Gravity, StandardAtmosphere1976
 from ..errors import ModelFaultError, NotCompilable
 from ..simulation.trajectory import Trajectory
-from .aircraft import KNOT, F16Flight, F16Forces, is_sample_time, run_times, zero_airspeed
+from .aircraft import (
+    KNOT,
+    F16Flight,
+    F16Forces,
+    is_sample_time,
+    repeat_at_step,
+    run_times,
+    step_events,
+    zero_airspeed,
+)
 from .autopilot import F16ControlLaw
 
 __all__ = ["FAULT_ZERO_AIRSPEED", "compiled_model", "compiled_plan", "parameters", "run_compiled"]
@@ -273,6 +282,7 @@ def run_compiled(flight: F16Flight, duration: float, sample_interval: float = 0.
     t_all: list[float] = []
     rows: list[np.ndarray] = []
     law, placed = _law(flight), None
+    steps = flight.command_steps(duration, times)
     for start, end in flight.segments(duration):
         law, placed = flight.placed_controller(law, start, state[0:3], placed)
         inside = [t for t in times if start < t < end]
@@ -289,10 +299,12 @@ def run_compiled(flight: F16Flight, duration: float, sample_interval: float = 0.
                 t_all.append(t)
                 rows.append(row)
         state = result.states[-1].copy()
+        repeat_at_step(t_all, rows, end, steps)
     _, placed = flight.placed_controller(law, duration, state[0:3], placed)  # a sample at the step
     s = np.array(rows)
     segments = [list(x) for x in flight.segments(duration)]
-    metadata = {"engine": "compiled", "engine_reason": reason, "segments": segments}
+    metadata = {"engine": "compiled", "engine_reason": reason, "segments": segments,
+                "events": step_events(steps)}  # fmt: skip
     if placed is not None:
         metadata["course_line_placed"] = placed
     return Trajectory(t_all, s[:, 0:3], s[:, 3:6], s[:, 6:10], s[:, 10:13], metadata=metadata)

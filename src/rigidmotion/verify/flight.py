@@ -444,6 +444,13 @@ class EciFlight:
         says how)."""
         return self
 
+    def as_flown_before(self, t: float) -> EciFlight:
+        """The flight as it flew just before time ``t`` (s), for the loads of the first of two
+        samples at ``t`` (the left limit, :func:`~.columns.study_columns`): this one, whose forces
+        do not change in flight (the first sample's state is the one before the event);
+        :class:`~rigidmotion.verify.aircraft.F16Flight` gives the commands held before a step."""
+        return self
+
     def run(self, duration: float, sample_interval: float = 0.1) -> Trajectory:
         """Fly for ``duration`` s from t = 0, recording every ``sample_interval`` s (and at the end).
 
