@@ -39,9 +39,9 @@ def test_verify_1_2_3_passes_and_writes_the_trajectories(tmp_path, capsys):
 
 
 def test_verify_with_no_arguments_judges_every_case_it_reproduces(capsys):
-    # 1-10, the F-16's trimmed flight, 11, and its autopilot steps 13.1-13.3 (13.4 does not pass
-    # and is judged when named: docs/verification.md)
-    assert default_cases() == (*check_case_numbers(), "11", "13.1", "13.2", "13.3")
+    # 1-10, the F-16's trimmed flight, 11, and its autopilot steps 13.1-13.4: every case with
+    # published data (the issue's must-show)
+    assert default_cases() == (*check_case_numbers(), "11", "13.1", "13.2", "13.3", "13.4")
     assert check_case_numbers() == tuple(range(1, 11))
     assert main(["--no-output"]) == 0
     out = capsys.readouterr().out

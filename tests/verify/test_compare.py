@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from rigidmotion.earth import load_nesc_reference, nesc_file_label, nesc_reference_cases
+from rigidmotion.earth.nesc_reference import NescReferenceTable, ReferenceValue
 from rigidmotion.environment import AIR_GAMMA
 from rigidmotion.errors import InvalidValueError, TableError
 from rigidmotion.verify import (
@@ -24,6 +25,7 @@ from rigidmotion.verify import (
     run_check_case,
     write_study_csv,
 )
+from rigidmotion.verify.compare import value_at, values_at
 
 SOURCE = Path(__file__).resolve().parents[3] / "shared" / "reference" / "nesc"
 needs_source = pytest.mark.skipif(not SOURCE.is_dir(), reason="the published check-case data is not here")
@@ -259,3 +261,52 @@ def test_a_case_with_nothing_compared_does_not_pass() -> None:
     comparison = compare_with_reference(1, {"time": [30.0]}, [30.0], require_all=False)
     assert len(comparison.quantities) == 0
     assert comparison.missing and not comparison.passed
+
+
+def _step_table(median: float) -> NescReferenceTable:
+    """A synthetic reference at t = 1 s: the rolling moment at ``median``, the published band
+    [median - 1, median + 1] ft lbf, and an ECI position at the origin with a 1-ft diameter."""
+    def value(m: float, spread: float) -> ReferenceValue:
+        return ReferenceValue(m, m - spread / 2, m + spread / 2, spread, 3, ("02", "04", "05"))
+
+    values = {(1.0, "aero_bodyMoment_ftlbf_L"): value(median, 2.0),
+              **{(1.0, f"eiPosition_ft_{a}"): value(0.0, 1.0) for a in "XYZ"},
+              (1.0, "eiPositionDistanceToFarthest_ft"): value(1.0, 0.0)}  # fmt: skip
+    return NescReferenceTable("step", ("synthetic",), values)
+
+
+def test_at_a_command_step_the_nearer_of_our_two_samples_is_judged():
+    # A moment that steps from 0 to 1000 ft lbf at t = 1 s: two-valued there (the left limit 0,
+    # the right limit 1000, two rows at one time as F16Flight.run records a command step). The
+    # published simulators print either side (13.1-13.3 mostly the right limit, 13.4 the left), so
+    # a reference at either side passes against the two rows; against the right limit alone, a
+    # left-limit reference fails by the whole jump (1000 ft lbf, 1000 x the band's half-width;
+    # no tolerance is involved: the deviations are 0 and 1000 exactly).
+    name = "aero_bodyMoment_ftlbf_L"
+    two_sided = {"time": [0.9, 1.0, 1.0, 1.1], name: [0.0, 0.0, 1000.0, 1000.0]}
+    right_only = {"time": [0.9, 1.0, 1.1], name: [0.0, 1000.0, 1000.0]}
+    for median, columns, passes in ((0.0, two_sided, True), (1000.0, two_sided, True),
+                                    (0.0, right_only, False), (1000.0, right_only, True)):  # fmt: skip
+        (moment,) = compare_with_reference(_step_table(median), columns, [1.0], require_all=False).quantities
+        assert moment.passed is passes, (median, columns)
+        assert moment.points[0].ours == (median if passes else 1000.0)
+    # only the rows of that instant are candidates: a neighbour at the reference's value is not
+    off_grid = {"time": [0.9, 1.0, 1.1], name: [0.0, 1000.0, 0.0]}
+    (moment,) = compare_with_reference(_step_table(0.0), off_grid, [1.0], require_all=False).quantities
+    assert not moment.passed
+    # values_at gives both limits in row order; value_at the right limit (right-continuous)
+    assert values_at(two_sided, name, 1.0) == (0.0, 1000.0) and value_at(two_sided, name, 1.0) == 1000.0
+    assert values_at(right_only, name, 1.0) == (1000.0,)
+
+
+def test_a_vector_at_a_command_step_is_judged_by_its_nearer_sample():
+    # A vector quantity picks its nearer row as a whole (its distance), like a scalar: the second
+    # row of a command step at the median passes where the first, 2 ft away, would fail (band 1 ft
+    # + the 1e-4 ft floor).
+    columns = {"time": [1.0, 1.0], "eiPosition_ft_X": [2.0, 0.0], "eiPosition_ft_Y": [0.0, 0.0],
+               "eiPosition_ft_Z": [0.0, 0.0]}  # fmt: skip
+    (position,) = compare_with_reference(_step_table(0.0), columns, [1.0], require_all=False).quantities
+    assert position.quantity == "eiPosition_ft" and position.passed and position.points[0].deviation == 0.0
+    first = {name: values[:1] for name, values in columns.items()}
+    (position,) = compare_with_reference(_step_table(0.0), first, [1.0], require_all=False).quantities
+    assert not position.passed and position.points[0].deviation == 2.0

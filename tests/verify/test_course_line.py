@@ -38,7 +38,7 @@ def test_the_track_is_offset_exactly_2000_ft_right_of_the_aircraft_at_the_step()
     flight, trajectory = _flown("python")
     t, latitude, longitude = trajectory.metadata["course_line_placed"]
     assert t == STEP_AT
-    i = int(np.flatnonzero(trajectory.t == STEP_AT)[0])
+    i = int(np.flatnonzero(trajectory.t == STEP_AT)[-1])  # the right limit (two samples at the step)
     # the reference point is the aircraft's geodetic position at the step, the one the law is fed
     # (the recorded sample and the integrator's state at the segment's end may round apart: ulps)
     k = flight.forces.condition(STEP_AT, trajectory.state_at(i))

@@ -12,13 +12,13 @@ import pytest
 
 from rigidmotion.daveml import F16
 from rigidmotion.daveml.f16 import PACKAGE_DIR
-from rigidmotion.earth import FT, NESC_WGS84_EARTH, SLUG
+from rigidmotion.earth import FT, LBF, NESC_WGS84_EARTH, SLUG, load_nesc_reference
 from rigidmotion.earth.navigation import ned_to_eci_quaternion
 from rigidmotion.environment import StandardAtmosphere1976
 from rigidmotion.errors import InvalidTypeError, InvalidValueError, UnknownNameError
 from rigidmotion.vector import Vector
 from rigidmotion.verify.aircraft import KNOT, SEA_LEVEL_DENSITY, F16Flight
-from rigidmotion.verify.autopilot import F16ControlLaw, Step
+from rigidmotion.verify.autopilot import CourseLine, F16ControlLaw, Step
 from rigidmotion.verify.columns import read_study_csv, study_columns
 from rigidmotion.verify.compare import FLOORS, compare_with_reference
 from rigidmotion.verify.f16cases import f16_check_case, packaged_f16, packaged_f16_control_law
@@ -295,20 +295,81 @@ def test_command_steps_cut_the_flight_into_segments() -> None:
     assert len(before) + len(after) == len(log)  # every evaluation inside a segment's law
     assert all(t <= 5.0 and cmd == 10013.0 for t, cmd in before) and max(t for t, _ in before) == 5.0
     assert all(t >= 5.0 and cmd == 10113.0 for t, cmd in after) and min(t for t, _ in after) == 5.0
-    assert trajectory.t.tolist() == [i / 10 for i in range(54)]  # one sample per 0.1 s, none twice
+    # one sample per 0.1 s, and the command step's twice (its left and right limits)
+    assert trajectory.t.tolist() == [i / 10 for i in range(51)] + [i / 10 for i in range(50, 54)]
+    assert trajectory.metadata["events"] == [{"name": "command_step", "time": 5.0}]
 
 
 @needs_data
-def test_the_sample_at_a_command_time_holds_the_new_command() -> None:
-    # The published samples at 5.0 s of 13.1 already show the new command's elevator (sim_04 and
-    # sim_05: pitching moments of 175,000 ft lbf, against 0 at 4.9 s); ours too, within their spread.
+def test_the_samples_at_a_command_time_hold_the_old_and_the_new_command() -> None:
+    # The published samples at 5.0 s of 13.1 show the new command's elevator in sim_04 and sim_05
+    # (pitching moments of 175,000 ft lbf, against 0 at 4.9 s), the old one's in sim_02: ours has
+    # both, the left limit first, and the comparison passes within the published band. A flight
+    # that ends at the command time records both too.
     case = f16_check_case("13.1")
     flight = case.flight()
     columns = study_columns(flight, flight.run(5.0))
-    assert columns["aero_bodyMoment_ftlbf_M"][-1] > 1e5 > abs(columns["aero_bodyMoment_ftlbf_M"][-2])
-    moment = compare_with_reference("13.1", columns, [4.0, 5.0], require_all=False)
-    (m,) = [q for q in moment.quantities if q.quantity == "aero_bodyMoment_ftlbf_M"]
+    assert columns["time"][-2:].tolist() == [5.0, 5.0]
+    moment = columns["aero_bodyMoment_ftlbf_M"]
+    assert moment[-1] > 1e5 > abs(moment[-2]) and abs(moment[-2] - moment[-3]) < 1.0
+    result = compare_with_reference("13.1", columns, [4.0, 5.0], require_all=False)
+    (m,) = [q for q in result.quantities if q.quantity == "aero_bodyMoment_ftlbf_M"]
     assert m.passed, m.worst
+
+
+def _one_sided_laws(label: str, trajectory) -> tuple[F16ControlLaw, F16ControlLaw]:  # type: ignore[no-untyped-def]
+    """The laws of the commands before and after the step of 13.1 (altitude) or 13.4 (desired
+    track), built from the case's commands with the step replaced by each side's constant."""
+    case = f16_check_case(label)
+    law = case.controller()
+    if label == "13.1":
+        before, after = (F16ControlLaw(law.model, {**law.commands, "altCmd": value})
+                         for value in (10013.0, 10113.0))  # fmt: skip
+        return before, after
+    # 13.4: no deviation fed before the step; after it, the track 2,000 ft right of the 45-deg line
+    # through the aircraft's position at the step (where the run placed it)
+    _, latitude, longitude = trajectory.metadata["course_line_placed"]
+    line = CourseLine(case.earth, latitude, longitude, case.course_deg, 2000.0)
+    before = F16ControlLaw(law.model, {**law.commands, "latOffset": 0.0})
+    return before, F16ControlLaw(law.model, law.commands, line)
+
+
+_LOADS = [f"aero_bodyForce_lbf_{a}" for a in "XYZ"] + [f"aero_bodyMoment_ftlbf_{a}" for a in "LMN"]
+
+
+@needs_data
+@pytest.mark.parametrize("engine", ["python", "compiled"])
+@pytest.mark.parametrize(("label", "step"), [("13.1", 5.0), ("13.4", 20.0)])
+def test_a_command_step_is_two_samples_the_left_and_the_right_limit(label: str, step: float,
+                                                                    engine: str) -> None:  # fmt: skip
+    # At a command step the trajectory has two samples at the step's time: one state (an integral
+    # does not jump), and the loads of the old command (left limit) then of the new (right limit),
+    # each equal to the bit to the loads of that state with that side's law built independently.
+    if engine == "compiled":
+        pytest.importorskip("numba")
+    flight = f16_check_case(label).flight()
+    trajectory = flight.run(step + 0.2, engine=engine)
+    assert trajectory.metadata["engine"] == engine
+    (left, right) = np.flatnonzero(trajectory.t == step)
+    assert right == left + 1 and trajectory.t.tolist().count(step) == 2
+    t = trajectory
+    for array in (t.position, t.velocity, t.quaternion, t.angular_velocity):
+        np.testing.assert_array_equal(array[left], array[right])
+    columns = study_columns(flight, trajectory)
+    state = trajectory.state_at(int(left))
+    for row, law in zip((left, right), _one_sided_laws(label, trajectory), strict=True):
+        loads = flight.forces.with_controller(law).aerodynamic_loads(step, state)
+        expected = [x / LBF for x in loads.force] + [x / (LBF * FT) for x in loads.moment]
+        assert [columns[name][row] for name in _LOADS] == expected, (label, row)
+    # the state's columns are one value; the loads jump by more than the published band there, so
+    # which side a reference sample is compared with decides the verdict
+    for name in ("altitudeMsl_ft", "latitude_deg", "mach", "bodyAngularRateWrtEi_deg_s_Roll"):
+        assert columns[name][left] == columns[name][right]
+    table = load_nesc_reference(label)
+    band = table.value("timeTube_aero_bodyMoment_ftlbf_M" if label == "13.1" else
+                       "timeTube_aero_bodyMoment_ftlbf_N", step).spread  # fmt: skip
+    moment = columns["aero_bodyMoment_ftlbf_M" if label == "13.1" else "aero_bodyMoment_ftlbf_N"]
+    assert abs(moment[right] - moment[left]) > band
 
 
 @needs_data
@@ -376,7 +437,8 @@ def test_the_compiled_model_is_the_python_forces_bit_for_bit() -> None:
     trajectory = flight.run(24.0, 1.0, engine="python")
     law = flight.as_flown(trajectory).forces.controller  # the track placed at the step, as flown
     model = compiled_model(flight)
-    for i in (0, 5, 19, 20, 21, 24):
+    for time in (0.0, 5.0, 19.0, 20.0, 21.0, 24.0):
+        i = int(np.flatnonzero(trajectory.t == time)[-1])  # at the step (two samples), the right limit
         t, state = float(trajectory.t[i]), trajectory.state_at(i)
         start, end = next(g for g in flight.segments(24.0) if g[0] <= t < g[1] or t == g[1] == 24.0)
         s = np.array([*state.position, *state.velocity, *state.orientation, *state.angular_velocity])

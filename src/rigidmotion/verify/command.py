@@ -1,9 +1,8 @@
 """``rigidmotion verify [CASE ...]``: fly NASA's check-cases and compare with the published data.
 
-For each requested case (default: :func:`default_cases`, every case whose published data it
-reproduces: the atmospheric cases 1-10, the F-16's trimmed flight, 11, and its autopilot steps
-13.1-13.3) the command flies the
-case (any built-in one can be named: 1-11, 13.1-13.4, 15, 16), writes
+For each requested case (default: :func:`default_cases`, every case with published data: the
+atmospheric cases 1-10, the F-16's trimmed flight, 11, and its autopilot steps 13.1-13.4) the
+command flies the case (any built-in one can be named: 1-11, 13.1-13.4, 15, 16), writes
 the trajectory with the study's column names and units (``Atmos_NN_rigidmotion.csv``,
 every 0.1 s) into the output folder, and, for the cases with shipped reference values
 (1-11, 13.1-13.4), judges it against every published simulator of the case at every
@@ -62,10 +61,9 @@ __all__ = [
 SAMPLE_INTERVAL = 0.1
 """Output sampling of the trajectories, s (that of the published data)."""
 DEFAULT_OUTPUT_DIR = "rigidmotion-verify"
-DEFAULT_F16_CASES: tuple[str, ...] = ("11", "13.1", "13.2", "13.3")
-"""The F-16 cases flown by ``verify`` without arguments: those that pass against their tables.
-13.4 is judged when named (it does not pass: ``docs/verification.md`` says why); 15 and 16
-have no published data."""
+DEFAULT_F16_CASES: tuple[str, ...] = ("11", "13.1", "13.2", "13.3", "13.4")
+"""The F-16 cases flown by ``verify`` without arguments: every one with published data (15 and
+16 have none; they fly when named, with ``--no-compare``)."""
 
 
 def default_cases() -> tuple[int | str, ...]:
@@ -150,8 +148,8 @@ def _case_number(text: str) -> int | str:
 def configure_parser(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     """Add the ``verify`` arguments to ``parser`` (returned)."""
     parser.add_argument("cases", nargs="*", type=_case_number, metavar="CASE",
-                        help="check-case numbers: 1-11, 13.1-13.4, 15, 16 (default: 1-11 and 13.1-13.3, "
-                             "the cases that pass against the published data)")  # fmt: skip
+                        help="check-case numbers: 1-11, 13.1-13.4, 15, 16 (default: 1-11 and 13.1-13.4, "
+                             "every case with published data)")  # fmt: skip
     parser.add_argument(
         "-o",
         "--output-dir",
