@@ -41,7 +41,9 @@ explained in ``data/README.md``:
   tube starts at the case's first command step (:func:`first_command_time`): before it there
   is no step to be early or late for, and the autopilot's engagement at t = 0 is judged on the
   spread alone (``sim_02``'s engagement transient would otherwise widen t = 0 by its slope). The
-  ends are rounded outward to :data:`TUBE_DIGITS` significant digits;
+  ends are rounded outward to :data:`TUBE_DIGITS` significant digits. At a step's own sample each
+  simulator's value is kept as printed, whichever side of the jump in the loads it shows (they
+  differ: ``rigidmotion.verify.compare``'s notes, which judge our two samples there by the nearer);
 * a published value that is not the quantity the column names is converted to it where the
   conversion is exact (:data:`CONVERSIONS`: ``sim_02``'s F-16 moments, printed about the
   aerodynamic reference point, moved to the CG), else left out, by the rules of
