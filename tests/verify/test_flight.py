@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from rigidmotion import AngularVelocity, Inertia, RigidBodyState, Vector
@@ -17,6 +18,7 @@ from rigidmotion.earth import (
     eci_to_ecef,
     velocity_ned,
 )
+from rigidmotion.earth.frames import earth_rotation_velocity
 from rigidmotion.earth.navigation import ned_to_eci_quaternion
 from rigidmotion.environment import ConstantWind, StandardAtmosphere1976
 from rigidmotion.errors import InvalidTypeError, InvalidValueError, UnknownNameError
@@ -116,6 +118,28 @@ def test_still_air_turns_with_the_earth():
     air = AirMassVelocity(EARTH)
     r = Vector(4.0e6, -3.0e6, 2.5e6)
     assert air.velocity(12.0, r, 0.0) == Vector(-OMEGA * r.y, OMEGA * r.x, 0.0)  # omega x r, exactly
+
+
+def test_omega_cross_r_is_one_definition_on_both_engines():
+    # earth_rotation_velocity is omega x r (numpy's cross product of (0, 0, omega) and r: its
+    # components are single products, so equal to the bit), and the compiled engine's copy of it
+    # (numba compiles the same function into the F-16 model) gives the same bits.
+    rng = np.random.default_rng(16)
+    r = rng.uniform(-7e6, 7e6, (200, 3))
+    ours = np.array([earth_rotation_velocity(OMEGA, x, y) for x, y, _ in r.tolist()])
+    np.testing.assert_array_equal(ours, np.cross([0.0, 0.0, OMEGA], r))
+    assert AirMassVelocity(EARTH).velocity(3.0, Vector(*r[0]), 0.0) == Vector(*ours[0])
+    pytest.importorskip("numba")
+    from rigidmotion.compiled._jit import njit
+
+    @njit(cache=False)
+    def compiled(w, r, out):
+        for i in range(r.shape[0]):
+            out[i, 0], out[i, 1], out[i, 2] = earth_rotation_velocity(w, r[i, 0], r[i, 1])
+
+    out = np.empty_like(r)
+    compiled(OMEGA, r, out)
+    np.testing.assert_array_equal(out, ours)
 
 
 @pytest.mark.parametrize(("latitude_deg", "longitude_deg", "t"), [(0.0, 0.0, 0.0), (45.0, 30.0, 3600.0),

@@ -185,7 +185,7 @@ _PLAIN = (
     ("rigidmotion.quaternion", ("quaternion_rotate", "quaternion_multiply", "quaternion_to_euler",
                                 "_wrap_angle")),
     ("rigidmotion.earth.frames", ("ecef_to_eci_rotation", "rotate_eci_to_ecef", "rotate_ecef_to_eci",
-                                  "ned_to_ecef_rotation")),
+                                  "ned_to_ecef_rotation", "earth_rotation_velocity")),
     ("rigidmotion.earth.geodetic", ("vermeille", "latitude_altitude")),
     ("rigidmotion.earth.navigation", ("rhumb_line_offset",)),
     ("rigidmotion.aero", ("air_speed", "dynamic_pressure_of", "plane_angle", "total_angle", "aircraft_angles",

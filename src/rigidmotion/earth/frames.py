@@ -21,14 +21,15 @@ Conventions
   (down is along the inward ellipsoid normal; at lat 0, lon 0: north = +z, east = +y,
   down = -x). As a rotation, NED to ECEF is ``Rz(lon) * Ry(-lat - pi/2)``.
 * Velocity relative to the Earth is ``v_rel = v_eci - omega x r_eci`` (here in ECEF
-  components: the ECEF time derivative of the ECEF position).
+  components: the ECEF time derivative of the ECEF position); ``omega x r`` of a point is
+  :func:`earth_rotation_velocity`.
 
 The scalar functions take and return :class:`~rigidmotion.vector.Vector` and
 :class:`~rigidmotion.quaternion.Quaternion`; the ``*_array`` functions take NumPy
 arrays of shape ``(..., 3)`` (and ``t`` broadcasting against ``(...)``). Their formulas
 are the plain-float functions :func:`ecef_to_eci_rotation`, :func:`rotate_eci_to_ecef`,
-:func:`rotate_ecef_to_eci` and :func:`ned_to_ecef_rotation` (floats in, tuples of floats
-out, no validation), one definition each, which compiled code calls too
+:func:`rotate_ecef_to_eci`, :func:`ned_to_ecef_rotation` and :func:`earth_rotation_velocity`
+(floats in, tuples of floats out, no validation), one definition each, which compiled code calls too
 (:mod:`rigidmotion.compiled`, the compiled F-16 of :mod:`rigidmotion.verify.compiled_f16`).
 """
 
@@ -48,6 +49,7 @@ from .constants import WGS84_ROTATION_RATE
 __all__ = [
     "earth_relative_velocity",
     "earth_relative_velocity_array",
+    "earth_rotation_velocity",
     "ecef_to_eci",
     "ecef_to_eci_array",
     "ecef_to_eci_quaternion",
@@ -84,6 +86,19 @@ def rotate_ecef_to_eci(angle: float, x: float, y: float, z: float) -> tuple[floa
     """ECI components of the ECEF vector ``(x, y, z)``, ``Rz(angle)``, plain floats."""
     c, s = _cos(angle), _sin(angle)
     return c * x - s * y, s * x + c * y, z
+
+
+def earth_rotation_velocity(rotation_rate: float, x: float, y: float) -> tuple[float, float, float]:
+    """``omega x r`` with ``omega = (0, 0, rotation_rate)``: the velocity (m/s) that the Earth's
+    rotation gives a point at ``r = (x, y, z)`` (m, ECI or ECEF components: both share the axis),
+    such as the still air turning with the Earth; ``z`` does not enter. Plain floats, one
+    definition for :class:`~rigidmotion.verify.flight.AirMassVelocity` and the compiled F-16
+    (:mod:`rigidmotion.verify.compiled_f16`).
+
+    >>> earth_rotation_velocity(1e-4, 7.0e6, 0.0)
+    (-0.0, 700.0, 0.0)
+    """
+    return (-rotation_rate * y, rotation_rate * x, 0.0)
 
 
 def ned_to_ecef_rotation(latitude: float, longitude: float) -> tuple[float, float, float, float]:

@@ -61,14 +61,16 @@ NAVIGATION_INPUTS = ("ownshipN_deg", "ownshipE_deg")
 class Step:
     """A command that changes at ``at`` (s): ``before`` until ``at``, ``after`` from ``at`` on.
 
-    Right-continuous, as the published simulators apply their commands: their samples at
-    ``at`` already hold the new command's surface deflections (check-case 13.1 at 5.0 s:
+    Right-continuous: :meth:`value` at ``at`` is the new command (check-case 13.1 at 5.0 s:
     ``sim_04`` and ``sim_05`` print a pitching moment of 175,000 ft lbf, against 0 at
-    4.9 s), while the state, an integral, has not moved yet. A flight integrates the
-    commands piecewise: :meth:`F16ControlLaw.switch_times` are segment boundaries, and each
-    segment is flown with the commands it holds inside (:meth:`F16ControlLaw.during`), so
-    that no Runge-Kutta stage of a step ending at ``at`` sees the new command and every
-    stage of the step starting there does.
+    4.9 s), while the state, an integral, has not moved yet. The loads at ``at`` are
+    two-valued, and the published simulators print either side (``sim_02`` the old command's
+    at every step, ``sim_05`` too in 13.4), so a flight records both: two samples at ``at``,
+    the left limit first (:meth:`F16Flight.run <rigidmotion.verify.aircraft.F16Flight.run>`).
+    A flight integrates the commands piecewise: :meth:`F16ControlLaw.switch_times` are segment
+    boundaries, and each segment is flown with the commands it holds inside
+    (:meth:`F16ControlLaw.during`), so that no Runge-Kutta stage of a step ending at ``at``
+    sees the new command and every stage of the step starting there does.
 
     >>> Step(5.0, 10013.0, 10113.0).value(4.99), Step(5.0, 10013.0, 10113.0).value(5.0)
     (10013.0, 10113.0)

@@ -10,8 +10,8 @@ formula in it is the one the Python path runs, called, not copied (numba compile
 plain-float functions registered in :mod:`rigidmotion.compiled._jit`):
 
 * the air turns with the Earth (:class:`~rigidmotion.verify.flight.AirMassVelocity` in still
-  air, ``omega x r``); body-axis air velocity (:func:`~rigidmotion.quaternion.quaternion_rotate`),
-  rates relative to the air;
+  air, ``omega x r``: :func:`~rigidmotion.earth.frames.earth_rotation_velocity`); body-axis air
+  velocity (:func:`~rigidmotion.quaternion.quaternion_rotate`), rates relative to the air;
 * the altitude of the ECI position (the environment's, :meth:`Ellipsoid.altitude`), latitude and
   longitude of the ECEF one (:func:`~rigidmotion.earth.frames.rotate_eci_to_ecef`):
   :func:`~rigidmotion.earth.geodetic.latitude_altitude`, the Ellipsoid's own;
@@ -95,7 +95,8 @@ def f16_model(t, s, p, out):
     x, y, z = s[0], s[1], s[2]
     qw, qx, qy, qz = s[6], s[7], s[8], s[9]
     # v - (omega x r): the velocity relative to the air turning with the Earth, in body axes
-    ux, uy, uz = quaternion_rotate(qw, -qx, -qy, -qz, s[3] + w * y, s[4] - w * x, s[5] - 0.0)
+    ax, ay, az = earth_rotation_velocity(w, x, y)
+    ux, uy, uz = quaternion_rotate(qw, -qx, -qy, -qz, s[3] - ax, s[4] - ay, s[5] - az)
     ex, ey, ez = quaternion_rotate(qw, -qx, -qy, -qz, 0.0, 0.0, w)
     pr, qr, rr = s[10] - ex, s[11] - ey, s[12] - ez
     theta = w * t
@@ -158,7 +159,8 @@ def _header() -> str:
                  "P_SPAN": P_SPAN, "P_CHORD": P_CHORD, "P_LINE": P_LINE}  # fmt: skip
     lines = [
         "from rigidmotion.aero import aircraft_angles, dynamic_pressure_of, equivalent_airspeed",
-        "from rigidmotion.earth.frames import ecef_to_eci_rotation, ned_to_ecef_rotation, rotate_eci_to_ecef",
+        "from rigidmotion.earth.frames import (earth_rotation_velocity, ecef_to_eci_rotation, "
+        "ned_to_ecef_rotation, rotate_eci_to_ecef)",
         "from rigidmotion.earth.geodetic import latitude_altitude",
         "from rigidmotion.earth.navigation import rhumb_line_offset",
         "from rigidmotion.environment.gravity import j2_acceleration",

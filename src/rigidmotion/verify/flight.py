@@ -45,7 +45,7 @@ from typing import Any
 from .._validation import finite_float, non_negative_float
 from ..aero import air_velocity_body
 from ..bodies import RigidBody
-from ..earth.frames import ecef_to_eci_quaternion, eci_to_ecef
+from ..earth.frames import earth_rotation_velocity, ecef_to_eci_quaternion, eci_to_ecef
 from ..earth.models import EarthModel, FlatEarth
 from ..earth.navigation import eci_state_from_geodetic, inertial_body_rates, orientation_from_euler_ned
 from ..environment import Environment, StandardAtmosphere1976
@@ -164,7 +164,8 @@ class AirMassVelocity(WindModel):
     """The inertial velocity of the air: the Earth's rotation plus a wind given in NED.
 
     ``velocity(t, r, h) = omega x r + R_ned->eci(t, r) w_ned(t, r, h)`` (m/s, ECI
-    components), with ``r`` the ECI position and ``h`` its altitude.
+    components), with ``r`` the ECI position and ``h`` its altitude; ``omega x r`` is
+    :func:`~rigidmotion.earth.frames.earth_rotation_velocity`, the compiled F-16's too.
 
     Parameters
     ----------
@@ -204,13 +205,13 @@ class AirMassVelocity(WindModel):
     def velocity(self, t: float, position: Vector, altitude: float) -> Vector:
         earth = self._earth
         w = earth.rotation_rate
-        x, y, _ = position
+        turning = earth_rotation_velocity(w, position[0], position[1])  # omega x r
         wind = self._wind.velocity(t, position, altitude)
         if wind[0] == 0.0 and wind[1] == 0.0 and wind[2] == 0.0:
-            return _new(Vector, (-w * y, w * x, 0.0))
+            return _new(Vector, turning)
         ned_to_ecef = earth.ned_to_ecef_at(eci_to_ecef(position, t, w))
         g = (ecef_to_eci_quaternion(t, w) * ned_to_ecef).rotate(wind)
-        return _new(Vector, (g[0] - w * y, g[1] + w * x, g[2]))
+        return _new(Vector, (g[0] + turning[0], g[1] + turning[1], g[2] + turning[2]))
 
     def __repr__(self) -> str:
         return f"AirMassVelocity({self._earth!r}, {self._wind!r})"
