@@ -24,6 +24,7 @@ it alone through :func:`~rigidmotion.compiled.simulate_compiled`:
 
 from __future__ import annotations
 
+import inspect
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -32,11 +33,12 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidTypeError, InvalidValueError
+from ._loop import Features
 from ._options import RunOptions, prepare
 from .api import CompiledResult, raise_failure, result_of
 from .engine import STATUS, make_engine
 
-__all__ = ["LANES", "BatchResult", "pad_parameters", "simulate_batch"]
+__all__ = ["LANES", "BatchResult", "engine_of_batch", "pad_parameters", "simulate_batch"]
 
 #: Bodies a thread advances in lockstep in a fixed-step batch. The speed-up over one body at
 #: a time comes from the core overlapping the bodies' independent chains;
@@ -57,6 +59,13 @@ class BatchResult:
     A body whose integration fails does not stop the others: its ``reasons`` entry
     names the failure (``"min_step"``, ``"non_finite"``, ``"max_steps"`` ...) and its
     result ends where it stopped; :meth:`raise_failures` raises the first one.
+
+    The arrays are read-only, and so are the views of them in every body's
+    :class:`CompiledResult`: the bodies share the buffers, so a write into one body's
+    ``states`` would change what the batch and every other holder of that result read
+    (NumPy raises ``ValueError: assignment destination is read-only``). Take a copy
+    (``np.array(result.states)``) to own one; ``final_states``, ``end_times`` and
+    ``status`` are new arrays already.
     """
 
     rows: np.ndarray
@@ -65,6 +74,10 @@ class BatchResult:
     event_starts: np.ndarray
     info: np.ndarray
     options: RunOptions
+
+    def __post_init__(self) -> None:
+        for array in (self.rows, self.row_starts, self.event_rows, self.event_starts, self.info):
+            array.flags.writeable = False  # the engine's own new arrays: no one else holds them
 
     def __len__(self) -> int:
         return self.info.shape[0]
@@ -176,19 +189,68 @@ norm, min_step, max_step, controller, max_steps, progress
     -------
     BatchResult
         Failures are reported per body (see :class:`BatchResult`), not raised.
+
+    The engine is the one of the parts of the loop the run needs (step control, events,
+    output times: :class:`~rigidmotion.compiled.Features`), or one already loaded that
+    covers them, as for :func:`~rigidmotion.compiled.simulate_compiled`.
     """
     options = prepare(states, t_end, six_dof=six_dof, n_probes=n_probes, events=events,
                       output_times=output_times, record_steps=record_steps, t0=t0, method=method, dt=dt,
                       rtol=rtol, atol=atol, norm=norm, min_step=min_step, max_step=max_step,
                       controller=controller, max_steps=max_steps, batch=True)  # fmt: skip
-    s0 = options.state
-    p = _batch_parameters(params, s0.shape[0])
-    lockstep = not options.spec.adaptive  # a fixed step: every body steps from t0 by dt
-    entry = "integrate_lanes" if lockstep else "integrate_batch"
-    engine = make_engine(model, bool(six_dof), probes, progress=progress, entry=entry)
-    if lockstep:
-        out = engine.integrate_lanes(s0, p, options.spec, options.config, options.tableau, LANES)
-    else:
-        out = engine.integrate_batch(s0, p, options.spec, options.config, options.tableau)
-    rows, row_starts, events, event_starts, info = out
+    p = _batch_parameters(params, options.state.shape[0])
+    _, dispatcher, arguments = _entry(model, probes, options, p, progress)
+    rows, row_starts, events, event_starts, info = dispatcher(*arguments)
     return BatchResult(rows, row_starts, events, event_starts, info, options)
+
+
+def _entry(model: Any, probes: Any, options: RunOptions, p: np.ndarray,
+           progress: bool) -> tuple[Any, Any, tuple[Any, ...]]:  # fmt: skip
+    """``(engine, entry point, arguments)``: the engine module and jitted batch entry that run
+    ``options`` (with the parameters ``p``), and the arguments of the call."""
+    spec = options.spec
+    lockstep = not spec.adaptive  # a fixed step: every body steps from t0 by dt
+    entry = "integrate_lanes" if lockstep else "integrate_batch"
+    six_dof = bool(options.state.shape[1] == 13)
+    engine = make_engine(model, six_dof, probes, progress=progress, entry=entry, needs=Features.of(spec))
+    arguments = (options.state, p, spec, options.config, options.tableau)
+    return engine, getattr(engine, entry), (*arguments, LANES) if lockstep else arguments
+
+
+def engine_of_batch(model: Any, states: Any, params: Any, t_end: float, *, start_threads: bool = True,
+                    **options: Any) -> Any:  # fmt: skip
+    """The engine module that ``simulate_batch(model, states, params, t_end, **options)`` runs on,
+    loaded without running it.
+
+    ``start_threads=True``: with the machine code of its batch entry point loaded (compiled,
+    on the first run ever); loading parallel code starts numba's worker threads, as a batch
+    does. ``start_threads=False``: everything of a first batch in a process that starts no
+    thread: the engine module imported and numba's compiler initialized (its typing and
+    target registries: about 0.4 s of CPU, most of a first batch's load time); the entry
+    point's code (about 0.05 s) is loaded, or compiled on the first run ever, by the first
+    batch. For a process about to fork workers, which inherit what it loaded: a process
+    whose numba threads run cannot fork safely (see :mod:`rigidmotion.montecarlo.executors`).
+
+    >>> from rigidmotion.compiled import StandardModel, standard_model
+    >>> engine = engine_of_batch(standard_model, [[0, 0, 0, 30, 0, 40]], StandardModel(mass=1.0).vector(),
+    ...                          10.0, six_dof=False, method="RK4", dt=0.01, progress=False)
+    >>> engine.__name__.split("_")[-2]  # 3-DoF, fixed step (no a), no events (e), no output times (o)
+    '3---'
+    """
+    try:  # simulate_batch's own defaults and argument names
+        bound = inspect.signature(simulate_batch).bind(model, states, params, t_end, **options)
+    except TypeError as exc:
+        raise InvalidTypeError(f"engine_of_batch takes the arguments of simulate_batch: {exc}") from None
+    bound.apply_defaults()
+    arguments = dict(bound.arguments)
+    names = ("model", "states", "params", "probes", "progress")
+    model, states, params, probes, progress = (arguments.pop(k) for k in names)
+    checked = prepare(states, arguments.pop("t_end"), **arguments, batch=True)
+    p = _batch_parameters(params, checked.state.shape[0])
+    engine, dispatcher, entry_arguments = _entry(model, probes, checked, p, progress)
+    if start_threads:  # the signature a call with these arguments compiles, or loads from the disk cache
+        dispatcher.compile(tuple(dispatcher.typeof_pyval(a) for a in entry_arguments))
+    else:  # what loading any compiled function does first, once per process (numba's own contexts)
+        dispatcher.typingctx.refresh()
+        dispatcher.targetctx.refresh()
+    return engine
