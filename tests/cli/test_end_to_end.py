@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import rigidmotion
 from rigidmotion import examples
 from rigidmotion.cli import EXIT_BAD_INPUT, main
 from rigidmotion.environment import StandardAtmosphere1976
@@ -22,9 +23,43 @@ from rigidmotion.simulation import Trajectory, TrajectoryFileError
 G = 9.80665
 
 
+#: Longest wall time one engine's cold compile took on this machine class: about 9 minutes at a
+#: load average of 7-8 on 2 cores (15-70 s of CPU time at a quarter of a core; the session notes).
+#: A command compiles at most one engine: ``rigidmotion run`` of one scenario needs the engine of
+#: its features, whose fixed-step 1 ms warm-up run it covers.
+COLD_COMPILE_WALL_S = 540.0
+#: A command's timeout: a cold compile, plus a minute for the process start and the run itself
+#: (seconds under that load), so that only a hung child hits it.
+COMMAND_TIMEOUT_S = COLD_COMPILE_WALL_S + 60.0
+
+
+def child_environment(*first: Path) -> dict[str, str]:
+    """This process's environment for a child Python: the ``first`` folders, then the rigidmotion
+    under test, then the inherited ``PYTHONPATH``, every entry absolute (a relative entry would name
+    another folder from the child's working directory, and an installed copy would be imported)."""
+    package_root = Path(rigidmotion.__file__).resolve().parents[1]
+    inherited = [Path(p).resolve() for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
+    path = os.pathsep.join(str(p) for p in (*first, package_root, *inherited))
+    return {**os.environ, "PYTHONPATH": path}
+
+
 def cli(*args: str, cwd: Path, env: dict | None = None) -> subprocess.CompletedProcess:
     command = [sys.executable, "-m", "rigidmotion", *args]
-    return subprocess.run(command, cwd=cwd, capture_output=True, text=True, timeout=300, env=env)
+    env = child_environment() if env is None else env
+    return subprocess.run(command, cwd=cwd, capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S,
+                          env=env)  # fmt: skip
+
+
+def test_a_child_process_imports_the_rigidmotion_under_test(tmp_path, monkeypatch):
+    # Even when this process found it through a relative PYTHONPATH entry (or an installed copy
+    # lies elsewhere): the child starts in another folder.
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(["src", os.environ.get("PYTHONPATH", "")]))
+    code = "import rigidmotion, os; print(rigidmotion.__file__); print(os.environ['RIGIDMOTION_CACHE_DIR'])"
+    result = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True,
+                            env=child_environment(), timeout=COMMAND_TIMEOUT_S)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    expected = [str(Path(rigidmotion.__file__).resolve()), os.environ["RIGIDMOTION_CACHE_DIR"]]
+    assert result.stdout.split() == expected
 
 
 def write_example(name: str, folder: Path) -> Path:
@@ -167,10 +202,7 @@ def test_without_matplotlib_the_run_still_writes_the_csv(tmp_path):
     blocker = tmp_path / "blocker" / "matplotlib"
     blocker.mkdir(parents=True)
     (blocker / "__init__.py").write_text("raise ImportError('matplotlib is hidden for this test')\n")
-    env = {
-        **os.environ,
-        "PYTHONPATH": os.pathsep.join([str(blocker.parent), os.environ.get("PYTHONPATH", "")]),
-    }
+    env = child_environment(blocker.parent)
     scenario = write_example("ballistic", tmp_path)
     result = cli("run", str(scenario), "--output", "out", cwd=tmp_path, env=env)
     assert result.returncode == 0, result.stderr
@@ -207,9 +239,10 @@ def test_a_run_killed_while_writing_leaves_no_truncated_file_that_loads(tmp_path
     (tmp_path / "big.toml").write_text(BIG)  # 31,000 samples: a CSV of about 3 MB
     out = tmp_path / "out"
     command = [sys.executable, "-m", "rigidmotion", "run", "big.toml", "--output", "out"]
-    process = subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    process = subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                               env=child_environment())  # fmt: skip
     seen = False
-    deadline = time.monotonic() + 120.0
+    deadline = time.monotonic() + COMMAND_TIMEOUT_S  # the run may compile its engine first
     try:
         while process.poll() is None and time.monotonic() < deadline:
             if temporaries(tmp_path):
@@ -242,13 +275,13 @@ def test_the_examples_are_package_data_found_from_a_zipped_package(tmp_path):
         for path in source.rglob("*"):
             if path.is_file() and "__pycache__" not in path.parts:
                 bundle.write(path, Path("rigidmotion") / path.relative_to(source))
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(archive), os.environ.get("PYTHONPATH", "")])}
+    env = child_environment(archive)  # the archive first: rigidmotion is imported from it
     code = (
         "import sys, rigidmotion; assert rigidmotion.__file__.startswith(sys.argv[1]), rigidmotion.__file__\n"
         "from rigidmotion.cli import main; sys.exit(main(['run', '--no-plots', '--output', 'out']))"
     )
     result = subprocess.run([sys.executable, "-c", code, str(archive)], cwd=tmp_path, capture_output=True,
-                            text=True, env=env, timeout=300)  # fmt: skip
+                            text=True, env=env, timeout=COMMAND_TIMEOUT_S)  # fmt: skip
     assert result.returncode == 0, result.stderr
     assert Trajectory.load(tmp_path / "out" / "trajectory.csv").probes["mass"][0] == pytest.approx(
         15.5, rel=1e-15

@@ -60,9 +60,13 @@ _DEFAULT_MAX_PLANNED_CHUNK = 64
 
 
 def _task(scenario: Scenario, dispersions: Mapping[str, Dispersion], seed: int, indices: Sequence[int],
-          runner: Callable[..., list[Any]], plan: Any = None) -> ChunkTask:  # fmt: skip
-    return ChunkTask(data=scenario.data, source=scenario.source, dispersions=dict(dispersions),
-                     seed=int(seed), indices=tuple(indices), runner=runner, plan=plan)  # fmt: skip
+          runner: Callable[..., list[Any]], plan: Any = None,
+          data: dict[str, Any] | None = None) -> ChunkTask:  # fmt: skip
+    """The task of the runs ``indices``; ``data`` is ``scenario.data`` (a deep copy at every access)
+    when a caller making many tasks has it already."""
+    return ChunkTask(data=scenario.data if data is None else data, source=scenario.source,
+                     dispersions=dict(dispersions), seed=int(seed), indices=tuple(indices), runner=runner,
+                     plan=plan)  # fmt: skip
 
 
 def snapshot(scenario: Scenario, files: Mapping[str, Any]) -> Scenario:
@@ -232,7 +236,12 @@ def run_ensemble(scenario: Scenario, dispersions: Mapping[str, Dispersion], runs
             chunks = _chunks(todo, size)
         else:
             chunks = _guided_chunks(todo, _DEFAULT_MAX_PLANNED_CHUNK, _width(runner_obj))
-        tasks = (_task(scenario, dispersions, seed, chunk, runner, plan) for chunk in chunks)
+        data = scenario.data  # one copy for every task: no task changes it
+        tasks = (_task(scenario, dispersions, seed, chunk, runner, plan, data) for chunk in chunks)
+        if plan is not None and chunks and runner_obj.inherits():
+            from .planned import prepare_workers
+
+            prepare_workers(_task(scenario, dispersions, seed, chunks[0], runner, plan, data))
         callback, reporter = _progress(progress, runs, runs - len(todo))
         if plan is None and why and reporter is not None:  # once, before the first progress line
             reporter.note(f"every run validated and built in full (no dispersion plan: {why})")

@@ -35,6 +35,12 @@ class Executor:
     def close(self) -> None:
         """Release workers (no-op by default)."""
 
+    def inherits(self) -> bool:
+        """Whether the next ``imap_unordered`` runs in workers that inherit what this process has
+        loaded by then (this process itself, or workers it has yet to fork): worth loading what
+        every task needs first. False by default (workers elsewhere, or already running)."""
+        return False
+
     def __enter__(self) -> Executor:
         return self
 
@@ -48,6 +54,9 @@ class InProcessExecutor(Executor):
     def imap_unordered(self, function: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
         for item in items:
             yield function(item)
+
+    def inherits(self) -> bool:
+        return True
 
 
 def _ignore_interrupts() -> None:
@@ -98,6 +107,10 @@ class ProcessExecutor(Executor):
             raise InvalidValueError(f"workers must be a positive integer, got {workers!r}")
         self.workers = workers or os.cpu_count() or 1
         self._pool: ProcessPoolExecutor | None = None
+
+    def inherits(self) -> bool:
+        """True until the pool starts, if it will fork its workers from this process."""
+        return self._pool is None and _start_method() == "fork"
 
     def imap_unordered(self, function: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
         if self._pool is None:

@@ -8,6 +8,12 @@ path: the same events (:func:`~rigidmotion.simulation.engines.compiled_events`) 
 the same statistics (:func:`~rigidmotion.montecarlo.chunks.event_columns`). A run
 whose compiled model reports a fault goes back to the full path, which diagnoses it
 on the Python path as a single run does.
+
+:func:`prepare_workers` does the per-process part once, in the process that is about
+to fork its workers (or runs the chunks itself): the nominal run, and the batch
+engine as far as it loads without starting numba's threads
+(:func:`~rigidmotion.compiled.batch.engine_of_batch` with ``start_threads=False``),
+which every forked worker then inherits instead of loading it again.
 """
 
 from __future__ import annotations
@@ -20,7 +26,7 @@ import numpy as np
 
 from ..errors import ModelFaultError
 
-__all__ = ["run_planned"]
+__all__ = ["prepare_workers", "run_planned"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -59,6 +65,22 @@ def _nominal(task: Any) -> _Nominal:
         _NOMINAL.clear()  # a worker serves one ensemble at a time
         _NOMINAL[task.plan.token] = found
     return found
+
+
+def prepare_workers(task: Any) -> None:
+    """Build the nominal run of ``task``'s ensemble and load its batch engine in this process,
+    for the chunks it runs and for the workers it forks afterwards (which inherit both).
+
+    Starts no thread (see :func:`~rigidmotion.compiled.batch.engine_of_batch`), so the
+    workers can still be forked. On the first run ever the entry point is not compiled
+    here: a worker compiles it, on its first batch.
+    """
+    from ..compiled.batch import engine_of_batch
+
+    nominal = _nominal(task)
+    plan = nominal.plan
+    engine_of_batch(plan.model, [plan.state], plan.params, nominal.t_end, start_threads=False,
+                    **nominal.arguments)  # fmt: skip
 
 
 def run_planned(task: Any, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
