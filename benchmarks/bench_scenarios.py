@@ -12,7 +12,10 @@
    targets: 1000 runs in at most 10 s on 2 cores and at most 1.5x the batch engine.
    Medians of interleaved repeats of the wall time, and of the CPU time (the command's
    with its worker processes; the batch call's over its threads), whose ratio a loaded
-   machine disturbs less; the load average is printed before and after.
+   machine disturbs less; the load average is printed before and after. The same command
+   with 8 runs gives its fixed cost (a fresh process: imports, numba's compiler set-up,
+   the dispersion plan, the files), and the command's cost beyond it, per run, against
+   the batch engine's per run: what the command adds to each run.
 
 Run: ``python benchmarks/bench_scenarios.py [--runs N] [--repeats R]``.
 """
@@ -51,6 +54,10 @@ high = 5.0
 kind = "normal"
 std = 2.0
 """
+
+
+#: Runs of the command whose cost is its fixed cost (a chunk of 8 runs costs 40 ms of integration).
+FEW = 8
 
 
 def bench_run(repeats: int) -> None:
@@ -115,15 +122,17 @@ def bench_montecarlo(runs: int, repeats: int) -> None:
             after = resource.getrusage(resource.RUSAGE_CHILDREN)  # the command and its workers, reaped
             return wall, after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
 
-        command(8, "warm")  # compiles or loads the engines
+        command(FEW, "warm")  # compiles or loads the engines
         load = os.getloadavg()
-        cli_times, direct_times = [], []
+        cli_times, direct_times, few_times = [], [], []
         for k in range(repeats):
             cli_times.append(command(runs, f"ensemble{k}"))
             direct_times.append(_direct(folder, runs, dispersions))
+            few_times.append(command(FEW, f"few{k}"))
         load_after = os.getloadavg()
-    cli, direct = (statistics.median(t[0] for t in times) for times in (cli_times, direct_times))
-    cli_cpu, direct_cpu = (statistics.median(t[1] for t in times) for times in (cli_times, direct_times))
+    every = (cli_times, direct_times, few_times)
+    cli, direct, few = (statistics.median(t[0] for t in times) for times in every)
+    cli_cpu, direct_cpu, few_cpu = (statistics.median(t[1] for t in times) for times in every)
     cores = os.cpu_count()
     print(f"montecarlo, sounding rocket, {runs} runs, 3 dispersions, {cores} cores, medians of {repeats}")
     print(f"  (load average {load[0]:.1f} before, {load_after[0]:.1f} after):")
@@ -132,6 +141,10 @@ def bench_montecarlo(runs: int, repeats: int) -> None:
     print(f"  batch engine directly (simulate_batch)  {direct:7.2f} s {direct_cpu:7.2f} s")
     print(f"  ratio command / batch engine            {cli / direct:7.2f}   {cli_cpu / direct_cpu:7.2f}     "
           "(target <= 1.5)")
+    print(f"  the command with {FEW} runs (fixed cost)     {few:7.2f} s {few_cpu:7.2f} s")
+    marginal = [(c - f) / ((runs - FEW) / runs * d) for c, f, d in
+                ((cli, few, direct), (cli_cpu, few_cpu, direct_cpu))]  # fmt: skip
+    print(f"  per run beyond it / batch engine        {marginal[0]:7.2f}   {marginal[1]:7.2f}")
 
 
 def main() -> None:

@@ -8,6 +8,10 @@ template) on that body's entries of the block, with the same float operations in
 order, and numba contracts no multiply-add without fastmath; so any difference at all is a
 defect (a lane reading another lane's entries, a step counted twice, a stopped body stepping
 on). Widths 1 (no lockstep) to more than the batch compare the grouping itself.
+
+Each test starts with no engine loaded, so that a batch and its bodies alone run on the engine
+of the features the run needs (the pruned one a fresh process uses), not on an engine with
+more parts that another test loaded (which covers the run and would be taken instead).
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ pytest.importorskip("numba")
 from rigidmotion import Quaternion, Vector
 from rigidmotion.compiled import (
     GROUND_IMPACT,
+    Features,
     StandardModel,
     make_engine,
     pad_parameters,
@@ -28,10 +33,25 @@ from rigidmotion.compiled import (
     standard_model,
 )
 from rigidmotion.compiled.batch import LANES
+from rigidmotion.compiled.engine import forget_engines
 
 from .user_models import faulty
 
 N_BODIES = LANES + 5  # a full block and a partial one
+
+
+@pytest.fixture(autouse=True)
+def no_engine_loaded() -> None:
+    forget_engines()
+
+
+def _run_engine(model, options, entry: str = "integrate"):
+    """The engine a run of ``options`` (a batch's) uses: that of its features, which must be the
+    pruned engine of exactly those features (no other is loaded in this test)."""
+    needs = Features.of(options.spec)
+    engine = make_engine(model, options.state.shape[-1] == 13, progress=False, entry=entry, needs=needs)
+    assert engine.__name__.split("_")[-2][1:] == needs.code()
+    return engine
 
 
 def _bodies(n: int, six_dof: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -81,6 +101,7 @@ def test_lockstep_equals_one_by_one(six_dof: bool, method: str, dt: float, recor
     # next step (a lane whose f(t, y) is known beside lanes that evaluate it).
     options |= {"events": [GROUND_IMPACT, (1.0, 5.0, 0.0, -1.0, 0.0)], "output_times": [0.31, 1.0, 2.5]}
     batch = simulate_batch(standard_model, states, params, 30.0, **options)
+    _run_engine(standard_model, batch.options)  # the batch's engine: that of its features
     assert batch.reasons == ["event"] * N_BODIES
     assert len(set(batch.end_times.tolist())) > 1  # they stop at different times
     for i in range(N_BODIES):
@@ -96,7 +117,7 @@ def _assert_same_as_alone(batch, model, params: np.ndarray) -> None:
     """Every body of ``batch`` equals its run alone through the engine's single-run entry
     (``integrate``, which returns failures in its info instead of raising)."""
     o = batch.options
-    engine = make_engine(model, False, progress=False)
+    engine = _run_engine(model, o)
     for i in range(len(batch)):
         rows, found, info = engine.integrate(o.state[i], params[i], o.spec, o.config, o.tableau)
         (r0, r1), (e0, e1) = batch.row_starts[i : i + 2], batch.event_starts[i : i + 2]
@@ -148,7 +169,7 @@ def test_block_width_does_not_change_results(width: int) -> None:
     batch = _run(standard_model, states, params, 30.0, method="RK4", dt=0.02,
                  events=[GROUND_IMPACT], output_times=[0.5, 1.5])  # fmt: skip
     o = batch.options
-    engine = make_engine(standard_model, False, progress=False, entry="integrate_lanes")
+    engine = _run_engine(standard_model, o, entry="integrate_lanes")
     rows, row_starts, events, event_starts, info = engine.integrate_lanes(o.state, params, o.spec, o.config,
                                                                           o.tableau, width)  # fmt: skip
     np.testing.assert_array_equal(rows, batch.rows)
