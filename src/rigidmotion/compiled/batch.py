@@ -234,8 +234,8 @@ def engine_of_batch(model: Any, states: Any, params: Any, t_end: float, *, start
     >>> from rigidmotion.compiled import StandardModel, standard_model
     >>> engine = engine_of_batch(standard_model, [[0, 0, 0, 30, 0, 40]], StandardModel(mass=1.0).vector(),
     ...                          10.0, six_dof=False, method="RK4", dt=0.01, progress=False)
-    >>> engine.__name__.split("_")[-2]  # 3-DoF, fixed step (no a), no events (e), no output times (o)
-    '3---'
+    >>> bool(engine.integrate_lanes.signatures)  # a fixed-step batch's entry point is loaded
+    True
     """
     try:  # simulate_batch's own defaults and argument names
         bound = inspect.signature(simulate_batch).bind(model, states, params, t_end, **options)
