@@ -75,10 +75,6 @@ class BatchResult:
     info: np.ndarray
     options: RunOptions
 
-    def __post_init__(self) -> None:
-        for array in (self.rows, self.row_starts, self.event_rows, self.event_starts, self.info):
-            array.flags.writeable = False  # the engine's own new arrays: no one else holds them
-
     def __len__(self) -> int:
         return self.info.shape[0]
 
@@ -200,8 +196,10 @@ norm, min_step, max_step, controller, max_steps, progress
                       controller=controller, max_steps=max_steps, batch=True)  # fmt: skip
     p = _batch_parameters(params, options.state.shape[0])
     _, dispatcher, arguments = _entry(model, probes, options, p, progress)
-    rows, row_starts, events, event_starts, info = dispatcher(*arguments)
-    return BatchResult(rows, row_starts, events, event_starts, info, options)
+    out = dispatcher(*arguments)
+    for array in out:
+        array.flags.writeable = False  # the engine's own new arrays, shared by the bodies' results
+    return BatchResult(*out, options)
 
 
 def _entry(model: Any, probes: Any, options: RunOptions, p: np.ndarray,
