@@ -10,8 +10,8 @@ formula in it is the one the Python path runs, called, not copied (numba compile
 plain-float functions registered in :mod:`rigidmotion.compiled._jit`):
 
 * the air turns with the Earth (:class:`~rigidmotion.verify.flight.AirMassVelocity` in still
-  air, ``omega x r``); body-axis air velocity (:func:`~rigidmotion.quaternion.quaternion_rotate`),
-  rates relative to the air;
+  air, ``omega x r``: :func:`~rigidmotion.earth.frames.earth_rotation_velocity`); body-axis air
+  velocity (:func:`~rigidmotion.quaternion.quaternion_rotate`), rates relative to the air;
 * the altitude of the ECI position (the environment's, :meth:`Ellipsoid.altitude`), latitude and
   longitude of the ECEF one (:func:`~rigidmotion.earth.frames.rotate_eci_to_ecef`):
   :func:`~rigidmotion.earth.geodetic.latitude_altitude`, the Ellipsoid's own;
@@ -60,7 +60,16 @@ from ..earth.constants import FT, LBF
 from ..environment import ConstantWind, J2Gravity, StandardAtmosphere1976
 from ..errors import ModelFaultError, NotCompilable
 from ..simulation.trajectory import Trajectory
-from .aircraft import KNOT, F16Flight, F16Forces, is_sample_time, run_times, zero_airspeed
+from .aircraft import (
+    KNOT,
+    F16Flight,
+    F16Forces,
+    is_sample_time,
+    repeat_at_step,
+    run_times,
+    step_events,
+    zero_airspeed,
+)
 from .autopilot import F16ControlLaw
 
 __all__ = ["FAULT_ZERO_AIRSPEED", "compiled_model", "compiled_plan", "parameters", "run_compiled"]
@@ -86,7 +95,8 @@ def f16_model(t, s, p, out):
     x, y, z = s[0], s[1], s[2]
     qw, qx, qy, qz = s[6], s[7], s[8], s[9]
     # v - (omega x r): the velocity relative to the air turning with the Earth, in body axes
-    ux, uy, uz = quaternion_rotate(qw, -qx, -qy, -qz, s[3] + w * y, s[4] - w * x, s[5] - 0.0)
+    ax, ay, az = earth_rotation_velocity(w, x, y)
+    ux, uy, uz = quaternion_rotate(qw, -qx, -qy, -qz, s[3] - ax, s[4] - ay, s[5] - az)
     ex, ey, ez = quaternion_rotate(qw, -qx, -qy, -qz, 0.0, 0.0, w)
     pr, qr, rr = s[10] - ex, s[11] - ey, s[12] - ez
     theta = w * t
@@ -149,7 +159,8 @@ def _header() -> str:
                  "P_SPAN": P_SPAN, "P_CHORD": P_CHORD, "P_LINE": P_LINE}  # fmt: skip
     lines = [
         "from rigidmotion.aero import aircraft_angles, dynamic_pressure_of, equivalent_airspeed",
-        "from rigidmotion.earth.frames import ecef_to_eci_rotation, ned_to_ecef_rotation, rotate_eci_to_ecef",
+        "from rigidmotion.earth.frames import (earth_rotation_velocity, ecef_to_eci_rotation, "
+        "ned_to_ecef_rotation, rotate_eci_to_ecef)",
         "from rigidmotion.earth.geodetic import latitude_altitude",
         "from rigidmotion.earth.navigation import rhumb_line_offset",
         "from rigidmotion.environment.gravity import j2_acceleration",
@@ -273,6 +284,7 @@ def run_compiled(flight: F16Flight, duration: float, sample_interval: float = 0.
     t_all: list[float] = []
     rows: list[np.ndarray] = []
     law, placed = _law(flight), None
+    steps = flight.command_steps(duration, times)
     for start, end in flight.segments(duration):
         law, placed = flight.placed_controller(law, start, state[0:3], placed)
         inside = [t for t in times if start < t < end]
@@ -289,10 +301,12 @@ def run_compiled(flight: F16Flight, duration: float, sample_interval: float = 0.
                 t_all.append(t)
                 rows.append(row)
         state = result.states[-1].copy()
+        repeat_at_step(t_all, rows, end, steps)
     _, placed = flight.placed_controller(law, duration, state[0:3], placed)  # a sample at the step
     s = np.array(rows)
     segments = [list(x) for x in flight.segments(duration)]
-    metadata = {"engine": "compiled", "engine_reason": reason, "segments": segments}
+    metadata = {"engine": "compiled", "engine_reason": reason, "segments": segments,
+                "events": step_events(steps)}  # fmt: skip
     if placed is not None:
         metadata["course_line_placed"] = placed
     return Trajectory(t_all, s[:, 0:3], s[:, 3:6], s[:, 6:10], s[:, 10:13], metadata=metadata)
