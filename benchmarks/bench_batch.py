@@ -5,7 +5,10 @@
    one core, as a ratio (parallel scaling).
 2. The general batch engine (``simulate_batch``: any compiled model, events, output
    times) with the standard model, fixed-step RK4, same bodies: it advances blocks of
-   ``LANES`` bodies in lockstep; with a lean model of the same equations
+   ``LANES`` bodies in lockstep, with the standard model specialised to the bodies' block
+   kinds (``rigidmotion.compiled.kinds``: the batch's default); the same engine with the
+   generic standard model (every kind read from the parameters and switched on at each
+   evaluation), which shows what the specialisation gains; with a lean model of the same equations
    (``batch_models.drag_gravity``: the same formula and operations, so bit-identical
    results, without the standard model's switches), which splits the engine's cost between
    its loop and the model; and the same engine one body per thread (its entry
@@ -41,6 +44,7 @@ from batch_models import drag_gravity  # benchmarks/, on the path when run as a 
 from rigidmotion.compiled import StandardModel, make_engine, pad_parameters, simulate_batch, standard_model
 from rigidmotion.compiled.batch import LANES
 from rigidmotion.compiled.blocked import rk4_point_mass_drag
+from rigidmotion.compiled.kinds import specialised
 
 G = (0.0, 0.0, -9.80665)
 RHO = 1.225
@@ -152,10 +156,14 @@ def main() -> None:
                                      method="RK4", dt=dt, record_steps=False)  # fmt: skip
     res = general()  # compile or load
     o = res.options  # the run as the engine receives it
-    engine = make_engine(standard_model, False, entry="integrate_batch")
+    model = specialised(standard_model, params, False)  # the model simulate_batch ran
+    engine = make_engine(model, False, entry="integrate_batch")
     run = (o.state, params, o.spec, o.config, o.tableau)
     per_body = lambda: engine.integrate_batch(*run)  # noqa: E731
     per_body_rows = per_body()[0]  # compile or load
+    generic_engine = make_engine(standard_model, False, entry="integrate_lanes")
+    generic = lambda: generic_engine.integrate_lanes(*run, LANES)  # noqa: E731
+    generic_rows = generic()[0]  # compile or load
     widths = [int(w) for w in args.lanes.split(",") if w]
     by_width = {f"width_{w}": lambda w=w: engine.integrate_lanes(*run, w) for w in widths}
     lean = lambda: simulate_batch(drag_gravity, states, params, steps * dt, six_dof=False,  # noqa: E731
@@ -166,7 +174,8 @@ def main() -> None:
     threads = numba.get_num_threads()
     reference = lambda: numpy_rk4(states, mass, cd_area, dt, steps)  # noqa: E731
     load_before = os.getloadavg()
-    variants = {"blocked": blocked, "general": general, "lean": lean, "per_body": per_body}
+    variants = {"blocked": blocked, "general": general, "generic": generic, "lean": lean}
+    variants["per_body"] = per_body
     variants["minimal"] = minimal
     variants |= {f"{name}_1": _with_threads(function, 1) for name, function in list(variants.items())}
     t, cpu = interleaved(variants | by_width | {"numpy": reference}, args.repeats)
@@ -189,6 +198,8 @@ def main() -> None:
 
     line("blocked kernel (rk4_point_mass_drag)", "blocked")
     line(f"general engine (simulate_batch, {LANES} lanes)", "general")
+    same = "bit-identical" if np.array_equal(generic_rows, res.rows) else "NOT bit-identical"
+    line("general engine, generic standard model", "generic", f"; {same} to the specialised model's")
     same = "bit-identical" if np.array_equal(lean_final, final) else "NOT bit-identical"
     line("general engine, lean model of the same", "lean", f"; {same} to the standard model's")
     same = "bit-identical" if np.array_equal(per_body_rows, res.rows) else "NOT bit-identical"
@@ -201,11 +212,17 @@ def main() -> None:
     print(f"  final states agree with the general engine's to (relative): blocked {diff['blocked']:.1e}, "
           f"minimal {diff['minimal']:.1e}, NumPy {diff['numpy']:.1e}")  # fmt: skip
     ns = {name: 1e3 / value for name, value in per_cpu.items()}  # CPU time: what a core did, load aside
-    print(f"  CPU ns per body-step, 1 thread: general {ns['general_1']:.0f} (lean model {ns['lean_1']:.0f}, "
+    print(f"  CPU ns per body-step, 1 thread: general {ns['general_1']:.0f} "
+          f"(generic model {ns['generic_1']:.0f}, lean model {ns['lean_1']:.0f}, "
           f"one body per thread {ns['per_body_1']:.0f}), minimal loop {ns['minimal_1']:.0f}, "
           f"blocked {ns['blocked_1']:.1f}; NumPy {ns['numpy']:.0f}")  # fmt: skip
     print("ratios (wall clock, same run):")
     print(f"  general engine / NumPy RK4      = {rate['general'] / rate['numpy']:6.2f}  (target >= 2)")
+    print(f"  the same per CPU-second, 1 thread = {per_cpu['general_1'] / per_cpu['numpy']:6.2f}  "
+          f"(what a core does, whatever the load; x{threads} cores for the wall clock on a free machine)")
+    print(f"  general engine / generic model  = {rate['general'] / rate['generic']:6.2f}  "
+          f"(the specialisation's gain; generic model / NumPy = {rate['generic'] / rate['numpy']:.2f}; "
+          f"per CPU-second, 1 thread: {per_cpu['general_1'] / per_cpu['generic_1']:.2f})")  # fmt: skip
     print(f"  general engine / one body per thread = {rate['general'] / rate['per_body']:6.2f}  "
           f"(the lockstep's gain; one body per thread / NumPy = {rate['per_body'] / rate['numpy']:.2f})")
     print(f"  general engine / minimal loop   = {rate['general'] / rate['minimal']:6.2f}  "

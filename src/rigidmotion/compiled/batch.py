@@ -35,6 +35,7 @@ from ..errors import InvalidTypeError, InvalidValueError
 from ._options import RunOptions, prepare
 from .api import CompiledResult, raise_failure, result_of
 from .engine import STATUS, make_engine
+from .kinds import specialised
 
 __all__ = ["LANES", "BatchResult", "pad_parameters", "simulate_batch"]
 
@@ -183,6 +184,7 @@ norm, min_step, max_step, controller, max_steps, progress
                       controller=controller, max_steps=max_steps, batch=True)  # fmt: skip
     s0 = options.state
     p = _batch_parameters(params, s0.shape[0])
+    model = specialised(model, p, six_dof)  # the bodies share their kinds: the model with them fixed
     lockstep = not options.spec.adaptive  # a fixed step: every body steps from t0 by dt
     entry = "integrate_lanes" if lockstep else "integrate_batch"
     engine = make_engine(model, bool(six_dof), probes, progress=progress, entry=entry)

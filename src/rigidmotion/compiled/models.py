@@ -81,19 +81,6 @@ def _air_table(p: Any, z: float) -> tuple[float, float]:
 
 
 @njit
-def _gravity(
-    kind: float, a: float, b: float, c: float, x: float, y: float, z: float
-) -> tuple[float, float, float]:
-    if kind == 1.0:
-        return a, b, c
-    if kind == 2.0:
-        return gravity_point_mass(a, x, y, z)
-    if kind == 3.0:
-        return gravity_j2(a, b, c, x, y, z)
-    return 0.0, 0.0, 0.0
-
-
-@njit
 def _wind_table(p: Any, z: float) -> tuple[float, float, float]:
     return wind_profile(_table(p, _T_WIND, 0), _table(p, _T_WIND, 1), _table(p, _T_WIND, 2), z)
 
@@ -125,10 +112,28 @@ def standard_model(t: float, s: Any, p: Any, out: Any) -> None:
     damping moments about the body axes. 3-DoF: drag along the air velocity, thrust
     along the velocity.
     """
+    # The kinds of the blocks: each line marked "@kind" is replaced by its value in a model
+    # specialised to one set of kinds (rigidmotion.compiled.kinds), whose tests below numba then
+    # resolves before typing, so that only the blocks used are compiled and run.
+    six = s.shape[0] == 13  # @kind
+    akind = p[_AKIND]  # @kind
+    gkind = p[_GKIND]  # @kind
+    wkind = p[_WKIND]  # @kind
+    dkind = p[_DKIND]  # @kind
+    thrusting = p[_T_THRUST + 1] != 0.0  # @kind
     z = s[2]
-    rho, sound = (p[_RHO], p[_SOUND]) if p[_AKIND] == 0.0 else _air_table(p, z)
-    gx, gy, gz = _gravity(p[_GKIND], p[_G], p[_G + 1], p[_G + 2], s[0], s[1], z)
-    wkind = p[_WKIND]
+    if akind == 0.0:
+        rho, sound = p[_RHO], p[_SOUND]
+    else:
+        rho, sound = _air_table(p, z)
+    if gkind == 1.0:
+        gx, gy, gz = p[_G], p[_G + 1], p[_G + 2]
+    elif gkind == 2.0:
+        gx, gy, gz = gravity_point_mass(p[_G], s[0], s[1], z)
+    elif gkind == 3.0:
+        gx, gy, gz = gravity_j2(p[_G], p[_G + 1], p[_G + 2], s[0], s[1], z)
+    else:
+        gx, gy, gz = 0.0, 0.0, 0.0
     if wkind == 0.0:
         wx, wy, wz = 0.0, 0.0, 0.0
     elif wkind == 1.0:
@@ -136,9 +141,12 @@ def standard_model(t: float, s: Any, p: Any, out: Any) -> None:
     else:
         wx, wy, wz = _wind_table(p, z)
     ux, uy, uz = wx - s[3], wy - s[4], wz - s[5]  # air relative to the body, global
-    thrust, mass = (0.0, p[_MASS]) if p[_T_THRUST + 1] == 0.0 else _thrust_table(p, t)
-    dkind, cd_area = p[_DKIND], p[_CD] * p[_AREA]
-    if s.shape[0] == 13:
+    if thrusting:
+        thrust, mass = _thrust_table(p, t)
+    else:
+        thrust, mass = 0.0, p[_MASS]
+    cd_area = p[_CD] * p[_AREA]
+    if six:
         bx, by, bz = rotate_inverse(s[6], s[7], s[8], s[9], ux, uy, uz)
         if dkind == 1.0:
             fx, fy, fz = drag_force(rho, bx, by, bz, cd_area)
