@@ -161,3 +161,101 @@ def test_a_batch_of_one_structure_runs_specialised_and_equals_runs_alone(six_dof
         alone = simulate_compiled(standard_model, states[i], params[i], 3.0, **options)
         np.testing.assert_array_equal(batch.result(i).states, alone.states)
         np.testing.assert_array_equal(batch.result(i).t, alone.t)
+
+
+# ---------------------------------------------------------------------------- the scenario model
+def _scenario_bodies(tmp_path):
+    """Bodies of every block, mass, atmosphere, wind, gravity and altitude kind (test_twin's), the
+    built-in scenarios (their parachutes, rails and stages) and a parachute on a point mass."""
+    from importlib.resources import files
+
+    from rigidmotion import RigidBody3DoF, RigidBodyState3DoF, Vector
+    from rigidmotion.environment import Environment
+    from rigidmotion.forcemodels import CompositeForces, Drag, Parachute
+    from rigidmotion.scenario import load_scenario
+
+    from .test_twin import _six_dof_bodies, _three_dof_bodies
+
+    bodies = [(body, ()) for body, _, _ in _six_dof_bodies(tmp_path)]
+    bodies += [(body, ()) for body, _, _ in _three_dof_bodies()]
+    chute = CompositeForces(
+        [Drag(0.5, 0.01), Parachute(1.2, deploy_time=0.5, inflation_time=1.0)], Environment()
+    )
+    state = RigidBodyState3DoF(Vector(0.0, 0.0, 900.0), Vector(30.0, 0.0, -5.0))
+    bodies.append((RigidBody3DoF(state, chute, 2.0, gravity=Vector(0.0, 0.0, -9.8)), ()))
+    for path in sorted(files("rigidmotion.examples").iterdir()):
+        if path.name.endswith(".toml"):
+            run = load_scenario(path).build()
+            sims = [run.simulation] if run.flight is None else [run.flight.first_simulation()]
+            bodies += [(sim.body, sim.probes) for sim in sims]
+    return bodies
+
+
+def test_specialised_scenario_model_is_bit_identical(tmp_path) -> None:
+    from rigidmotion.compiled.twin import MODEL_OUTPUTS, compile_plan
+
+    kinds_seen = set()
+    for body, probes in _scenario_bodies(tmp_path):
+        plan = compile_plan(body, (), probes or ("altitude", "mach", "dynamic_pressure", "mass", "thrust"))
+        model = specialised(plan.model, plan.params, plan.six_dof)
+        probe_function = specialised(plan.probes_function, plan.params, plan.six_dof)
+        assert model is not plan.model and probe_function.py_func.__module__ == model.py_func.__module__
+        kinds = kinds_of(plan.model, plan.params, plan.six_dof)
+        kinds_seen.update(kinds[5:])  # the block kinds among them
+        rng = np.random.default_rng(1)
+        s0 = plan.state
+        generic, fixed = np.zeros(MODEL_OUTPUTS), np.zeros(MODEL_OUTPUTS)
+        values, fixed_values = np.zeros(len(plan.probe_names)), np.zeros(len(plan.probe_names))
+        for t in (plan.t0, plan.t0 + 0.05, plan.t0 + 0.55, plan.t0 + 1.2, plan.t0 + 2.6, plan.t0 + 20.0):
+            for _ in range(4):
+                s = s0.copy()
+                s[0:3] += rng.uniform(-50.0, 2000.0, 3) * [0.1, 0.1, 1.0]
+                s[3:6] += rng.normal(0.0, 100.0, 3)
+                if plan.six_dof:
+                    q = s[6:10] + rng.normal(0.0, 0.3, 4)
+                    s[6:10] = q / np.linalg.norm(q)
+                    s[10:13] += rng.normal(0.0, 1.0, 3)
+                generic[:], fixed[:] = np.nan, np.nan
+                plan.model(t, s, plan.params, generic)
+                model(t, s, plan.params, fixed)
+                # Only untaken branches are removed and the blocks summed in the same order: same bits.
+                np.testing.assert_array_equal(fixed, generic)
+                plan.probes_function(t, s, plan.params, values)
+                probe_function(t, s, plan.params, fixed_values)
+                np.testing.assert_array_equal(fixed_values, values)
+    from rigidmotion.compiled import scenario_model as sm
+
+    every = {
+        sm.CONSTANT_FORCE,
+        sm.CONSTANT_MOMENT,
+        sm.DRAG,
+        sm.NORMAL_FORCE,
+        sm.DAMPING,
+        sm.THRUST,
+        sm.PARACHUTE,
+    }
+    assert every <= kinds_seen
+
+
+def test_scenario_kinds_and_the_unrolled_blocks(tmp_path) -> None:
+    from rigidmotion.compiled import scenario_model as sm
+    from rigidmotion.compiled.twin import compile_plan
+
+    body = _scenario_bodies(tmp_path)[0][0]  # 6-DoF, 11 blocks
+    plan = compile_plan(body)
+    kinds = kinds_of(plan.model, plan.params, True)
+    names = [name for name, _ in kind_lines(plan.model)]
+    assert names[:4] == ["kind", "kind", "kind", "kind"]  # atmosphere, wind, gravity, mass
+    assert names[4:8] == ["six", "conditions", "cg_kind", "rail"]
+    assert kinds[4:8] == (True, True, 1.0, False)
+    n = 11
+    blocks = [float(plan.params[int(plan.params[int(plan.params[sm.H_BLOCKS]) + b])]) for b in range(n)]
+    assert kinds[8:10] == (float(n), blocks[0]) and kinds[8 : 9 + n] == (float(n), *blocks)
+    text = specialised_source(plan.model, kinds)
+    for b in range(n):
+        assert f"        kind_b{b} = {blocks[b]!r}  # kind fixed at compile time:" in text
+    # A body per row, the offsets read from p: evaluated body by body, the same kinds.
+    assert kinds_of(plan.model, np.vstack((plan.params, plan.params)), True) == kinds
+    other = plan.params.copy()
+    other[int(other[int(other[sm.H_BLOCKS])])] = sm.DRAG if blocks[0] != sm.DRAG else sm.THRUST
+    assert kinds_of(plan.model, np.vstack((plan.params, other)), True) is None

@@ -185,6 +185,7 @@ norm, min_step, max_step, controller, max_steps, progress
     s0 = options.state
     p = _batch_parameters(params, s0.shape[0])
     model = specialised(model, p, six_dof)  # the bodies share their kinds: the model with them fixed
+    probes = None if probes is None else specialised(probes, p, six_dof)
     lockstep = not options.spec.adaptive  # a fixed step: every body steps from t0 by dt
     entry = "integrate_lanes" if lockstep else "integrate_batch"
     engine = make_engine(model, bool(six_dof), probes, progress=progress, entry=entry)

@@ -48,11 +48,17 @@ from .engine import cache_folder, write_checked
 __all__ = ["kind_lines", "kinds_of", "specialised", "specialised_source"]
 
 #: A line that reads one kind: ``<indent><name> = <expression>  # @kind``.
-_KIND_LINE = re.compile(r"^(?P<indent>[ \t]*)(?P<name>\w+) = (?P<expr>.+?)  # @kind$", re.MULTILINE)
+_KIND_LINE = re.compile(r"^(?P<indent>[ \t]*)(?P<name>\w+) = (?P<expr>.+?)  # @kind$")
+#: A loop over the blocks, one copy of its body per block: ``for <var> in range(<count>):  # @unroll``.
+_UNROLL_LINE = re.compile(r"^(?P<indent>[ \t]*)for (?P<var>\w+) in range\((?P<expr>.+)\):  # @unroll$")
 _FIXED = "  # kind fixed at compile time: "
 _MODELS: dict[tuple[Any, bool, tuple[Any, ...]], Any] = {}  # (model, six_dof, kinds) -> specialised model
-_KIND_LINES: dict[str, tuple[tuple[str, str], ...]] = {}  # module -> its (name, expression) kind lines
+_PLANS: dict[str, tuple[Any, ...]] = {}  # module name -> its plan (see _plan)
 _LOCK = threading.RLock()
+
+
+class _NoKindsError(Exception):
+    """The bodies' values of a kind differ (or a kind does not evaluate): no specialisation."""
 
 
 def _module_of(model: Any) -> ModuleType | None:
@@ -61,70 +67,176 @@ def _module_of(model: Any) -> ModuleType | None:
     return module if module is not None and getattr(module, func.__name__, None) is model else None
 
 
+def _indent(line: str) -> int:
+    return len(line) - len(line.lstrip())
+
+
+def _plan(lines: list[str]) -> tuple[Any, ...]:
+    """The module's text as segments: ``("text", line)``, ``("kind", indent, name, expr, code)``
+    and ``("unroll", indent, var, expr, code, body indent, body plan)``."""
+    plan: list[Any] = []
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        kind, unroll = _KIND_LINE.match(line), _UNROLL_LINE.match(line)
+        i += 1
+        if kind:
+            code = compile(kind["expr"], "<kind>", "eval")
+            plan.append(("kind", kind["indent"], kind["name"], kind["expr"], code))
+        elif unroll:
+            indent, start = unroll["indent"], i
+            while i < len(lines) and (not lines[i].strip() or _indent(lines[i]) > len(indent)):
+                i += 1
+            body = lines[start:i]
+            inner = min(_indent(b) for b in body if b.strip()) - len(indent)
+            code = compile(unroll["expr"], "<kind>", "eval")
+            plan.append(("unroll", indent, unroll["var"], unroll["expr"], code, inner, _plan(body)))
+        else:
+            plan.append(("text", line))
+    return tuple(plan)
+
+
+def _module_plan(model: Any) -> tuple[Any, ...]:
+    """The plan of ``model``'s module (empty: no kinds, or already specialised), memoized."""
+    module = _module_of(model)
+    if module is None or getattr(module, "__kinds__", None) is not None:
+        return ()  # not a module-level model, or already specialised
+    plan = _PLANS.get(module.__name__)
+    if plan is None:
+        try:
+            text = inspect.getsource(module)
+        except (OSError, TypeError):
+            text = ""
+        plan = _plan(text.splitlines())
+        if not any(segment[0] != "text" for segment in plan):
+            plan = ()
+        _PLANS[module.__name__] = plan
+    return plan
+
+
 def kind_lines(model: Any) -> tuple[tuple[str, str], ...]:
-    """``(name, expression)`` of every line of ``model``'s module marked ``# @kind`` (empty: none).
+    """``(name, expression)`` of the lines of ``model``'s module marked ``# @kind``, and of its loops
+    marked ``# @unroll`` (name ``"for <var>"``, the count), in order (empty: none).
 
     >>> from rigidmotion.compiled import standard_model
     >>> kind_lines(standard_model)[1]
     ('akind', 'p[_AKIND]')
     """
-    module = _module_of(model)
-    if module is None or getattr(module, "__kinds__", None) is not None:
-        return ()  # not a module-level model, or already specialised
-    lines = _KIND_LINES.get(module.__name__)
-    if lines is None:
+
+    def walk(plan: tuple[Any, ...]) -> Any:
+        for segment in plan:
+            if segment[0] == "kind":
+                yield segment[2], segment[3]
+            elif segment[0] == "unroll":
+                yield f"for {segment[2]}", segment[3]
+                yield from walk(segment[6])
+
+    return tuple(walk(_module_plan(model)))
+
+
+def _values(plan: tuple[Any, ...], namespace: dict[str, Any], out: list[Any]) -> None:
+    """Append the value of every kind of ``plan`` evaluated in ``namespace`` (loops unrolled) to ``out``."""
+    for segment in plan:
+        if segment[0] == "text":
+            continue
         try:
-            text = inspect.getsource(module)
-        except (OSError, TypeError):
-            text = ""
-        lines = tuple((m["name"], m["expr"]) for m in _KIND_LINE.finditer(text))
-        _KIND_LINES[module.__name__] = lines
-    return lines
+            value = np.asarray(eval(segment[4], namespace))  # the model module's own source text
+        except Exception:  # e.g. a vector too short for the model, or arrays where a kind needs one body
+            raise _NoKindsError from None
+        first = value.flat[0]
+        if value.size > 1 and not np.all(value == first):
+            raise _NoKindsError  # the bodies differ: the generic model
+        value = bool(first) if value.dtype == np.bool_ else float(first)
+        out.append(value)
+        if segment[0] == "unroll":
+            count = int(value)
+            for b in range(count):
+                _values(segment[6], namespace | {segment[2]: b}, out)
 
 
 def kinds_of(model: Any, params: np.ndarray, six_dof: bool) -> tuple[Any, ...] | None:
-    """The value of each kind line of ``model`` on ``params`` (shape (P,) or (N, P)), or None
-    when the model has none or the bodies' values differ.
+    """The value of each kind of ``model`` on ``params`` (shape (P,) or (N, P)), in the order of
+    its module's text with the loops unrolled, or None when the model has none or the bodies'
+    values differ.
 
-    Each expression is evaluated once on all bodies at once: ``p`` is ``params`` transposed
-    (``p[i]`` is entry ``i`` of every body) and ``s`` a state of the run's size. An expression
-    that does not evaluate (a vector too short for the model) also gives None.
+    Each expression is evaluated once on all bodies at once where it can be (``p`` is ``params``
+    transposed: ``p[i]`` is entry ``i`` of every body; ``s`` a state of the run's size), else
+    once per body. An expression that does not evaluate (a vector too short for the model)
+    also gives None.
 
     >>> from rigidmotion.compiled import StandardModel, standard_model
     >>> kinds_of(standard_model, StandardModel(mass=1.0, cd=0.3, area=0.1).vector(), False)
     (False, 0.0, 1.0, 0.0, 1.0, False)
     """
-    lines = kind_lines(model)
-    if not lines:
+    plan = _module_plan(model)
+    if not plan:
         return None
     p = np.asarray(params, dtype=np.float64)
-    namespace = dict(vars(_module_of(model)), p=p.T, s=np.zeros(13 if six_dof else 6))
-    values = []
-    for _, expression in lines:
-        try:
-            value = np.asarray(eval(expression, namespace))  # the model module's own source text
-        except Exception:  # e.g. a vector too short for the model: the generic model, as given
+    if p.ndim == 2 and p.shape[0] == 1:
+        p = p[0]  # one body: its vector (no conversion of one-element arrays to numbers)
+    namespace = dict(vars(_module_of(model)), s=np.zeros(13 if six_dof else 6))
+    values: list[Any] = []
+    try:
+        _values(plan, namespace | {"p": p.T}, values)
+        return tuple(values)
+    except _NoKindsError:
+        if p.ndim != 2:
             return None
-        first = value.flat[0]
-        if value.size > 1 and not np.all(value == first):
-            return None  # the bodies differ: the generic model
-        values.append(bool(first) if value.dtype == np.bool_ else float(first))
-    return tuple(values)
+    found = None
+    for row in p:  # kinds that read an entry at an offset held in p: one body at a time
+        values = []
+        try:
+            _values(plan, namespace | {"p": row}, values)
+        except _NoKindsError:
+            return None
+        if found is not None and tuple(values) != found:
+            return None
+        found = tuple(values)
+    return found
+
+
+def _text(plan: tuple[Any, ...], values: Any, out: list[str], suffix: str = "", dedent: int = 0) -> None:
+    """The specialised text of ``plan`` with the kinds ``values`` (an iterator) into ``out``.
+
+    In a copy of an unrolled body, the names its kind lines assign get the suffix of the copy
+    (``kind_b0``), so that each has one definition in the function: numba resolves a name to
+    a constant only then.
+    """
+    names = [s[2] for s in plan if s[0] == "kind"] if suffix else []
+    pattern = re.compile(r"\b(" + "|".join(names) + r")\b") if names else None
+
+    def renamed(line: str) -> str:
+        return pattern.sub(lambda m: m[1] + suffix, line) if pattern else line
+
+    for segment in plan:
+        if segment[0] == "text":
+            out.append(renamed(segment[1][dedent:] if segment[1].strip() else segment[1]))
+        elif segment[0] == "kind":
+            _, indent, name, expr, _ = segment
+            out.append(f"{indent[dedent:]}{renamed(name)} = {next(values)!r}{_FIXED}{expr}")
+        else:
+            _, indent, var, expr, _, inner, body = segment
+            count = int(next(values))
+            out.append(f"{indent[dedent:]}pass{_FIXED}{var} in range({expr}) unrolled, {count} copies")
+            for b in range(count):
+                out.append(f"{indent[dedent:]}{var} = {b}")
+                _text(body, values, out, f"{suffix}_{var}{b}", dedent + inner)
 
 
 def specialised_source(model: Any, kinds: tuple[Any, ...]) -> str:
-    """The source of ``model``'s module with each ``# @kind`` line's value fixed to ``kinds``."""
-    module = _module_of(model)
-    lines = kind_lines(model)
-    if module is None or len(lines) != len(kinds):
-        raise RigidMotionError(f"{model!r} has {len(lines)} kind lines, got {len(kinds)} kinds")
+    """The source of ``model``'s module with its kinds fixed to ``kinds`` (as :func:`kinds_of` gives them)."""
+    plan = _module_plan(model)
+    if not plan:
+        raise RigidMotionError(f"{model!r} has no kind lines to specialise")
+    out: list[str] = []
     values = iter(kinds)
-
-    def fix(match: re.Match[str]) -> str:
-        return f"{match['indent']}{match['name']} = {next(values)!r}{_FIXED}{match['expr']}"
-
-    text = _KIND_LINE.sub(fix, inspect.getsource(module))
-    return f"{text}\n__kinds__ = {tuple(kinds)!r}\n"
+    try:
+        _text(plan, values, out)
+    except StopIteration:
+        raise RigidMotionError(f"too few kinds for {model!r}: {kinds!r}") from None
+    if next(values, None) is not None:
+        raise RigidMotionError(f"too many kinds for {model!r}: {kinds!r}")
+    return "\n".join(out) + f"\n\n__kinds__ = {tuple(kinds)!r}\n"
 
 
 def specialised(model: Any, params: Any, six_dof: bool) -> Any:

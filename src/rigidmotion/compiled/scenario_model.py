@@ -99,7 +99,7 @@ def _atmosphere(p, h):
         if p[H_ATM_RAISE] != 0.0:
             fault = FAULT_TABLE
         h = min(max(h, lo), hi)
-    kind = p[H_ATM_KIND]
+    kind = p[H_ATM_KIND]  # @kind
     if kind == 0.0:
         return p[H_ATM_VALUES + 2], p[H_ATM_VALUES + 3], fault
     if kind == 1.0:
@@ -118,7 +118,8 @@ def _atmosphere(p, h):
 @njit
 def _wind(p, h):
     """``(wx, wy, wz, fault)`` at altitude ``h``."""
-    if p[H_WIND_KIND] == 0.0:
+    kind = p[H_WIND_KIND]  # @kind
+    if kind == 0.0:
         return p[H_WIND], p[H_WIND + 1], p[H_WIND + 2], 0.0
     o = int(p[H_WIND_TABLE])
     n = int(p[o])
@@ -140,7 +141,7 @@ def _conditions(p, s):
 
 @njit
 def _gravity(p, x, y, z):
-    kind = p[H_G_KIND]
+    kind = p[H_G_KIND]  # @kind
     if kind == 0.0:
         return p[H_G], p[H_G + 1], p[H_G + 2], 0.0
     fault = FAULT_GRAVITY if x == 0.0 and y == 0.0 and z == 0.0 else 0.0
@@ -204,7 +205,7 @@ def _interpolated(p, o, t, shortcut):
 @njit
 def _mass(p, t, shortcut):
     """``((m, cg, J), J', model cg)``: the body's mass properties and the mass model's own CG."""
-    kind = p[H_M_KIND]
+    kind = p[H_M_KIND]  # @kind
     o = int(p[H_M_DATA])
     if kind == 1.0:
         return _burning(p, o, t, shortcut)
@@ -245,62 +246,73 @@ def _rail(p, s, inv_m, ax, ay, az):
 
 
 @njit
-def _block(p, o, t, s, air):
-    """Body terms ``(fx, fy, fz, located, lx, ly, lz, mx, my, mz)`` of the block at ``o`` (6-DoF)."""
-    kind = p[o]
-    ux, uy, uz, speed, rho, mach = air
-    located, lx, ly, lz = p[o + 1], p[o + 2], p[o + 3], p[o + 4]
-    fx = fy = fz = mx = my = mz = 0.0
-    if kind in (CONSTANT_FORCE, CONSTANT_MOMENT):
-        vx, vy, vz = p[o + 6], p[o + 7], p[o + 8]
-        if p[o + 5] == 1.0:  # global frame
-            vx, vy, vz = rotate_inverse(s[6], s[7], s[8], s[9], vx, vy, vz)
-        if kind == CONSTANT_FORCE:
-            fx, fy, fz = vx, vy, vz
-        else:
-            mx, my, mz = vx, vy, vz
-    elif kind == DRAG:
-        fx, fy, fz = drag_force(rho, ux, uy, uz, _coefficient(p, o + 9, mach) * p[o + 5])
-    elif kind == PARACHUTE:
-        fx, fy, fz = drag_force(rho, ux, uy, uz, _chute_area(p, o, t))
-    elif kind == NORMAL_FORCE:
-        cn_area = _coefficient(p, o + 9, mach) * p[o + 5]
-        fx, fy, fz = normal_force(rho, ux, uy, uz, p[o + 6], p[o + 7], p[o + 8], cn_area)
-    elif kind == DAMPING:
-        for a in range(3):
-            k = o + 6 + 5 * a
-            dx, dy, dz = axis_damping(rho, speed, p[o + 5], p[k + 3], p[k + 4], p[k], p[k + 1], p[k + 2],
-                                      s[10], s[11], s[12])  # fmt: skip
-            mx += dx
-            my += dy
-            mz += dz
-    else:
-        thrust = _thrust(p, o, t)
-        fx, fy, fz = thrust * p[o + 5], thrust * p[o + 6], thrust * p[o + 7]
-    return fx, fy, fz, located, lx, ly, lz, mx, my, mz
+def _constant_block(p, o, s, kind):
+    """``(fx, fy, fz, mx, my, mz)`` of a ConstantForce or ConstantMoment record (body axes)."""
+    vx, vy, vz = p[o + 6], p[o + 7], p[o + 8]
+    if p[o + 5] == 1.0:  # global frame
+        vx, vy, vz = rotate_inverse(s[6], s[7], s[8], s[9], vx, vy, vz)
+    if kind == CONSTANT_FORCE:
+        return vx, vy, vz, 0.0, 0.0, 0.0
+    return 0.0, 0.0, 0.0, vx, vy, vz
 
 
 @njit
-def _global_block(p, o, t, s, air):
-    """Global force of the block at ``o`` on a point mass."""
-    kind = p[o]
+def _drag_block(p, o, air):
     ux, uy, uz, _, rho, mach = air
-    if kind == CONSTANT_FORCE:
-        return p[o + 6], p[o + 7], p[o + 8]
-    if kind == DRAG:
-        return drag_force(rho, ux, uy, uz, _coefficient(p, o + 9, mach) * p[o + 5])
-    if kind == PARACHUTE:
-        return drag_force(rho, ux, uy, uz, _chute_area(p, o, t))
+    return drag_force(rho, ux, uy, uz, _coefficient(p, o + 9, mach) * p[o + 5])
+
+
+@njit
+def _parachute_block(p, o, t, air):
+    ux, uy, uz, _, rho, _ = air
+    return drag_force(rho, ux, uy, uz, _chute_area(p, o, t))
+
+
+@njit
+def _normal_block(p, o, air):
+    ux, uy, uz, _, rho, mach = air
+    cn_area = _coefficient(p, o + 9, mach) * p[o + 5]
+    return normal_force(rho, ux, uy, uz, p[o + 6], p[o + 7], p[o + 8], cn_area)
+
+
+@njit
+def _damping_block(p, o, s, air):
+    speed, rho = air[3], air[4]
+    mx = my = mz = 0.0
+    for a in range(3):
+        k = o + 6 + 5 * a
+        dx, dy, dz = axis_damping(rho, speed, p[o + 5], p[k + 3], p[k + 4], p[k], p[k + 1], p[k + 2],
+                                  s[10], s[11], s[12])  # fmt: skip
+        mx += dx
+        my += dy
+        mz += dz
+    return mx, my, mz
+
+
+@njit
+def _thrust_block(p, o, t):
+    thrust = _thrust(p, o, t)
+    return thrust * p[o + 5], thrust * p[o + 6], thrust * p[o + 7]
+
+
+@njit
+def _global_thrust(p, o, t, s):
     return thrust_along_velocity(_thrust(p, o, t), s[3], s[4], s[5], p[o + 5], p[o + 6], p[o + 7])
 
 
 @njit
 def scenario_model(t, s, p, out):
     """The model contract of :mod:`rigidmotion.compiled.twin` (6-DoF when ``s`` has 13 values)."""
-    six = s.shape[0] == 13
+    # The kinds: each line marked "@kind" is replaced by its value, and each loop marked "@unroll"
+    # by one copy of its body per block, in a model specialised to one set of kinds
+    # (rigidmotion.compiled.kinds), whose tests numba then resolves before typing.
+    six = s.shape[0] == 13  # @kind
+    conditions = p[H_CONDITIONS] != 0.0  # @kind
+    cg_kind = p[H_CG_KIND]  # @kind
+    rail = p[H_RAIL] != 0.0  # @kind
     fault = 0.0
     air = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    if p[H_CONDITIONS] != 0.0:
+    if conditions:
         rho, sound, wx, wy, wz, fault = _conditions(p, s)
         ux, uy, uz = wx - s[3], wy - s[4], wz - s[5]
         if six:
@@ -309,11 +321,30 @@ def scenario_model(t, s, p, out):
     body, j_dot, model_cg = _mass(p, t, six)
     gx, gy, gz, g_fault = _gravity(p, s[0], s[1], s[2])
     fx = fy = fz = mx = my = mz = 0.0
-    nblocks, index = int(p[H_NBLOCKS]), int(p[H_BLOCKS])
+    index = int(p[H_BLOCKS])
     if six:
-        cx, cy, cz = (p[H_CG], p[H_CG + 1], p[H_CG + 2]) if p[H_CG_KIND] == 0.0 else model_cg
-        for b in range(nblocks):
-            bx, by, bz, located, lx, ly, lz, ax, ay, az = _block(p, int(p[index + b]), t, s, air)
+        if cg_kind == 0.0:
+            cx, cy, cz = p[H_CG], p[H_CG + 1], p[H_CG + 2]
+        else:
+            cx, cy, cz = model_cg
+        for b in range(int(p[H_NBLOCKS])):  # @unroll
+            o = int(p[index + b])
+            kind = p[int(p[int(p[H_BLOCKS]) + b])]  # @kind
+            # Body terms of the block: force, its point of application (located, l) and moment.
+            bx = by = bz = ax = ay = az = 0.0
+            if kind == CONSTANT_FORCE or kind == CONSTANT_MOMENT:
+                bx, by, bz, ax, ay, az = _constant_block(p, o, s, kind)
+            elif kind == DRAG:
+                bx, by, bz = _drag_block(p, o, air)
+            elif kind == PARACHUTE:
+                bx, by, bz = _parachute_block(p, o, t, air)
+            elif kind == NORMAL_FORCE:
+                bx, by, bz = _normal_block(p, o, air)
+            elif kind == DAMPING:
+                ax, ay, az = _damping_block(p, o, s, air)
+            else:
+                bx, by, bz = _thrust_block(p, o, t)
+            located, lx, ly, lz = p[o + 1], p[o + 2], p[o + 3], p[o + 4]
             fx += bx
             fy += by
             fz += bz
@@ -332,12 +363,21 @@ def scenario_model(t, s, p, out):
             my += ay
             mz += az
     else:
-        for b in range(nblocks):
-            bx, by, bz = _global_block(p, int(p[index + b]), t, s, air)
+        for b in range(int(p[H_NBLOCKS])):  # @unroll
+            o = int(p[index + b])
+            kind = p[int(p[int(p[H_BLOCKS]) + b])]  # @kind
+            if kind == CONSTANT_FORCE:  # global force on a point mass
+                bx, by, bz = p[o + 6], p[o + 7], p[o + 8]
+            elif kind == DRAG:
+                bx, by, bz = _drag_block(p, o, air)
+            elif kind == PARACHUTE:
+                bx, by, bz = _parachute_block(p, o, t, air)
+            else:
+                bx, by, bz = _global_thrust(p, o, t, s)
             fx += bx
             fy += by
             fz += bz
-    if p[H_RAIL] != 0.0:  # the equations' constraint: the guided acceleration, the holding moment
+    if rail:  # the equations' constraint: the guided acceleration, the holding moment
         inv_m = 1.0 / body[0]
         if six:
             fx, fy, fz = rotate(s[6], s[7], s[8], s[9], fx, fy, fz)
