@@ -25,7 +25,10 @@ Probes are a jitted ``probes(t, s, p, values)`` filling ``values[0:n_probes]``
 
 :func:`standard_model` composes the blocks of :mod:`rigidmotion.compiled.blocks`
 (gravity, atmosphere, drag, damping, thrust with mass depletion, wind), each
-switched by its entry of ``p``; :class:`StandardModel` builds ``p``.
+switched by its entry of ``p``; :class:`StandardModel` builds ``p``. Each switch reads
+its kind on a line marked ``# @kind``: a batch runs a copy of this module with the
+kinds its bodies share fixed (:mod:`rigidmotion.compiled.kinds`), which compiles and
+runs only the blocks used.
 """
 
 from __future__ import annotations

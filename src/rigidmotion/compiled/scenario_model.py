@@ -7,6 +7,12 @@ composite's CG and a list of force blocks, each a record of floats. Every formul
 is a plain-float function of the Python path (registered in :mod:`._jit`); this
 module only dispatches on the records and sums in the Python path's order, so the
 two agree to round-off (bit for bit wherever the same operations run).
+
+Every kind it dispatches on (atmosphere, wind, gravity, mass model, CG, rail, 6-DoF, and
+the kind of each force block) is read on a line of its own marked ``# @kind``, and the
+loops over the blocks are marked ``# @unroll``: :mod:`rigidmotion.compiled.kinds` makes a
+batch's copy of this module with those kinds fixed (each loop one copy of its body per
+block), whose untaken branches numba removes before typing.
 Numba-compiled code: arguments are untyped on purpose.
 """
 
@@ -332,7 +338,7 @@ def scenario_model(t, s, p, out):
             kind = p[int(p[int(p[H_BLOCKS]) + b])]  # @kind
             # Body terms of the block: force, its point of application (located, l) and moment.
             bx = by = bz = ax = ay = az = 0.0
-            if kind == CONSTANT_FORCE or kind == CONSTANT_MOMENT:
+            if kind == CONSTANT_FORCE or kind == CONSTANT_MOMENT:  # noqa: SIM109 - numba prunes ==, not in
                 bx, by, bz, ax, ay, az = _constant_block(p, o, s, kind)
             elif kind == DRAG:
                 bx, by, bz = _drag_block(p, o, air)

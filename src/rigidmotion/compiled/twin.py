@@ -284,7 +284,7 @@ def _located(location: Any) -> list[float]:
 
 
 def _block(block: Any, i: int, six_dof: bool) -> list[float]:
-    """The record of force block ``i`` (see :func:`scenario_model._block` for the layouts)."""
+    """The record of force block ``i`` (the layouts: the block functions of :mod:`.scenario_model`)."""
     kind = type(block)
     if not six_dof and block.needs_attitude:
         raise NotCompilable(f"forces[{i}] {block!r} needs a 6-DoF body (the Python path raises too)")
