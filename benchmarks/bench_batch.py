@@ -25,16 +25,27 @@ general engine >= 2x the NumPy RK4. Rates are medians of interleaved repeats (th
 are shared and loaded): wall-clock rates, and rates per CPU-second of this process (what
 each core it got did, whatever else the machine ran); the load average is printed with them.
 
-Run: ``python benchmarks/bench_batch.py [--bodies N] [--steps S] [--repeats R]``.
+``--cold`` measures instead what the batches compile: the first ``simulate_batch`` call
+(CPU and wall time), each in a fresh process with empty caches, of the general engine with
+the standard model (these bodies) and with the built-in sounding rocket's scenario model
+(the batch a Monte Carlo ensemble runs), each with the model specialised to the bodies'
+kinds and generic (two bodies whose kinds differ, which run the generic model).
+
+Run: ``python benchmarks/bench_batch.py [--bodies N] [--steps S] [--repeats R] [--cold]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 from typing import Any
 
 import numba
@@ -139,13 +150,70 @@ def _with_threads(function, threads: int):
     return run
 
 
+# The first simulate_batch call of each batch, timed in a fresh process (see cold_compiles).
+_COLD_SETUP = ("import json, sys, time; sys.path.insert(0, {here!r}); import numpy as np;"
+               "from rigidmotion.compiled import simulate_batch;")  # fmt: skip
+_COLD_STANDARD = ("import bench_batch as b; from rigidmotion.compiled import StandardModel, standard_model;"
+                  "states, mass, cd_area = b._bodies(2);"
+                  "params = np.array([StandardModel(mass=m, gravity_values=b.G, density=b.RHO, cd=c,"
+                  " area=1.0).vector() for m, c in zip(mass, cd_area)]);"
+                  "{kinds}"
+                  "go = lambda: simulate_batch(standard_model, states, params, 0.01, six_dof=False,"
+                  " method='RK4', dt=1e-3, record_steps=False, progress=False);")  # fmt: skip
+# Kinds that differ: the second body gets no gravity (kind 0), so the batch runs the generic model.
+_GENERIC_STANDARD = "params[1, 7] = 0.0;"
+_COLD_SCENARIO = ("from rigidmotion.examples import load_example;"
+                  "from rigidmotion.simulation.engines import compiled_arguments;"
+                  "from rigidmotion.compiled.scenario_model import H_CG_KIND;"
+                  "sim = load_example('sounding-rocket').build().simulation; sim.record_steps = False;"
+                  "plan = sim.choose_engine()[1]; arguments = compiled_arguments(sim, plan);"
+                  "arguments['progress'] = False;"
+                  "states, params = np.array([plan.state] * 2), np.array([plan.params] * 2);"
+                  "{kinds}"
+                  "go = lambda: simulate_batch(plan.model, states, params, 1.0, **arguments);")  # fmt: skip
+# Kinds that differ: the second body's CG is read another way (constant), so the batch runs the generic model.
+_GENERIC_SCENARIO = "params[1, H_CG_KIND] = 1.0 - params[1, H_CG_KIND];"
+
+
+def cold_compiles() -> None:
+    """CPU and wall seconds of the first simulate_batch call of each batch (fresh processes, empty caches)."""
+    here = str(Path(__file__).resolve().parent)
+    cases = {"standard model, specialised": _COLD_STANDARD.format(kinds=""),
+             "standard model, generic": _COLD_STANDARD.format(kinds=_GENERIC_STANDARD),
+             "sounding rocket, specialised": _COLD_SCENARIO.format(kinds=""),
+             "sounding rocket, generic": _COLD_SCENARIO.format(kinds=_GENERIC_SCENARIO)}  # fmt: skip
+    seconds = {}
+    print(f"cold compile of the batch engine (first simulate_batch call, fresh process, empty caches; "
+          f"load {os.getloadavg()[0]:.1f} before):")  # fmt: skip
+    for name, setup in cases.items():
+        script = (_COLD_SETUP.format(here=here) + setup
+                  + "t, c = time.perf_counter(), time.process_time(); go();"
+                  "print(json.dumps({'wall': time.perf_counter() - t, 'cpu': time.process_time() - c}))")
+        with tempfile.TemporaryDirectory() as folder:
+            env = dict(os.environ, NUMBA_CACHE_DIR=folder, RIGIDMOTION_CACHE_DIR=folder)
+            done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
+                                  check=True)  # fmt: skip
+        seconds[name] = json.loads(done.stdout.splitlines()[-1])
+        cpu, wall = seconds[name]["cpu"], seconds[name]["wall"]
+        print(f"  {name:30s} {cpu:7.2f} s CPU {wall:7.2f} s wall", flush=True)
+    print(f"  (load {os.getloadavg()[0]:.1f} after)")
+    for what in ("standard model", "sounding rocket"):
+        fixed, generic = seconds[f"{what}, specialised"], seconds[f"{what}, generic"]
+        print(f"  {what}: specialised / generic = {fixed['cpu'] / generic['cpu']:.2f} CPU, "
+              f"{fixed['wall'] / generic['wall']:.2f} wall")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--bodies", type=int, default=10_000)
     parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--lanes", default="", help="block widths of the lockstep path to time, e.g. 1,4,16")
+    parser.add_argument("--cold", action="store_true", help="only the cold compile of the batch engines")
     args = parser.parse_args()
+    if args.cold:
+        cold_compiles()
+        return
     n, steps, dt = args.bodies, args.steps, 1e-3
     states, mass, cd_area = _bodies(n)
     blocked = lambda: rk4_point_mass_drag(states, mass, cd_area, G, RHO, dt, steps)  # noqa: E731

@@ -134,6 +134,26 @@ def kind_lines(model: Any) -> tuple[tuple[str, str], ...]:
     return tuple(walk(_module_plan(model)))
 
 
+class _Bodies:
+    """The parameter vectors of all bodies as the ``p`` of a kind expression: ``p[i]`` is entry ``i``
+    of every body (an array over the bodies), and an array of indices, one per body, reads each
+    body's own entry (an offset held in ``p``, such as a block record's)."""
+
+    def __init__(self, params: np.ndarray) -> None:
+        self.columns = params.T
+        self.bodies = np.arange(params.shape[0])
+
+    def __getitem__(self, index: Any) -> np.ndarray:
+        if isinstance(index, np.ndarray):
+            return self.columns[index, self.bodies]
+        return self.columns[index]
+
+
+def _int(value: Any) -> Any:
+    """``int`` of a kind expression, applied to each body's value."""
+    return value.astype(np.int64) if isinstance(value, np.ndarray) else int(value)
+
+
 def _values(plan: tuple[Any, ...], namespace: dict[str, Any], out: list[Any]) -> None:
     """Append the value of every kind of ``plan`` evaluated in ``namespace`` (loops unrolled) to ``out``."""
     for segment in plan:
@@ -141,7 +161,7 @@ def _values(plan: tuple[Any, ...], namespace: dict[str, Any], out: list[Any]) ->
             continue
         try:
             value = np.asarray(eval(segment[4], namespace))  # the model module's own source text
-        except Exception:  # e.g. a vector too short for the model, or arrays where a kind needs one body
+        except Exception:  # e.g. a vector too short for the model: the generic model, as given
             raise _NoKindsError from None
         first = value.flat[0]
         if value.size > 1 and not np.all(value == first):
@@ -149,9 +169,10 @@ def _values(plan: tuple[Any, ...], namespace: dict[str, Any], out: list[Any]) ->
         value = bool(first) if value.dtype == np.bool_ else float(first)
         out.append(value)
         if segment[0] == "unroll":
-            count = int(value)
-            for b in range(count):
-                _values(segment[6], namespace | {segment[2]: b}, out)
+            var = segment[2]
+            for b in range(int(value)):
+                namespace[var] = b
+                _values(segment[6], namespace, out)
 
 
 def kinds_of(model: Any, params: np.ndarray, six_dof: bool) -> tuple[Any, ...] | None:
@@ -159,10 +180,10 @@ def kinds_of(model: Any, params: np.ndarray, six_dof: bool) -> tuple[Any, ...] |
     its module's text with the loops unrolled, or None when the model has none or the bodies'
     values differ.
 
-    Each expression is evaluated once on all bodies at once where it can be (``p`` is ``params``
-    transposed: ``p[i]`` is entry ``i`` of every body; ``s`` a state of the run's size), else
-    once per body. An expression that does not evaluate (a vector too short for the model)
-    also gives None.
+    Each expression is evaluated once on all bodies at once: ``p[i]`` is entry ``i`` of every
+    body, ``int`` applies to each body's value and an index per body reads each body's entry
+    (:class:`_Bodies`); ``s`` is a state of the run's size. An expression that does not
+    evaluate (a vector too short for the model) also gives None.
 
     >>> from rigidmotion.compiled import StandardModel, standard_model
     >>> kinds_of(standard_model, StandardModel(mass=1.0, cd=0.3, area=0.1).vector(), False)
@@ -172,27 +193,15 @@ def kinds_of(model: Any, params: np.ndarray, six_dof: bool) -> tuple[Any, ...] |
     if not plan:
         return None
     p = np.asarray(params, dtype=np.float64)
-    if p.ndim == 2 and p.shape[0] == 1:
-        p = p[0]  # one body: its vector (no conversion of one-element arrays to numbers)
-    namespace = dict(vars(_module_of(model)), s=np.zeros(13 if six_dof else 6))
+    if p.ndim == 1:
+        p = p[None, :]
+    namespace = dict(vars(_module_of(model)), p=_Bodies(p), int=_int, s=np.zeros(13 if six_dof else 6))
     values: list[Any] = []
     try:
-        _values(plan, namespace | {"p": p.T}, values)
-        return tuple(values)
+        _values(plan, namespace, values)
     except _NoKindsError:
-        if p.ndim != 2:
-            return None
-    found = None
-    for row in p:  # kinds that read an entry at an offset held in p: one body at a time
-        values = []
-        try:
-            _values(plan, namespace | {"p": row}, values)
-        except _NoKindsError:
-            return None
-        if found is not None and tuple(values) != found:
-            return None
-        found = tuple(values)
-    return found
+        return None
+    return tuple(values)
 
 
 def _text(plan: tuple[Any, ...], values: Any, out: list[str], suffix: str = "", dedent: int = 0) -> None:
