@@ -259,3 +259,21 @@ def test_scenario_kinds_and_the_unrolled_blocks(tmp_path) -> None:
     other = plan.params.copy()
     other[int(other[int(other[sm.H_BLOCKS])])] = sm.DRAG if blocks[0] != sm.DRAG else sm.THRUST
     assert kinds_of(plan.model, np.vstack((plan.params, other)), True) is None
+
+
+def test_only_the_scenario_blocks_used_are_compiled() -> None:
+    from rigidmotion import RigidBody3DoF, RigidBodyState3DoF, Vector
+    from rigidmotion.compiled.twin import MODEL_OUTPUTS, compile_plan
+    from rigidmotion.forcemodels import CompositeForces, ConstantForce
+
+    forces = CompositeForces([ConstantForce(Vector(0.0, 0.0, 3.0), frame="global")])
+    body = RigidBody3DoF(RigidBodyState3DoF(Vector(0.0, 0.0, 10.0), Vector(1.0, 0.0, 0.0)), forces, 2.0)
+    plan = compile_plan(body)
+    model = specialised(plan.model, plan.params, False)
+    model(0.0, plan.state, plan.params, np.zeros(MODEL_OUTPUTS))
+    module = sys.modules[model.py_func.__module__]
+    # Pruned before typing: no conditions (no air data), constant mass, no rail, one constant force.
+    for name in ("_conditions", "_burning", "_interpolated", "_rail", "_drag_block", "_parachute_block",
+                 "_global_thrust", "_constant_block", "_damping_block"):  # fmt: skip
+        assert getattr(module, name).signatures == [], name
+    assert module._gravity.signatures != []  # what the body uses was compiled

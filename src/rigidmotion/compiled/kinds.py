@@ -7,11 +7,13 @@ batch usually share one structure and differ only in their values, so
 :func:`specialised` gives the batch a copy of the model in which each kind is a constant:
 
 - in the model's source every kind is read on a line of its own marked ``# @kind``
-  (``akind = p[_AKIND]  # @kind``), and the model tests only those names;
+  (``akind = p[_AKIND]  # @kind``), and the model tests only those names; a loop over a
+  list of blocks whose kinds differ is marked ``# @unroll`` (``for b in range(n):  # @unroll``);
 - the specialised model is a module generated from that very source, with each marked
   line's right-hand side replaced by its value on the batch's parameters (the one value
-  every body has), written to the engine cache folder (:func:`~rigidmotion.compiled.engine.cache_folder`)
-  under a name derived from its text;
+  every body has) and each marked loop replaced by one copy of its body per block (the
+  names its kind lines assign suffixed per copy, ``kind_b0``), written to the engine cache
+  folder (:func:`~rigidmotion.compiled.engine.cache_folder`) under a name derived from its text;
 - numba's dead-branch pruning resolves the tests of constants before type inference (as
   for :class:`~rigidmotion.compiled.Features`), so the blocks not used are neither typed,
   compiled nor run, and the switches cost nothing per evaluation.
@@ -25,8 +27,11 @@ the kinds: two sets of kinds never share an engine or its machine code.
 How many engines: one model module per set of kinds a process runs, each with the
 engines of its features (up to 8, :class:`~rigidmotion.compiled.Features`); for the
 standard model at most 2 x 4 x 3 x 3 x 2 x 2 = 288 sets (atmosphere, gravity, wind, drag,
-thrust, 6-DoF), of which a user compiles those the batches run. A batch whose bodies have
-different kinds, and a model without ``# @kind`` lines, run the generic model.
+thrust, 6-DoF), of which a user compiles those the batches run; for the scenario model
+one per body structure (the environment's and mass model's kinds and the sequence of
+block kinds) that is batched. A batch whose bodies have different kinds, and a model
+without ``# @kind`` lines, run the generic model; so does
+:func:`~rigidmotion.compiled.simulate_compiled` (one engine for every structure).
 """
 
 from __future__ import annotations
