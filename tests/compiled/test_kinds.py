@@ -12,6 +12,7 @@ pytest.importorskip("numba")
 from rigidmotion.compiled import (
     GROUND_IMPACT,
     StandardModel,
+    njit,
     simulate_batch,
     simulate_compiled,
     standard_model,
@@ -120,14 +121,21 @@ def test_each_set_of_kinds_is_its_own_module_and_engine_key() -> None:
     assert specialised(b, table, False) is b  # a specialised model is not specialised again
 
 
+def _typed_afresh(model):
+    """A copy of ``model`` compiled now, not loaded from numba's cache (a cached function's callees
+    are not typed again, so their dispatchers would show no signatures whatever was pruned)."""
+    return njit(cache=False)(model.py_func)
+
+
 def test_only_the_blocks_of_the_kinds_are_compiled() -> None:
-    p = StandardModel(mass=1.0, cd=0.3, area=0.01).vector()
+    p = StandardModel(mass=1.0, cd=MACH_CD, area=0.01).vector()
     model = specialised(standard_model, p, False)
-    model(0.0, np.array([0.0, 0.0, 10.0, 5.0, 0.0, 20.0]), p, np.zeros(24))
+    _typed_afresh(model)(0.0, np.array([0.0, 0.0, 10.0, 5.0, 0.0, 20.0]), p, np.zeros(24))
     module = sys.modules[model.py_func.__module__]
     # Pruned before typing: the table look-ups of the kinds not used were never compiled.
-    for name in ("_air_table", "_wind_table", "_drag_table", "_thrust_table"):
+    for name in ("_air_table", "_wind_table", "_thrust_table"):
         assert getattr(module, name).signatures == [], name
+    assert module._drag_table.signatures != []  # the one the kinds use was
 
 
 @pytest.mark.parametrize("six_dof", [False, True])
@@ -270,7 +278,7 @@ def test_only_the_scenario_blocks_used_are_compiled() -> None:
     body = RigidBody3DoF(RigidBodyState3DoF(Vector(0.0, 0.0, 10.0), Vector(1.0, 0.0, 0.0)), forces, 2.0)
     plan = compile_plan(body)
     model = specialised(plan.model, plan.params, False)
-    model(0.0, plan.state, plan.params, np.zeros(MODEL_OUTPUTS))
+    _typed_afresh(model)(0.0, plan.state, plan.params, np.zeros(MODEL_OUTPUTS))
     module = sys.modules[model.py_func.__module__]
     # Pruned before typing: no conditions (no air data), constant mass, no rail, one constant force.
     for name in ("_conditions", "_burning", "_interpolated", "_rail", "_drag_block", "_parachute_block",
