@@ -5,7 +5,10 @@
    one core, as a ratio (parallel scaling).
 2. The general batch engine (``simulate_batch``: any compiled model, events, output
    times) with the standard model, fixed-step RK4, same bodies: it advances blocks of
-   ``LANES`` bodies in lockstep; with a lean model of the same equations
+   ``LANES`` bodies in lockstep, with the standard model specialised to the bodies' block
+   kinds (``rigidmotion.compiled.kinds``: the batch's default); the same engine with the
+   generic standard model (every kind read from the parameters and switched on at each
+   evaluation), which shows what the specialisation gains; with a lean model of the same equations
    (``batch_models.drag_gravity``: the same formula and operations, so bit-identical
    results, without the standard model's switches), which splits the engine's cost between
    its loop and the model; and the same engine one body per thread (its entry
@@ -22,16 +25,27 @@ general engine >= 2x the NumPy RK4. Rates are medians of interleaved repeats (th
 are shared and loaded): wall-clock rates, and rates per CPU-second of this process (what
 each core it got did, whatever else the machine ran); the load average is printed with them.
 
-Run: ``python benchmarks/bench_batch.py [--bodies N] [--steps S] [--repeats R]``.
+``--cold`` measures instead what the batches compile: the first ``simulate_batch`` call
+(CPU and wall time), each in a fresh process with empty caches, of the general engine with
+the standard model (these bodies) and with the built-in sounding rocket's scenario model
+(the batch a Monte Carlo ensemble runs), each with the model specialised to the bodies'
+kinds and generic (two bodies whose kinds differ, which run the generic model).
+
+Run: ``python benchmarks/bench_batch.py [--bodies N] [--steps S] [--repeats R] [--cold]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 from typing import Any
 
 import numba
@@ -41,6 +55,7 @@ from batch_models import drag_gravity  # benchmarks/, on the path when run as a 
 from rigidmotion.compiled import StandardModel, make_engine, pad_parameters, simulate_batch, standard_model
 from rigidmotion.compiled.batch import LANES
 from rigidmotion.compiled.blocked import rk4_point_mass_drag
+from rigidmotion.compiled.kinds import specialised
 
 G = (0.0, 0.0, -9.80665)
 RHO = 1.225
@@ -135,13 +150,70 @@ def _with_threads(function, threads: int):
     return run
 
 
+# The first simulate_batch call of each batch, timed in a fresh process (see cold_compiles).
+_COLD_SETUP = ("import json, sys, time; sys.path.insert(0, {here!r}); import numpy as np;"
+               "from rigidmotion.compiled import simulate_batch;")  # fmt: skip
+_COLD_STANDARD = ("import bench_batch as b; from rigidmotion.compiled import StandardModel, standard_model;"
+                  "states, mass, cd_area = b._bodies(2);"
+                  "params = np.array([StandardModel(mass=m, gravity_values=b.G, density=b.RHO, cd=c,"
+                  " area=1.0).vector() for m, c in zip(mass, cd_area)]);"
+                  "{kinds}"
+                  "go = lambda: simulate_batch(standard_model, states, params, 0.01, six_dof=False,"
+                  " method='RK4', dt=1e-3, record_steps=False, progress=False);")  # fmt: skip
+# Kinds that differ: the second body gets no gravity (kind 0), so the batch runs the generic model.
+_GENERIC_STANDARD = "params[1, 7] = 0.0;"
+_COLD_SCENARIO = ("from rigidmotion.examples import load_example;"
+                  "from rigidmotion.simulation.engines import compiled_arguments;"
+                  "from rigidmotion.compiled.scenario_model import H_CG_KIND;"
+                  "sim = load_example('sounding-rocket').build().simulation; sim.record_steps = False;"
+                  "plan = sim.choose_engine()[1]; arguments = compiled_arguments(sim, plan);"
+                  "arguments['progress'] = False;"
+                  "states, params = np.array([plan.state] * 2), np.array([plan.params] * 2);"
+                  "{kinds}"
+                  "go = lambda: simulate_batch(plan.model, states, params, 1.0, **arguments);")  # fmt: skip
+# Kinds that differ: the second body's CG is read another way (constant), so the batch runs the generic model.
+_GENERIC_SCENARIO = "params[1, H_CG_KIND] = 1.0 - params[1, H_CG_KIND];"
+
+
+def cold_compiles() -> None:
+    """CPU and wall seconds of the first simulate_batch call of each batch (fresh processes, empty caches)."""
+    here = str(Path(__file__).resolve().parent)
+    cases = {"standard model, specialised": _COLD_STANDARD.format(kinds=""),
+             "standard model, generic": _COLD_STANDARD.format(kinds=_GENERIC_STANDARD),
+             "sounding rocket, specialised": _COLD_SCENARIO.format(kinds=""),
+             "sounding rocket, generic": _COLD_SCENARIO.format(kinds=_GENERIC_SCENARIO)}  # fmt: skip
+    seconds = {}
+    print(f"cold compile of the batch engine (first simulate_batch call, fresh process, empty caches; "
+          f"load {os.getloadavg()[0]:.1f} before):")  # fmt: skip
+    for name, setup in cases.items():
+        script = (_COLD_SETUP.format(here=here) + setup
+                  + "t, c = time.perf_counter(), time.process_time(); go();"
+                  "print(json.dumps({'wall': time.perf_counter() - t, 'cpu': time.process_time() - c}))")
+        with tempfile.TemporaryDirectory() as folder:
+            env = dict(os.environ, NUMBA_CACHE_DIR=folder, RIGIDMOTION_CACHE_DIR=folder)
+            done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
+                                  check=True)  # fmt: skip
+        seconds[name] = json.loads(done.stdout.splitlines()[-1])
+        cpu, wall = seconds[name]["cpu"], seconds[name]["wall"]
+        print(f"  {name:30s} {cpu:7.2f} s CPU {wall:7.2f} s wall", flush=True)
+    print(f"  (load {os.getloadavg()[0]:.1f} after)")
+    for what in ("standard model", "sounding rocket"):
+        fixed, generic = seconds[f"{what}, specialised"], seconds[f"{what}, generic"]
+        print(f"  {what}: specialised / generic = {fixed['cpu'] / generic['cpu']:.2f} CPU, "
+              f"{fixed['wall'] / generic['wall']:.2f} wall")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--bodies", type=int, default=10_000)
     parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--lanes", default="", help="block widths of the lockstep path to time, e.g. 1,4,16")
+    parser.add_argument("--cold", action="store_true", help="only the cold compile of the batch engines")
     args = parser.parse_args()
+    if args.cold:
+        cold_compiles()
+        return
     n, steps, dt = args.bodies, args.steps, 1e-3
     states, mass, cd_area = _bodies(n)
     blocked = lambda: rk4_point_mass_drag(states, mass, cd_area, G, RHO, dt, steps)  # noqa: E731
@@ -152,10 +224,14 @@ def main() -> None:
                                      method="RK4", dt=dt, record_steps=False)  # fmt: skip
     res = general()  # compile or load
     o = res.options  # the run as the engine receives it
-    engine = make_engine(standard_model, False, entry="integrate_batch")
+    model = specialised(standard_model, params, False)  # the model simulate_batch ran
+    engine = make_engine(model, False, entry="integrate_batch")
     run = (o.state, params, o.spec, o.config, o.tableau)
     per_body = lambda: engine.integrate_batch(*run)  # noqa: E731
     per_body_rows = per_body()[0]  # compile or load
+    generic_engine = make_engine(standard_model, False, entry="integrate_lanes")
+    generic = lambda: generic_engine.integrate_lanes(*run, LANES)  # noqa: E731
+    generic_rows = generic()[0]  # compile or load
     widths = [int(w) for w in args.lanes.split(",") if w]
     by_width = {f"width_{w}": lambda w=w: engine.integrate_lanes(*run, w) for w in widths}
     lean = lambda: simulate_batch(drag_gravity, states, params, steps * dt, six_dof=False,  # noqa: E731
@@ -166,7 +242,8 @@ def main() -> None:
     threads = numba.get_num_threads()
     reference = lambda: numpy_rk4(states, mass, cd_area, dt, steps)  # noqa: E731
     load_before = os.getloadavg()
-    variants = {"blocked": blocked, "general": general, "lean": lean, "per_body": per_body}
+    variants = {"blocked": blocked, "general": general, "generic": generic, "lean": lean}
+    variants["per_body"] = per_body
     variants["minimal"] = minimal
     variants |= {f"{name}_1": _with_threads(function, 1) for name, function in list(variants.items())}
     t, cpu = interleaved(variants | by_width | {"numpy": reference}, args.repeats)
@@ -189,6 +266,8 @@ def main() -> None:
 
     line("blocked kernel (rk4_point_mass_drag)", "blocked")
     line(f"general engine (simulate_batch, {LANES} lanes)", "general")
+    same = "bit-identical" if np.array_equal(generic_rows, res.rows) else "NOT bit-identical"
+    line("general engine, generic standard model", "generic", f"; {same} to the specialised model's")
     same = "bit-identical" if np.array_equal(lean_final, final) else "NOT bit-identical"
     line("general engine, lean model of the same", "lean", f"; {same} to the standard model's")
     same = "bit-identical" if np.array_equal(per_body_rows, res.rows) else "NOT bit-identical"
@@ -201,11 +280,17 @@ def main() -> None:
     print(f"  final states agree with the general engine's to (relative): blocked {diff['blocked']:.1e}, "
           f"minimal {diff['minimal']:.1e}, NumPy {diff['numpy']:.1e}")  # fmt: skip
     ns = {name: 1e3 / value for name, value in per_cpu.items()}  # CPU time: what a core did, load aside
-    print(f"  CPU ns per body-step, 1 thread: general {ns['general_1']:.0f} (lean model {ns['lean_1']:.0f}, "
+    print(f"  CPU ns per body-step, 1 thread: general {ns['general_1']:.0f} "
+          f"(generic model {ns['generic_1']:.0f}, lean model {ns['lean_1']:.0f}, "
           f"one body per thread {ns['per_body_1']:.0f}), minimal loop {ns['minimal_1']:.0f}, "
           f"blocked {ns['blocked_1']:.1f}; NumPy {ns['numpy']:.0f}")  # fmt: skip
     print("ratios (wall clock, same run):")
     print(f"  general engine / NumPy RK4      = {rate['general'] / rate['numpy']:6.2f}  (target >= 2)")
+    print(f"  the same per CPU-second, 1 thread = {per_cpu['general_1'] / per_cpu['numpy']:6.2f}  "
+          f"(what a core does, whatever the load; x{threads} cores for the wall clock on a free machine)")
+    print(f"  general engine / generic model  = {rate['general'] / rate['generic']:6.2f}  "
+          f"(the specialisation's gain; generic model / NumPy = {rate['generic'] / rate['numpy']:.2f}; "
+          f"per CPU-second, 1 thread: {per_cpu['general_1'] / per_cpu['generic_1']:.2f})")  # fmt: skip
     print(f"  general engine / one body per thread = {rate['general'] / rate['per_body']:6.2f}  "
           f"(the lockstep's gain; one body per thread / NumPy = {rate['per_body'] / rate['numpy']:.2f})")
     print(f"  general engine / minimal loop   = {rate['general'] / rate['minimal']:6.2f}  "

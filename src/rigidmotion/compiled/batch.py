@@ -37,6 +37,7 @@ from ._loop import Features
 from ._options import RunOptions, prepare
 from .api import CompiledResult, raise_failure, result_of
 from .engine import STATUS, make_engine
+from .kinds import specialised
 
 __all__ = ["LANES", "BatchResult", "engine_of_batch", "pad_parameters", "simulate_batch"]
 
@@ -207,9 +208,11 @@ def _entry(model: Any, probes: Any, options: RunOptions, p: np.ndarray,
     """``(engine, entry point, arguments)``: the engine module and jitted batch entry that run
     ``options`` (with the parameters ``p``), and the arguments of the call."""
     spec = options.spec
+    six_dof = bool(options.state.shape[1] == 13)
+    model = specialised(model, p, six_dof)  # the bodies share their kinds: the model with them fixed
+    probes = None if probes is None else specialised(probes, p, six_dof)
     lockstep = not spec.adaptive  # a fixed step: every body steps from t0 by dt
     entry = "integrate_lanes" if lockstep else "integrate_batch"
-    six_dof = bool(options.state.shape[1] == 13)
     engine = make_engine(model, six_dof, probes, progress=progress, entry=entry, needs=Features.of(spec))
     arguments = (options.state, p, spec, options.config, options.tableau)
     return engine, getattr(engine, entry), (*arguments, LANES) if lockstep else arguments
