@@ -39,6 +39,7 @@ __all__ = [
     "AtmosphereProperties",
     "ConstantAtmosphere",
     "TableAtmosphere",
+    "speed_of_sound",
     "sutherland_law",
     "sutherland_viscosity",
     "table_atmosphere_properties",
@@ -71,6 +72,20 @@ class AtmosphereProperties(NamedTuple):
     """Speed of sound, m/s."""
     dynamic_viscosity: Any
     """Dynamic viscosity, Pa s."""
+
+
+def speed_of_sound(
+    temperature: float, gas_constant: float = AIR_GAS_CONSTANT, gamma: float = AIR_GAMMA
+) -> float:
+    """``sqrt(gamma R T)`` for a float temperature (plain floats, unchecked), m/s: an ideal gas's.
+
+    >>> round(speed_of_sound(288.15), 3)
+    340.294
+    """
+    return _sqrt(gamma * gas_constant * temperature)
+
+
+_speed_of_sound = speed_of_sound  # for ConstantAtmosphere, whose parameter has the same name
 
 
 def sutherland_law(temperature: float, beta: float = SUTHERLAND_BETA, s: float = SUTHERLAND_S) -> float:
@@ -265,7 +280,11 @@ class ConstantAtmosphere(Atmosphere):
         p = positive_float(pressure, "pressure")
         r, g = self._gas_constant, self._gamma
         rho = p / (r * t) if density is None else positive_float(density, "density")
-        a = _sqrt(g * r * t) if speed_of_sound is None else positive_float(speed_of_sound, "speed_of_sound")
+        a = (
+            _speed_of_sound(t, r, g)
+            if speed_of_sound is None
+            else positive_float(speed_of_sound, "speed_of_sound")
+        )
         mu = (
             sutherland_viscosity(t)
             if dynamic_viscosity is None

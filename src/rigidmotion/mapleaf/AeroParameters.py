@@ -29,7 +29,7 @@ from .._validation import positive_float
 from ..environment import LocalConditions
 from ..states import RigidBodyState as _CoreState
 from ..vector import Vector as _CoreVector
-from .environment import EnvironmentalConditions
+from .environment import EnvironmentalConditions, localConditions
 from .quaternion import core_quaternion
 from .RigidBodyStates import core_state
 from .vectors import Vector, core_vector
@@ -53,6 +53,8 @@ __all__ = [
 ]
 
 _X_AXIS = _CoreVector(1.0, 0.0, 0.0)
+_INF = math.inf
+_degrees = math.degrees
 _new_object = object.__new__
 
 
@@ -91,9 +93,7 @@ _LAST = _LastInputs()
 def _conditions(environment: Any) -> LocalConditions:
     if isinstance(environment, LocalConditions):
         return environment
-    if isinstance(environment, EnvironmentalConditions):
-        return environment.toLocalConditions()
-    return EnvironmentalConditions(*environment).toLocalConditions()
+    return localConditions(environment)  # this layer's record or MAPLEAF's own
 
 
 def _key(state: Any, environment: Any) -> tuple[Any, ...]:
@@ -179,6 +179,42 @@ def _cachedVector(name: Any, compute: Any, state: Any, environment: Any) -> Vect
     return result
 
 
+def _getter(name: str, compute: Any, public: str, doc: str, vector: bool = False) -> Any:
+    """The getter ``f(state, environment, _=None)`` of ``compute`` through the cache.
+
+    A hit on :func:`_cached`'s fast path (the same record object, the same ten values)
+    is checked inline, without :func:`_cached`'s call and type tests: MAPLEAF's models
+    call these getters some thirty times per force evaluation. Anything else goes
+    through :func:`_cached`.
+    """
+
+    def get(state: Any, environment: Any, _: Any = None) -> Any:
+        entry = _LAST
+        if environment is entry.environment:  # None unless the last key was a fast-path key
+            try:
+                v, q, wind = state.velocity, state.orientation, environment[5]
+                if entry.key == (v.X, v.Y, v.Z, q.Q0, q.Q1, q.Q2, q.Q3, wind.X, wind.Y, wind.Z):
+                    results = entry.results
+                    try:
+                        value = results[name]
+                    except KeyError:
+                        value = results[name] = compute(entry)
+                    if vector:
+                        result = _new_object(Vector)
+                        result.X, result.Y, result.Z = value
+                        return result
+                    return value
+            except (AttributeError, TypeError, IndexError):
+                pass  # not the fast path's inputs: _cached keys them (or converts and checks them)
+        if vector:
+            return _cachedVector(name, compute, state, environment)
+        return _cached(name, compute, state, environment)
+
+    get.__name__ = get.__qualname__ = public
+    get.__doc__ = doc
+    return get
+
+
 def _core(function: Any) -> Any:
     """A compute function of an entry: the core ``function(state, conditions)``."""
 
@@ -227,29 +263,28 @@ _dynamic_pressure = _core(aero.dynamic_pressure)
 _unit_reynolds = _core(aero.unit_reynolds_number)
 
 
-def getLocalFrameAirVel(state: Any, environment: Any) -> Vector:
-    """Velocity of the free-stream air relative to the vehicle, body frame: ``q^-1 (wind - v)``."""
-    return _cachedVector("air_body", _air_body, state, environment)
-
-
-def getAirVelRelativeToVehicle(state: Any, environment: Any) -> Vector:
-    """Velocity of the air relative to the vehicle, global frame: ``wind - v`` (any state)."""
-    return _cachedVector("air_global", _air_global, state, environment)
-
-
-def getNormalAeroForceDirection(state: Any, environment: Any) -> Vector:
-    """Unit body-frame direction of the cross-flow ``(u.x, u.y, 0)``; ``(1, 0, 0)`` without cross-flow."""
-    return _cachedVector("normal", _normal_direction, state, environment)
-
-
-def getAltitude(state: Any, environment: Any, _: Any = None) -> float:
-    """The environment's altitude above sea level, m."""
-    return _cached("altitude", _altitude, state, environment)
-
-
-def getMachNumber(state: Any, environment: Any, _: Any = None) -> float:
-    """Airspeed over the environment's speed of sound (any state)."""
-    return _cached("mach", _mach, state, environment)
+getLocalFrameAirVel = _getter(
+    "air_body", _air_body, "getLocalFrameAirVel",
+    "Velocity of the free-stream air relative to the vehicle, body frame: ``q^-1 (wind - v)``.",
+    vector=True,
+)  # fmt: skip
+getAirVelRelativeToVehicle = _getter(
+    "air_global", _air_global, "getAirVelRelativeToVehicle",
+    "Velocity of the air relative to the vehicle, global frame: ``wind - v`` (any state).",
+    vector=True,
+)  # fmt: skip
+getNormalAeroForceDirection = _getter(
+    "normal", _normal_direction, "getNormalAeroForceDirection",
+    "Unit body-frame direction of the cross-flow ``(u.x, u.y, 0)``; ``(1, 0, 0)`` without cross-flow.",
+    vector=True,
+)  # fmt: skip
+getAltitude = _getter("altitude", _altitude, "getAltitude", "The environment's altitude above sea level, m.")
+getMachNumber = _getter(
+    "mach", _mach, "getMachNumber", "Airspeed over the environment's speed of sound (any state)."
+)
+_getUnitReynolds = _getter(
+    "unit_reynolds", _unit_reynolds, "_getUnitReynolds", "``rho V / mu`` with the airspeed ``V``, 1/m."
+)
 
 
 def getReynoldsNumber(state: Any, environment: Any, length: float) -> float:
@@ -258,27 +293,28 @@ def getReynoldsNumber(state: Any, environment: Any, length: float) -> float:
     :func:`rigidmotion.aero.reynolds_number`'s formula, ``unit Reynolds number * length``,
     with the unit Reynolds number cached.
     """
-    return _cached("unit_reynolds", _unit_reynolds, state, environment) * positive_float(length, "length")
+    if not (type(length) is float and 0.0 < length < _INF):  # not a positive finite float: checked
+        length = positive_float(length, "length")
+    return _getUnitReynolds(state, environment) * length
 
 
-def getTotalAOA(state: Any, environment: Any, _: Any = None) -> float:
-    """Angle between the air velocity and the body's -z axis, radians in [0, pi] (0 at zero airspeed)."""
-    return _cached("total_aoa", _total_aoa, state, environment)
-
-
-def getAOA(state: Any, environment: Any, _: Any = None) -> float:
-    """Pitch-plane angle of attack, radians, positive when the air has a body +x component."""
-    return _cached("aoa", _aoa, state, environment)
-
-
-def getAOSS(state: Any, environment: Any, _: Any = None) -> float:
-    """Sideslip angle, radians, positive when the air has a body -y component."""
-    return _cached("aoss", _aoss, state, environment)
+getTotalAOA = _getter(
+    "total_aoa", _total_aoa, "getTotalAOA",
+    "Angle between the air velocity and the body's -z axis, radians in [0, pi] (0 at zero airspeed).",
+)  # fmt: skip
+getAOA = _getter(
+    "aoa", _aoa, "getAOA",
+    "Pitch-plane angle of attack, radians, positive when the air has a body +x component.",
+)  # fmt: skip
+getAOSS = _getter(
+    "aoss", _aoss, "getAOSS", "Sideslip angle, radians, positive when the air has a body -y component."
+)
+_getRollRadians = _getter("roll", _roll, "_getRollRadians", "Aerodynamic roll angle, radians in [0, 2 pi).")
 
 
 def getRollAngle(state: Any, environment: Any, _: Any = None) -> float:
     """Aerodynamic roll angle (direction of the cross-flow), **degrees** in [0, 360); 0 without cross-flow."""
-    return math.degrees(_cached("roll", _roll, state, environment))
+    return _degrees(_getRollRadians(state, environment))
 
 
 def getAeroPropertiesList(fnList: Any, state: Any, environment: Any) -> list[float]:
@@ -286,9 +322,9 @@ def getAeroPropertiesList(fnList: Any, state: Any, environment: Any) -> list[flo
     return [fn(state, environment, 1) for fn in fnList]
 
 
-def getDynamicPressure(state: Any, environment: Any) -> float:
-    """``rho V^2 / 2`` with the airspeed V, Pa (any state)."""
-    return _cached("q", _dynamic_pressure, state, environment)
+getDynamicPressure = _getter(
+    "q", _dynamic_pressure, "getDynamicPressure", "``rho V^2 / 2`` with the airspeed V, Pa (any state)."
+)
 
 
 def getBeta(Mach: float) -> float:

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from ..interpolation import LinearNDTable, LinearTable, cubic_hermite, interpolation_weights
+from ..interpolation import LinearNDTable, LinearTable, cubic_hermite, interpolation_weights, segment_weights
 from .RigidBodyStates import interpolateRigidBodyStates
 from .vectors import Vector, _is_number
 
@@ -26,8 +26,20 @@ __all__ = [
 ]
 
 
-_KEY_TABLES: dict[int, tuple[list[Any], LinearTable]] = {}
+_KEY_TABLES: dict[int, tuple[list[Any], LinearTable, list[float]]] = {}
 _KEY_TABLES_SIZE = 64
+
+
+def _key_entry(X: list[Any]) -> tuple[list[Any], LinearTable, list[float]]:
+    """``(copy of X, keys-only table, its validated keys as floats)``, reused while ``X`` is unchanged."""
+    entry = _KEY_TABLES.get(id(X))
+    if entry is not None and entry[0] == X:
+        return entry
+    table = LinearTable(X, [0.0] * len(X))
+    if len(_KEY_TABLES) >= _KEY_TABLES_SIZE:
+        _KEY_TABLES.clear()
+    entry = _KEY_TABLES[id(X)] = (list(X), table, table.keys.tolist())
+    return entry
 
 
 def _key_table(X: Any) -> LinearTable:
@@ -35,14 +47,7 @@ def _key_table(X: Any) -> LinearTable:
     if type(X) is not list:
         keys = np.asarray(X, dtype=np.float64)
         return LinearTable(keys, np.zeros_like(keys))
-    entry = _KEY_TABLES.get(id(X))
-    if entry is not None and entry[0] == X:
-        return entry[1]
-    table = LinearTable(X, [0.0] * len(X))
-    if len(_KEY_TABLES) >= _KEY_TABLES_SIZE:
-        _KEY_TABLES.clear()
-    _KEY_TABLES[id(X)] = (list(X), table)
-    return table
+    return _key_entry(X)[1]
 
 
 def linInterp(X: Any, Y: Any, desiredX: float) -> Any:
@@ -56,6 +61,13 @@ def linInterp(X: Any, Y: Any, desiredX: float) -> Any:
     >>> linInterp([0.0, 10.0], [Vector(0, 0, 0), Vector(10, 20, 0)], 2.5)
     Vector(2.5, 5.0, 0.0)
     """
+    if type(X) is list and type(desiredX) is float and desiredX - desiredX == 0.0 and len(Y) == len(X):
+        # The common case (MAPLEAF's motor and mass tables): the weights of the table's
+        # clamped look-up, segment_weights on its validated keys, without the table call.
+        first = Y[0]
+        if type(first) is float or isinstance(first, Vector):
+            i_lo, w_lo, i_hi, w_hi = segment_weights(_key_entry(X)[2], desiredX)
+            return Y[i_lo] * w_lo + Y[i_hi] * w_hi
     first = Y[0] if len(Y) else None
     if isinstance(first, Vector) or _is_number(first):
         i_lo, w_lo, i_hi, w_hi = _key_table(X).weights(float(desiredX))

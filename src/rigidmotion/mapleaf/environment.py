@@ -9,14 +9,20 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any, NamedTuple
 
 from ..environment import ConstantAtmosphere, LocalConditions
+from ..environment.atmosphere import speed_of_sound
 from ..vector import Vector as _CoreVector
 from .RigidBodyStates import core_state
 from .vectors import Vector, core_vector
 
-__all__ = ["EnvironmentalConditions"]
+__all__ = ["EnvironmentalConditions", "localConditions"]
+
+_new_tuple = tuple.__new__
+_INF = math.inf
+_ZERO = _CoreVector.zero()
 
 
 class EnvironmentalConditions(NamedTuple):
@@ -67,17 +73,29 @@ class EnvironmentalConditions(NamedTuple):
 
     def toLocalConditions(self) -> LocalConditions:
         """The core record (gravity is not part of MAPLEAF's record and is set to zero)."""
-        speed = self.SpeedOfSound
-        if speed is None:
-            air = ConstantAtmosphere(self.Temp, self.Pressure, self.Density, None, self.DynamicViscosity)
-            speed = air.speed_of_sound(0.0)
-        return LocalConditions(
-            self.ASLAltitude,
-            self.Temp,
-            self.Pressure,
-            self.Density,
-            self.DynamicViscosity,
-            speed,
-            core_vector(self.Wind, "Wind"),
-            _CoreVector.zero(),
-        )
+        return localConditions(self)
+
+
+def localConditions(record: Any) -> LocalConditions:
+    """:meth:`EnvironmentalConditions.toLocalConditions` of ``record`` (also MAPLEAF's own record).
+
+    Without a speed of sound, a :class:`~rigidmotion.environment.ConstantAtmosphere` of
+    the record's air gives it; when its temperature, pressure, density and viscosity
+    are positive finite floats (the checks that atmosphere makes) the same
+    ``sqrt(gamma R T)`` is taken directly, without building the atmosphere: MAPLEAF
+    builds a new record for every force evaluation.
+    """
+    if not (isinstance(record, tuple) and 6 <= len(record) <= 9):
+        record = EnvironmentalConditions(*record)  # MAPLEAF's fields, or the record's TypeError
+    altitude, t, p, rho, mu, wind = record[:6]
+    speed = record[8] if len(record) == 9 else None  # MAPLEAF's own record has no SpeedOfSound
+    if speed is None:
+        if (
+            type(t) is float and type(p) is float and type(rho) is float and type(mu) is float
+            and 0.0 < t < _INF and 0.0 < p < _INF and 0.0 < rho < _INF and 0.0 < mu < _INF
+        ):  # fmt: skip
+            speed = speed_of_sound(t)
+        else:
+            speed = ConstantAtmosphere(t, p, rho, None, mu).speed_of_sound(0.0)  # checks, names a bad one
+    # tuple.__new__: the NamedTuple's own constructor, without its Python-level __new__
+    return _new_tuple(LocalConditions, (altitude, t, p, rho, mu, speed, core_vector(wind, "Wind"), _ZERO))

@@ -91,7 +91,9 @@ class Inertia:
         # The given Vectors themselves are kept (not copies), as in MAPLEAF.
         self.MOI = MOI if type(MOI) is Vector else _compat_vector(MOI, "MOI")
         self.CG = CG if type(CG) is Vector else _compat_vector(CG, "CG")
-        self.mass = mass if type(mass) is float and mass - mass == 0.0 else finite_float(mass, "mass")
+        if not (type(mass) is float and mass - mass == 0.0):  # checked, but for the int 0 of MAPLEAF's motors
+            mass = 0.0 if type(mass) is int and mass == 0 else finite_float(mass, "mass")
+        self.mass = mass
         if MOICentroidLocation is None:
             self.MOICentroidLocation = self.CG
         elif type(MOICentroidLocation) is Vector:

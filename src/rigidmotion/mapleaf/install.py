@@ -112,11 +112,15 @@ class _CythonBoundary:
 
     def wrap(self, function: Any) -> Any:
         boundary = self
-        layer_types = (Vector, AngularVelocity)
 
         def converted(*args: Any, **kwargs: Any) -> Any:
             cython_vector = boundary._cython_vector or boundary.cython_vector()
-            args = [cython_vector(a.X, a.Y, a.Z) if type(a) in layer_types else a for a in args]
+            given, args = args, []
+            for a in given:  # a loop, not a comprehension: called some 10^5 times per simulation
+                kind = type(a)
+                if kind is Vector or kind is AngularVelocity:
+                    a = cython_vector(a.X, a.Y, a.Z)
+                args.append(a)
             if kwargs:
                 kwargs = {key: boundary.to_cython(value) for key, value in kwargs.items()}
             result = function(*args, **kwargs)

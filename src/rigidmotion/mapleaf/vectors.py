@@ -35,7 +35,8 @@ _hypot = math.hypot
 _isfinite = math.isfinite
 
 
-_FAST_NUMBERS = frozenset((float, int))
+# CPython's one int 0: ``X is _INT_ZERO`` is a cheap test for it (another int 0 takes the general path).
+_INT_ZERO = 0
 
 
 def _is_number(value: Any) -> bool:
@@ -102,24 +103,31 @@ class Vector:
 
     def __init__(self, X: Any, Y: Any = None, Z: Any = None) -> None:
         if type(X) is float and type(Y) is float and type(Z) is float:  # the fastest path
-            x, y, z = X, Y, Z
+            total = X + Y + Z
+            if total - total == 0.0:  # all finite
+                self.X = X
+                self.Y = Y
+                self.Z = Z
+                return
+        elif X is _INT_ZERO and Y is _INT_ZERO and type(Z) is float:  # MAPLEAF's Vector(0, 0, z)
+            if Z - Z == 0.0:
+                self.X = 0.0
+                self.Y = 0.0
+                self.Z = Z
+                return
         else:
-            try:  # other numbers (``+ 0.0`` turns ints into floats)
-                x, y, z = X + 0.0, Y + 0.0, Z + 0.0
+            try:  # other numbers: ``* 1.0`` turns ints into floats and keeps a float's -0.0
+                x, y, z = X * 1.0, Y * 1.0, Z * 1.0
             except TypeError:
                 x = None
-            if not (type(x) is float and type(y) is float and type(z) is float):
-                if not (isinstance(x, float) and isinstance(y, float) and isinstance(z, float)):
-                    self._initSlow(X, Y, Z)
+            if type(x) is float and type(y) is float and type(z) is float:
+                total = x + y + z
+                if total - total == 0.0:
+                    self.X = x
+                    self.Y = y
+                    self.Z = z
                     return
-                x, y, z = float(x), float(y), float(z)  # float subclasses (NumPy's float64)
-        total = x + y + z
-        if total - total != 0.0:  # a non-finite component (found and named one by one)
-            self._initSlow(X, Y, Z)
-            return
-        self.X = x
-        self.Y = y
-        self.Z = z
+        self._initSlow(X, Y, Z)  # float subclasses, 1-element arrays, strings; non-finite: named
 
     def _initSlow(self, X: Any, Y: Any, Z: Any) -> None:
         if Z is not None and Y is not None:
@@ -360,8 +368,16 @@ class AngularVelocity(Vector):
     def __init__(
         self, axisOfRotation: Any = None, angularVel: Any = None, rotationVector: Any = None
     ) -> None:
-        if rotationVector is not None and angularVel is not None and axisOfRotation is not None:
-            _vectorInit(self, axisOfRotation, angularVel, rotationVector)  # three components
+        x, y, z = axisOfRotation, angularVel, rotationVector
+        if type(x) is float and type(y) is float and type(z) is float:  # three floats: Vector's fastest path
+            total = x + y + z
+            if total - total == 0.0:
+                self.X = x
+                self.Y = y
+                self.Z = z
+                return
+        if z is not None and y is not None and x is not None:
+            _vectorInit(self, x, y, z)  # three components
             return
         given = (axisOfRotation is not None, angularVel is not None, rotationVector is not None)
         if given == (True, True, False):
