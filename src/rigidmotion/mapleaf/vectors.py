@@ -48,8 +48,11 @@ def _is_number(value: Any) -> bool:
 
 def _component(value: Any, name: str) -> float:
     """One component as a finite float: a number, or a 1-element array (as MAPLEAF's C doubles)."""
-    if isinstance(value, Real) and not isinstance(value, bool):
-        number = float(value)
+    if isinstance(value, float) or (isinstance(value, Real) and not isinstance(value, bool)):
+        try:
+            number = float(value)
+        except OverflowError:
+            raise NonFiniteError(f"{name} must be finite, got {value!r} (beyond the float range)") from None
     elif getattr(value, "size", None) == 1 and hasattr(value, "reshape"):
         # MAPLEAF's own models pass 1-element arrays (e.g. a 4x1 cubic's coefficient).
         try:
@@ -118,16 +121,21 @@ class Vector:
         else:
             try:  # other numbers: ``* 1.0`` turns ints into floats and keeps a float's -0.0
                 x, y, z = X * 1.0, Y * 1.0, Z * 1.0
-            except TypeError:
+            except (TypeError, OverflowError):  # not numbers, or an int beyond the floats: named below
                 x = None
-            if type(x) is float and type(y) is float and type(z) is float:
+            if not (type(x) is float and type(y) is float and type(z) is float):
+                if isinstance(x, float) and isinstance(y, float) and isinstance(z, float):
+                    x, y, z = float(x), float(y), float(z)  # float subclasses (NumPy's float64)
+                else:
+                    x = None
+            if x is not None:
                 total = x + y + z
                 if total - total == 0.0:
                     self.X = x
                     self.Y = y
                     self.Z = z
                     return
-        self._initSlow(X, Y, Z)  # float subclasses, 1-element arrays, strings; non-finite: named
+        self._initSlow(X, Y, Z)  # 1-element arrays, strings; bad or non-finite components: named
 
     def _initSlow(self, X: Any, Y: Any, Z: Any) -> None:
         if Z is not None and Y is not None:
