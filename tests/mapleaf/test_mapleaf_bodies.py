@@ -91,13 +91,10 @@ def test_three_dof_body_equals_the_core_body():
     for _ in range(5):
         body.timeStep(0.2)
         core.step(0.2)
-    # The core body takes its fixed steps on Python floats (integrate.unrolled), the layer on
-    # the NumPy stepper, whose dot products may sum in another order or fuse a multiply and
-    # an add: each step's y + sum(h b_j k_j) then differs by at most its 2s = 8 roundings of
-    # terms no larger than |y| (|h k| <= 0.2 * 31 here), so 8 eps of |y| a step; linear drag
-    # does not amplify it over 1 s (factor exp(0.1) on velocity differences): 5 steps, 48 eps.
+    # Both take their fixed steps on Python floats (integrate.unrolled, each component's
+    # y + sum(h b_j k_j) summed left to right), on the same rates: equal to the bit.
     assert body.time == core.time
-    assert list(to_core(body.state)) == pytest.approx(list(core.state), rel=48 * EPS, abs=48 * EPS)
+    assert list(to_core(body.state)) == list(core.state)
 
 
 # ====================================================================== 6-DoF

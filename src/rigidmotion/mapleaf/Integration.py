@@ -153,7 +153,10 @@ class _CompatIntegrator:
             self._integrator.reset(t0, np.array(y0))
             return self._integrator
         rhs = self._rhsFused if fused else self._rhs
-        self._integrator = Integrator(rhs, t0, y0, self.tableau, **self._engine_options(layout.groups))
+        # Fixed steps run on floats where the Integrator takes them (the core bodies' float path).
+        options = {"float_fun": self._rhsFusedFloats if fused else self._rhsFloats}
+        options.update(self._engine_options(layout.groups))
+        self._integrator = Integrator(rhs, t0, y0, self.tableau, **options)
         self._key = key
         return self._integrator
 
@@ -169,6 +172,27 @@ class _CompatIntegrator:
         """The chart rates straight from a 6-DoF body's ``_chartRates`` (no derivative object)."""
         layout, chart_rates = self._active
         return chart_rates(t, y.tolist(), layout.q0)
+
+    def _rhsFloats(self, t: float, y: tuple[float, ...]) -> list[float]:
+        """:meth:`_rhs` on a tuple of floats (the core Integrator's ``float_fun``).
+
+        The Integrator takes fixed steps of a method without an error estimate on
+        floats with it (:mod:`rigidmotion.integrate.unrolled`), as the core bodies do:
+        each component's arithmetic is the same whatever the other components, so a
+        StatefulRigidBody's rigid part equals the plain body's to the bit. Adaptive
+        steps (and states above its float size) stay on its NumPy rows.
+        """
+        layout, derivative_func = self._active
+        values = list(y)
+        derivative = derivative_func(t, layout.build(values, 0))
+        out: list[float] = []
+        layout.rate(derivative, values, 0, out)
+        return out
+
+    def _rhsFusedFloats(self, t: float, y: tuple[float, ...]) -> Any:
+        """:meth:`_rhsFused` on a tuple of floats (see :meth:`_rhsFloats`)."""
+        layout, chart_rates = self._active
+        return chart_rates(t, y, layout.q0)
 
     def __call__(self, initVal: Any, initTime: float, derivativeFunc: Any, dt: float) -> IntegrationResult:
         """Advance ``initVal`` from ``initTime`` by ``dt`` with rates ``derivativeFunc(time, value)``."""

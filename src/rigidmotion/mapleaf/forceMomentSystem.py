@@ -27,6 +27,7 @@ from .vectors import Vector, core_vector
 __all__ = ["ForceMomentSystem", "coreAtCG"]
 
 _new_object = object.__new__
+_new_tuple = tuple.__new__
 
 
 def _compat_vector(value: Any, name: str) -> Vector:
@@ -187,6 +188,17 @@ def coreAtCG(value: Any, CG: Any, honourLocation: bool = False) -> _CoreForceMom
     point = value.location if honourLocation else CG
     if type(point) is not _CoreVector:  # the bodies pass the core inertia's CG, a core Vector
         point = core_vector(point, "location" if honourLocation else "CG")
-    return _CoreForceMomentSystem(
-        _CoreVector(force.X, force.Y, force.Z), point, _CoreVector(moment.X, moment.Y, moment.Z)
-    )
+    fx, fy, fz, mx, my, mz = force.X, force.Y, force.Z, moment.X, moment.Y, moment.Z
+    total = fx + fy + fz + mx + my + mz if type(fx) is float else None
+    if (
+        type(fy) is float and type(fz) is float and type(mx) is float and type(my) is float
+        and type(mz) is float and total is not None and total - total == 0.0
+    ):  # fmt: skip
+        # Six finite floats: the core values' invariants hold, so they are built as the
+        # tuples they are (the core Vector and ForceMomentSystem are tuples), without
+        # their constructors' checks. Called once per stage of every step.
+        return _new_tuple(
+            _CoreForceMomentSystem,
+            (_new_tuple(_CoreVector, (fx, fy, fz)), point, _new_tuple(_CoreVector, (mx, my, mz))),
+        )
+    return _CoreForceMomentSystem(_CoreVector(fx, fy, fz), point, _CoreVector(mx, my, mz))  # checked, named
