@@ -92,6 +92,7 @@ __all__ = [
     "airspeed",
     "altitude",
     "angle_of_attack",
+    "cross_flow_angle",
     "dynamic_pressure",
     "dynamic_pressure_of",
     "equivalent_airspeed",
@@ -318,9 +319,21 @@ def roll_angle(state: Any, conditions: Any, axes: BodyAxes = MAPLEAF_AXES) -> fl
     (zero angle of attack, or zero airspeed) it is undefined and returned as 0.
     """
     _, up, us = _components(state, conditions, axes)
-    if up == 0.0 and us == 0.0:
+    return cross_flow_angle(up, us)
+
+
+def cross_flow_angle(u_pitch: float, u_side: float) -> float:
+    """``atan2(u.s, -u.p)`` wrapped to [0, 2 pi) (plain floats; the formula of :func:`roll_angle`).
+
+    ``u_pitch`` and ``u_side`` are the body-axis air velocity's components along the
+    axes' ``alpha_axis`` and ``beta_axis``; no cross-flow (both 0) gives 0.
+
+    >>> round(cross_flow_angle(-1.0, 1.0), 12) == round(math.pi / 4, 12)
+    True
+    """
+    if u_pitch == 0.0 and u_side == 0.0:
         return 0.0
-    angle = _atan2(us, -up)
+    angle = _atan2(u_side, -u_pitch)
     if angle < 0.0:
         angle += _TAU
     return 0.0 if angle >= _TAU else angle

@@ -27,6 +27,7 @@ from typing import Any
 from .. import aero
 from .._validation import positive_float
 from ..environment import LocalConditions
+from ..quaternion import quaternion_rotate
 from ..states import RigidBodyState as _CoreState
 from ..vector import Vector as _CoreVector
 from .environment import EnvironmentalConditions, localConditions
@@ -56,6 +57,7 @@ _X_AXIS = _CoreVector(1.0, 0.0, 0.0)
 _INF = math.inf
 _degrees = math.degrees
 _new_object = object.__new__
+_new_tuple = tuple.__new__
 
 
 class _AeroState:
@@ -226,13 +228,52 @@ def _core(function: Any) -> Any:
 
 
 def _air_body(entry: _LastInputs) -> _CoreVector:
-    """:func:`rigidmotion.aero.air_velocity_body` of the entry, computed once and shared."""
+    """:func:`rigidmotion.aero.air_velocity_body` of the entry, computed once and shared.
+
+    Its formula on the entry's floats: ``wind - v`` (the core Vector's difference) rotated
+    by the conjugate of the unit orientation (``Quaternion.rotate_inverse``, which is
+    :func:`~rigidmotion.quaternion.quaternion_rotate` of the conjugate), without the
+    intermediate core values.
+    """
     results = entry.results
     try:
         return results["air_body"]
     except KeyError:
-        u = results["air_body"] = aero.air_velocity_body(entry.state, entry.conditions)
+        state = entry.state
+        try:
+            w, x, y, z = state.orientation
+        except AttributeError:
+            u = aero.air_velocity_body(state, entry.conditions)  # a 3-DoF state: the core's error
+        else:
+            (vx, vy, vz), (ax, ay, az) = state.velocity, entry.conditions.wind
+            u = _new_tuple(_CoreVector, quaternion_rotate(w, -x, -y, -z, ax - vx, ay - vy, az - vz))
+        results["air_body"] = u
         return u
+
+
+def _body_components(entry: _LastInputs) -> tuple[float, float, float]:
+    """``(u.f, u.p, u.s)`` of the shared body-axis air velocity (the core aero functions' components)."""
+    u = _air_body(entry)
+    axes = aero.MAPLEAF_AXES
+    return axes.forward.dot(u), axes.alpha_axis.dot(u), axes.beta_axis.dot(u)
+
+
+def _aoa(entry: _LastInputs) -> float:
+    """:func:`rigidmotion.aero.angle_of_attack` (its formula), from the shared air velocity."""
+    uf, up, _ = _body_components(entry)
+    return aero.plane_angle(uf, up)
+
+
+def _aoss(entry: _LastInputs) -> float:
+    """:func:`rigidmotion.aero.sideslip_angle` (its formula), from the shared air velocity."""
+    uf, _, us = _body_components(entry)
+    return aero.plane_angle(uf, us)
+
+
+def _roll(entry: _LastInputs) -> float:
+    """:func:`rigidmotion.aero.roll_angle` (its formula), from the shared air velocity."""
+    _, up, us = _body_components(entry)
+    return aero.cross_flow_angle(up, us)
 
 
 def _total_aoa(entry: _LastInputs) -> float:
@@ -256,9 +297,6 @@ def _altitude(entry: _LastInputs) -> float:
 
 _air_global = _core(aero.air_velocity_global)
 _mach = _core(aero.mach_number)
-_aoa = _core(aero.angle_of_attack)
-_aoss = _core(aero.sideslip_angle)
-_roll = _core(aero.roll_angle)
 _dynamic_pressure = _core(aero.dynamic_pressure)
 _unit_reynolds = _core(aero.unit_reynolds_number)
 
