@@ -13,6 +13,7 @@ told from ``0.0`` with ``math.copysign``):
   :class:`~rigidmotion.environment.ConstantAtmosphere` of its air; bad air is refused.
 - ``coreAtCG`` equals the core ``ForceMomentSystem`` built through its constructor, and
   non-finite or non-float components still take the checked path.
+- ``NoNaNLinearNDInterpolator`` called with numbers equals its general (stacked) query.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from rigidmotion.interpolation import LinearTable
 from rigidmotion.mapleaf import AngularVelocity, ForceMomentSystem, Inertia, Vector
 from rigidmotion.mapleaf.environment import EnvironmentalConditions, localConditions
 from rigidmotion.mapleaf.forceMomentSystem import coreAtCG
-from rigidmotion.mapleaf.Interpolation import linInterp
+from rigidmotion.mapleaf.Interpolation import NoNaNLinearNDInterpolator, linInterp
 
 MapleafRecord = namedtuple(
     "MapleafRecord", "ASLAltitude Temp Pressure Density DynamicViscosity Wind MeanWind TurbWind"
@@ -42,7 +43,7 @@ def _bits(values):
     return [(v, math.copysign(1.0, v)) for v in values]
 
 
-@pytest.mark.parametrize("z", [2.5, -0.0, 0.0, -1e-300, 7])
+@pytest.mark.parametrize("z", [2.5, -0.0, 0.0, -1e-300, 7, 0])
 def test_int_components_give_the_float_components(z):
     fast = Vector(0, 0, z)
     checked = Vector(0.0, 0.0, float(z))
@@ -121,3 +122,13 @@ def test_core_at_cg_equals_the_checked_core_system():
         coreAtCG(fms, cg)
     fms.force.Y = 2  # an int: converted by the checked path
     assert coreAtCG(fms, cg).force == rm.Vector(1.0, 2.0, 30.0)
+
+
+@pytest.mark.filterwarnings("ignore::rigidmotion.interpolation.OutsideTableWarning")
+@pytest.mark.parametrize("point", [(0.25, 0.5), (0.9, 0.1), (1, 0), (3.0, -1.0)])
+def test_nd_table_numbers_equal_the_stacked_query(point):
+    keys = [[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0.5]]
+    table = NoNaNLinearNDInterpolator(keys, [[0.0, 1.0], [1.0, 2.0], [1.0, 0.5], [2.0, 3.0], [0.7, 0.1]])
+    fast = table(*point)  # Python numbers
+    general = table(*(np.float64(k) for k in point))  # NumPy scalars: the general path
+    assert fast.shape == general.shape == (2,) and fast.tolist() == general.tolist()

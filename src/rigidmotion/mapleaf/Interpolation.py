@@ -150,6 +150,11 @@ class NoNaNLinearNDInterpolator:
         self._table = LinearNDTable(points, rows, outside="nearest", name=name)
 
     def __call__(self, *keyVector: Any) -> np.ndarray:
+        if len(keyVector) > 1 and all(type(k) is float or type(k) is int for k in keyVector):
+            # One point given as numbers (MAPLEAF's controllers, every control step): the
+            # (1, d) query the general path stacks, built directly.
+            result = np.asarray(self._table(np.array([keyVector], dtype=np.float64)))
+            return result.reshape(result.shape[1:])
         if len(keyVector) == 1:
             point = np.atleast_1d(np.asarray(keyVector[0], dtype=np.float64))
         else:

@@ -112,11 +112,11 @@ class Vector:
                 self.Y = Y
                 self.Z = Z
                 return
-        elif X is _INT_ZERO and Y is _INT_ZERO and type(Z) is float:  # MAPLEAF's Vector(0, 0, z)
-            if Z - Z == 0.0:
+        elif X is _INT_ZERO and Y is _INT_ZERO and (type(Z) is float or Z is _INT_ZERO):
+            if Z - Z == 0.0:  # MAPLEAF's Vector(0, 0, z) and Vector(0, 0, 0)
                 self.X = 0.0
                 self.Y = 0.0
-                self.Z = Z
+                self.Z = Z * 1.0
                 return
         else:
             try:  # other numbers: ``* 1.0`` turns ints into floats and keeps a float's -0.0
