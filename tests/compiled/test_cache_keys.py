@@ -179,3 +179,55 @@ def test_the_per_function_key_follows_an_edit_and_reload(user_modules: tuple[Pat
     importlib.reload(sys.modules[model])
     assert _jit._module_key(model) != before
     assert _jit._module_key(model) == _jit.source_key("", _jit.source_modules(model))
+
+
+INSTALLED_HELPER = '''
+from rigidmotion.compiled import njit
+
+
+@njit
+def gain(x):
+    return 2.0 * x
+'''
+
+
+@pytest.fixture
+def installed_package(tmp_path: Path, request: pytest.FixtureRequest) -> Iterator[tuple[Path, str, str]]:
+    """A package installed in a ``site-packages`` folder on ``sys.path`` (with its ``dist-info``
+    metadata, as pip leaves it) holding a jitted helper, and a user model beside it that calls it."""
+    tag = request.node.name.replace("[", "_").replace("]", "_").replace("-", "_")
+    package, model = f"rmfakepkg_{tag}", f"mymodel_{tag}"
+    site = tmp_path / "site-packages"
+    (site / package).mkdir(parents=True)
+    (site / package / "__init__.py").write_text(INSTALLED_HELPER)
+    info = site / f"{package}-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {package}\nVersion: 1.0\n")
+    (info / "top_level.txt").write_text(package + "\n")
+    (tmp_path / f"{model}.py").write_text(MODEL.format(helpers=package))
+    sys.path[:0] = [str(tmp_path), str(site)]
+    try:
+        importlib.import_module(model)
+        yield info, model, package
+    finally:
+        sys.path.remove(str(tmp_path))
+        sys.path.remove(str(site))
+        for name in (model, package):
+            sys.modules.pop(name, None)
+
+
+def test_the_engine_key_changes_with_the_version_of_an_installed_package(
+    installed_package: tuple[Path, str, str],
+) -> None:
+    # An installed package's source is not hashed (its files change only with its version), so
+    # `pip install -U` of a package holding a jitted helper the model calls must change the key
+    # through the version: before, the key ignored such packages and the old machine code ran.
+    info, model, package = installed_package
+    function = sys.modules[model].model
+    assert package not in engine.compiled_dependencies(model)  # installed: not followed, its version is
+    assert (package, "1.0") in engine.installed_versions(engine.compiled_dependencies(model))
+    stem, _ = engine.engine_source(function, False)
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {package}\nVersion: 1.1\n")
+    upgraded, _ = engine.engine_source(function, False)
+    assert upgraded != stem
+    assert (package, "1.1") in engine.installed_versions(engine.compiled_dependencies(model))

@@ -42,8 +42,8 @@ except ImportError:  # pragma: no cover - exercised only without numba
     numba = None
 
 __all__ = [
-    "HAVE_NUMBA", "compiled_dependencies", "engine_module", "njit", "plain_modules", "require_numba",
-    "source_key", "source_modules",
+    "HAVE_NUMBA", "compiled_dependencies", "engine_module", "installed_versions", "njit", "plain_modules",
+    "require_numba", "source_key", "source_modules",
 ]  # fmt: skip
 
 HAVE_NUMBA = numba is not None
@@ -417,19 +417,73 @@ def compiled_dependencies(*module_names: str) -> set[str]:
 
 
 def source_key(text: str, modules: Iterable[str]) -> str:
-    """SHA-256 of ``text`` and of the source of every module in ``modules``: the key of a
-    generated module whose machine code numba caches (numba checks only the file itself).
+    """SHA-256 of ``text``, of the source of every module in ``modules`` and of the version of
+    every installed package they name (:func:`installed_versions`): the key of a generated
+    module whose machine code numba caches (numba checks only the file itself).
 
     Values that numba freezes into machine code (module-level constants) enter the key only
     through the source text that defines them: a value read from a data file or the
     environment at import time is not part of it.
     """
+    modules = sorted(modules)
     digest = hashlib.sha256(text.encode())
-    for dependency in sorted(modules):
+    for dependency in modules:
         path = getattr(sys.modules.get(dependency), "__file__", None)
         if path is not None:
             digest.update(dependency.encode() + b"\0" + Path(path).read_bytes())
+    for package, version in installed_versions(modules):
+        digest.update(b"\1" + package.encode() + b"\0" + version.encode())
     return digest.hexdigest()
+
+
+def _installed(name: str) -> bool:
+    """Whether module ``name`` is an installed package's (site-packages or dist-packages), not the
+    standard library's: a module :func:`_followed` does not follow, whose code compiled code can
+    still run (a jitted helper of a pip-installed package)."""
+    module = sys.modules.get(name)
+    path = getattr(module, "__file__", None)
+    if module is None or not isinstance(path, str) or name.partition(".")[0] in sys.stdlib_module_names:
+        return False
+    return bool(_THIRD_PARTY.intersection(Path(path).resolve().parts))
+
+
+def _distribution_version(top: str) -> str:
+    """The version of the distribution that installed the top-level package ``top``: looked up by
+    its name (as pip normalizes it), else among the distributions of its own site folder that
+    declare it (``top_level.txt`` or ``RECORD``); a package of none (copied into site-packages by
+    hand) gives the digest of its file, so that a new copy is a new key."""
+    from importlib import metadata
+
+    for name in dict.fromkeys((top, top.replace("_", "-"))):
+        try:
+            return metadata.version(name)
+        except metadata.PackageNotFoundError:
+            pass
+    path = Path(sys.modules[top].__file__).resolve()
+    site = next((folder for folder in path.parents if folder.name in _THIRD_PARTY), path.parent)
+    for dist in metadata.distributions(path=[str(site)]):
+        declared = (dist.read_text("top_level.txt") or "").split()
+        files = () if declared else (dist.files or ())
+        if top in declared or any(file.parts[:1] == (top,) for file in files):
+            return f"{dist.metadata['Name']} {dist.version}"
+    return "file " + hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def installed_versions(modules: Iterable[str]) -> tuple[tuple[str, str], ...]:
+    """``(package, version)`` of every installed package (:func:`_installed`) that a value of one of
+    ``modules``' namespaces comes from (see :func:`_named_modules`), sorted: what
+    :func:`source_key` adds for the code that it does not hash, since an installed package's
+    files change only with its version (``pip install -U``). numba and NumPy are among them:
+    an upgrade compiles the engines again."""
+    named: set[str] = set()
+    for name in modules:
+        module = sys.modules.get(name)
+        if module is not None:
+            for key, value in list(vars(module).items()):
+                if not key.startswith("__"):
+                    named.update(_named_modules(value))
+    tops = {target.partition(".")[0] for target in named.difference(modules) if _installed(target)}
+    return tuple(sorted((top, _distribution_version(top)) for top in tops if top in sys.modules))
 
 
 # module name -> (size of its namespace, stamps of the files hashed, the modules, their digest)

@@ -121,26 +121,6 @@ def physical(y, q0, s):
 
 
 @njit(inline="always")
-def stages(t, h, y, q0, p, k, a, c, first, last, ytmp):
-    """Stages ``first .. last - 1`` of a step of ``h`` from ``(t, y)`` into ``k``; returns
-    ``(fault, t_fault, stage)`` (``stage`` the faulting one, -1: none). The stage sums
-    ``y + sum_{l<i} (h a[i, l]) k[l]`` are scalar loops (stage 0: ``y`` itself at ``t + 0 h``),
-    one term at a time over the whole row, so that the loop over the row is a vector loop."""
-    for i in range(first, last):
-        for j in range(N):
-            ytmp[j] = y[j]
-        for col in range(i):
-            w = h * a[i, col]
-            for j in range(N):
-                ytmp[j] += w * k[col, j]
-        t_stage = t + c[i] * h
-        fault = rhs(t_stage, ytmp, q0, p, k, i)
-        if fault != 0.0:
-            return fault, t_stage, i
-    return 0.0, t, -1
-
-
-@njit(inline="always")
 def combine(start, h, weights, k, m, out):
     """``out = start + sum_{l<m} (h weights[l]) k[l]``, term by term (as :func:`stages`)."""
     combine_rows(start, h, weights, k, m, out, N)
@@ -206,66 +186,82 @@ def new_state(y, h, k, tab, ytmp, ynew):
 
 
 @njit(inline="always")
-def try_step(t, h, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first, counts):
-    """One attempt of ``h``: ``(err, fault, t_fault, finite)``; ``ynew`` the new integration array.
-
-    ``work`` (2, N) holds the error norm's buffers. Evaluates stages ``first ..``
-    (``first = 0``: ``f(t, y)`` too, which a retry reuses);
-    ``counts[1]`` (nfev) counts ``f(t, y)`` and the other ``stages - 1``, as before the fold.
-    """
-    fault, t_fault, stage = stages(t, h, y, q0, p, k, tab.a, tab.c, first, tab.stages, ytmp)
-    counts[1] += evaluations(first, tab.stages, stage)
-    if fault != 0.0:
-        return math.inf, fault, t_fault, True
-    m = tab.stages
-    finite = new_state(y, h, k, tab, ytmp, ynew)
-    if ADAPTIVE and adaptive:  # a module constant first: pruned when off (see the module docstring)
-        estimate(h, tab.e, k, m, err_vec)
-        if tab.has_low:
-            estimate(h, tab.e_low, k, m, ytmp)
-        # The core's error_norm, written into buffers (see _loop.error_norm_into and its test).
-        err = error_norm_into(err_vec, y, ynew, config, work[0], work[1], ytmp, tab.has_low)
-        return err, 0.0, t, finite
-    return 0.0, 0.0, t, finite
+def stage_state(t, h, y, k, tab, i, ytmp):
+    """The state ``ytmp = y + sum_{l<i} (h a[i, l]) k[l]`` and the time ``t + c[i] h`` of stage ``i``
+    of a step of ``h`` (stage 0: ``y`` itself at ``t``); returns the time. Term by term, as
+    :func:`combine` (one vector loop over the row per term)."""
+    combine(y, h, tab.a[i], k, i, ytmp)
+    return t + tab.c[i] * h
 
 
 @njit(inline="always")
-def take_step(t, h, t_end, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first,
-              counts):  # fmt: skip
-    """One accepted step from ``t`` trying ``h`` first: ``(h, h_try, t_new, err, rejected, status, t_fault)``
-    with ``h`` the last proposal (``h_try`` is it clipped at ``t_end``).
+def end_attempt(t, h, h_try, y, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first, fault,
+                t_fault, stage, counts):  # fmt: skip
+    """What an attempt of ``h_try`` whose stages ``first ..`` are in ``k`` comes to (``fault`` the
+    model's fault code at stage ``stage``, time ``t_fault``; 0: none): ``(h, err, status, t_fail,
+    retry)``, ``ynew`` the new integration array.
 
-    ``counts``: [n_rejected, nfev, fault code] (updated). ``first = 0`` when ``f(t, y)`` is
-    not in ``k[0]`` yet (the first attempt evaluates it). Rejected attempts retry with
-    the core's :func:`retry_step`; a step that does not advance ``t`` is refused.
-    Inlined into :func:`integrate` (its one caller): the hot loop passes no array to a call.
+    ``counts``: [n_rejected, nfev, fault code] (updated); nfev counts ``f(t, y)`` unless ``first``
+    and the other ``stages - 1`` unless stage 0 faulted. A rejected attempt (step control only)
+    gives the core's :func:`retry_step` as ``h`` and ``retry`` True. Holds no model
+    evaluation: :func:`integrate` evaluates the stages itself, so that the model is inlined
+    once and its copy is not nested in several inlined functions (numba copies an inlined
+    function's IR at every level of nesting, in time quadratic in its size).
     """
-    if ADAPTIVE and adaptive:
-        h = math.copysign(min(max(abs(h), config.min_step), config.max_step), h)
-    rejected = 0
-    while True:
-        h_try, t_new = clip_step(t, h, t_end)
-        if t_new == t:
-            return h, h_try, t_new, 0.0, rejected, int(Status.STALLED.value), t
-        err, fault, t_fault, finite = try_step(t, h_try, y, q0, p, k, tab, config, ytmp, ynew,
-                                               err_vec, work, adaptive, first, counts)  # fmt: skip
-        first = 1
-        if fault != 0.0:
-            counts[2] = fault
-            return h, h_try, t_new, err, rejected, int(Status.MODEL_FAULT.value), t_fault
-        if not finite:
-            return h, h_try, t_new, err, rejected, int(Status.NON_FINITE.value), t
-        if err <= 1.0:  # always without step control (err = 0)
-            return h, h_try, t_new, err, rejected, 0, t
-        if ADAPTIVE:
-            rejected += 1
-            counts[0] += 1
-            h, status = retry_step(t, h_try, err, config)
-            if status != Status.OK:
-                return h, h_try, t_new, err, rejected, int(status.value), t
+    counts[1] += evaluations(first, tab.stages, stage)
+    if fault != 0.0:
+        counts[2] = fault
+        return h, math.inf, int(Status.MODEL_FAULT.value), t_fault, False
+    finite = new_state(y, h_try, k, tab, ytmp, ynew)
+    err = 0.0
+    if ADAPTIVE and adaptive:  # a module constant first: pruned when off (see the module docstring)
+        m = tab.stages
+        estimate(h_try, tab.e, k, m, err_vec)
+        if tab.has_low:
+            estimate(h_try, tab.e_low, k, m, ytmp)
+        # The core's error_norm, written into buffers (see _loop.error_norm_into and its test).
+        err = error_norm_into(err_vec, y, ynew, config, work[0], work[1], ytmp, tab.has_low)
+    if not finite:
+        return h, err, int(Status.NON_FINITE.value), t, False
+    if err <= 1.0:  # always without step control (err = 0)
+        return h, err, 0, t, False
+    if ADAPTIVE:
+        counts[0] += 1
+        h, status = retry_step(t, h_try, err, config)
+        if status != Status.OK:
+            return h, err, int(status.value), t, False
+    return h, err, 0, t, True
 
 
-@njit
+@njit(inline="always")
+def carried_stage(tab, dense_valid):
+    """The stage whose derivative is ``f(t_new, y_new)``, the next step's ``k[0]``: the last one
+    of an FSAL method, else the dense output's end stage when ``dense_valid`` (its stages were
+    evaluated); -1: none (the next step evaluates ``f``). :func:`integrate` and
+    :func:`lane_block` carry it alike."""
+    if tab.fsal:
+        return tab.stages - 1
+    if dense_valid and tab.end_stage >= 0:
+        return tab.end_stage
+    return -1
+
+
+@njit(inline="always")
+def step_limit(n_acc, spec):
+    """``MAX_STEPS`` once ``n_acc`` accepted steps reach ``spec.max_steps`` (checked before each
+    step), else 0."""
+    return int(Status.MAX_STEPS.value) if n_acc >= spec.max_steps else 0
+
+
+@njit(inline="always")
+def bounded_step(t, h, t_end):
+    """The core's :func:`clip_step` of ``h`` at ``t_end``: ``(h_try, t_new, status)``, ``status``
+    ``STALLED`` when the step does not advance ``t`` (``t + h_try == t``), else 0."""
+    h_try, t_new = clip_step(t, h, t_end)
+    return h_try, t_new, int(Status.STALLED.value) if t_new == t else 0
+
+
+@njit(inline="always")
 def start_step(t, t_end, y, q0, p, k, config, ytmp, spec, counts):
     """The signed first step: ``spec.first_step`` or the core's automatic first step."""
     direction = 1.0 if t_end > t else -1.0
@@ -306,15 +302,22 @@ def push(rows, n, lead, t, s, vals, n_probes):
 
 @njit
 def dense_stages(t, h, y, q0, p, k, tab, counts):
-    """The step's continuous extension: extra stages, then the coefficients ``Q`` (core)."""
-    fault, _, _ = stages(t, h, y, q0, p, k, tab.a, tab.c, tab.stages, tab.total_stages, np.empty(N))
+    """The step's continuous extension: extra stages, then the coefficients ``Q`` (core).
+
+    The extra stages call :func:`evaluate` (not the inlined model: one copy fewer to compile;
+    they run only at the steps that need the dense output)."""
+    ytmp = np.empty(N)
+    for i in range(tab.stages, tab.total_stages):
+        t_stage = stage_state(t, h, y, k, tab, i, ytmp)
+        fault = evaluate(t_stage, ytmp, q0, p, k, i)
+        if fault != 0.0:
+            counts[2] = fault
+            break
     counts[1] += tab.total_stages - tab.stages
-    if fault != 0.0:
-        counts[2] = fault
     return dense_coefficients(tab.dense_pt, k, h)
 
 
-@njit
+@njit(inline="always")
 def dense_sample(t, t_old, t_new, y, coef, q0, p, s, vals, n_probes):
     """Sample the step's dense output at ``t`` (physical state in ``s``)."""
     span = t_new - t_old
@@ -331,7 +334,7 @@ def g_values(events, t, s, vals, g):
         g[e] = quantity - events[e, 2]
 
 
-@njit
+@njit(inline="always")
 def locate(e, t_old, t_new, y, coef, q0, p, s, vals, spec, g_old, g_new):
     """Time of event ``e``'s zero in the step, by the core's Brent iterates on the dense output."""
     if g_new == 0.0:
@@ -356,7 +359,7 @@ def locate(e, t_old, t_new, y, coef, q0, p, s, vals, spec, g_old, g_new):
     return state[2]
 
 
-@njit
+@njit(inline="always")
 def find_events(t_old, t_new, y, coef, q0, p, s, vals, spec, g, found):
     """Located crossings of the step in time order into ``found[:, 0:2]`` (time, index); returns
     their number. ``g[0]`` holds the event values at the step start, ``g[1]`` at its end."""
@@ -377,7 +380,7 @@ def find_events(t_old, t_new, y, coef, q0, p, s, vals, spec, g, found):
     return n
 
 
-@njit
+@njit(inline="always")
 def any_crossing(t_new, ynew, q0, p, s, vals, spec, g):
     """Event values at the step end into ``g[1]``; whether any event crosses zero in the step."""
     events = spec.events
@@ -391,7 +394,7 @@ def any_crossing(t_new, ynew, q0, p, s, vals, spec, g):
     return False
 
 
-@njit
+@njit(inline="always")
 def record_events(t_old, t_new, y, ynew, coef, q0, p, s, vals, spec, g, hits, ev, n_ev):
     """Count and record the step's events; returns ``(ev, n_ev, t_stop, stopped)``.
 
@@ -420,7 +423,7 @@ def record_events(t_old, t_new, y, ynew, coef, q0, p, s, vals, spec, g, hits, ev
     return ev, n_ev, t_new, False
 
 
-@njit
+@njit(inline="always")
 def record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows, n_rows, pending):
     """Record the output times in ``(t_old, t_stop]`` from the dense output; returns
     ``(rows, n_rows, pending)`` with ``pending`` the index of the next output time."""
@@ -479,7 +482,7 @@ def after_step(t_old, t_new, h, y, ynew, q0, p, s, vals, k, tab, spec, g, hits, 
     return rows, ev, t_stop, status
 
 
-@njit
+@njit(inline="always")
 def start(state0, p, spec, tab, k, y, q0, s, vals, g):
     """Set up the run at ``t0``: chart, first record, event values; returns the records ``rows``."""
     if six_dof:
@@ -568,7 +571,7 @@ def integrate(state0, p, spec, config, tab):
     rows = start(state0, p, spec, tab, k, y, q0, s, vals, g)
     t, t_end = spec.t0, spec.t_end
     status = 0
-    # Without step control, f(t0, y0) is the first step's stage 0 (take_step with first = 0: the
+    # Without step control, f(t0, y0) is the first step's stage 0 (evaluated with first = 0: the
     # same value, count and fault report), so that the model is compiled into the stage loop only.
     f_valid = False
     if ADAPTIVE:  # the automatic first step needs f(t0, y0) before the first step
@@ -581,15 +584,33 @@ def integrate(state0, p, spec, config, tab):
     err1 = err2 = 1.0
     n_acc = 0
     while status == 0 and t != t_end:
-        if n_acc >= spec.max_steps:
-            status = int(Status.MAX_STEPS.value)
+        status = step_limit(n_acc, spec)
+        if status:
             break
         if six_dof:
             begin_step(y, q0, k[0], f_valid)
-        h, h_try, t_new, err, rejected, status, t_fail = take_step(
-            t, h, t_end, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, spec.adaptive,
-            1 if f_valid else 0, counts,
-        )  # fmt: skip
+        if ADAPTIVE and spec.adaptive:
+            h = math.copysign(min(max(abs(h), config.min_step), config.max_step), h)
+        first = 1 if f_valid else 0
+        rejected, t_fail, err = 0, t, 0.0
+        while True:  # attempts of the step from t; the stages are evaluated here (see end_attempt)
+            h_try, t_new, status = bounded_step(t, h, t_end)
+            if status:
+                break
+            fault, t_fault, stage = 0.0, t, -1
+            for i in range(first, tab.stages):
+                t_stage = stage_state(t, h_try, y, k, tab, i, ytmp)
+                fault = rhs(t_stage, ytmp, q0, p, k, i)
+                if fault != 0.0:
+                    t_fault, stage = t_stage, i
+                    break
+            h, err, status, t_fail, retry = end_attempt(t, h, h_try, y, k, tab, config, ytmp, ynew, err_vec,
+                                                        work, spec.adaptive, first, fault, t_fault, stage,
+                                                        counts)  # fmt: skip
+            first = 1  # f(t, y) stays in k[0] for a retry
+            if not retry:
+                break
+            rejected += 1
         if status:
             t = t_fail
             break
@@ -604,9 +625,9 @@ def integrate(state0, p, spec, config, tab):
                                                   g, hits, rows, ev, cnt, counts)  # fmt: skip
             if status == int(Status.MODEL_FAULT.value):
                 break
-        f_valid = tab.fsal or (cnt[3] == 1 and tab.end_stage >= 0)
+        last = carried_stage(tab, cnt[3] == 1)
+        f_valid = last >= 0
         if f_valid:
-            last = tab.stages - 1 if tab.fsal else tab.end_stage
             for j in range(N):
                 k[0, j] = k[last, j]
         for j in range(N):
@@ -769,16 +790,17 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
                            counts[lane])  # the fixed step, the same for every lane
     n_acc = 0
     while running > 0 and t != t_end:
-        if n_acc >= spec.max_steps:
-            stop_lanes(lanes, times, int(Status.MAX_STEPS.value), t)
+        status = step_limit(n_acc, spec)  # integrate's loop control, for every lane at once
+        if status:
+            stop_lanes(lanes, times, status, t)
             break
         if six_dof:
             for lane in range(m):
                 if lanes[lane, 0] == 0:
                     begin_step(yb[:, lane], q0[lane], kb[0, :, lane], lanes[lane, 2] == 1)
-        h_try, t_new = clip_step(t, h, t_end)
-        if t_new == t:
-            stop_lanes(lanes, times, int(Status.STALLED.value), t)
+        h_try, t_new, status = bounded_step(t, h, t_end)
+        if status:
+            stop_lanes(lanes, times, status, t)
             break
         for i in range(tab.stages):  # each stage for every lane before the next
             combine_rows(yf, h_try, tab.a[i], kr, i, ytf, w)  # the block's stage sums: one vector loop
@@ -813,15 +835,14 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
                 lanes[lane, 0] = status  # 0, an event that stops the body, or a fault
                 if status == int(Status.MODEL_FAULT.value):
                     continue
-            fresh = tab.fsal or (cnt[lane, 3] == 1 and tab.end_stage >= 0)
-            lanes[lane, 2] = 1 if fresh else 0
-            if fresh and cnt[lane, 3] == 1:  # the dense output's end stage (or last stage), in k
-                last = tab.stages - 1 if tab.fsal else tab.end_stage
+            last = carried_stage(tab, cnt[lane, 3] == 1)
+            lanes[lane, 2] = 1 if last >= 0 else 0
+            if last >= 0 and cnt[lane, 3] == 1:  # after_step's copy in k holds the step's stages
                 for j in range(N):
                     kb[0, j, lane] = k[lane, last, j]
-            elif fresh:
+            elif last >= 0:
                 for j in range(N):
-                    kb[0, j, lane] = kb[tab.stages - 1, j, lane]
+                    kb[0, j, lane] = kb[last, j, lane]
             times[lane] = t_stop
             lanes[lane, 1] += 1
         for j in range(w):  # the stopped lanes' entries are not used again

@@ -30,7 +30,6 @@ expected text before it is imported.
 from __future__ import annotations
 
 import contextlib
-import glob
 import importlib.util
 import os
 import sys
@@ -41,12 +40,19 @@ from types import ModuleType
 from typing import Any
 
 from ..errors import InvalidTypeError, InvalidValueError, RigidMotionError
-from ._jit import compiled_dependencies, engine_module, require_numba, source_key
+from ._jit import (
+    HAVE_NUMBA,
+    compiled_dependencies,
+    engine_module,
+    installed_versions,
+    require_numba,
+    source_key,
+)
 from ._loop import ALL_FEATURES, Features
 
 __all__ = [
     "MODEL_OUTPUTS", "STATUS", "cache_folder", "compiled_dependencies", "engine_source",
-    "forget_engines", "make_engine", "source_key", "write_checked",
+    "forget_engines", "installed_versions", "make_engine", "source_key", "write_checked",
 ]  # fmt: skip
 
 #: Length of the model's output buffer: force (3), moment about the CG (3), gravity
@@ -191,12 +197,11 @@ def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool
             engine = _load(model, six_dof, probes, features)
             _ENGINES[memo] = engine
         dispatcher = getattr(engine, entry)
-        folder = cache_folder()
-        if progress and not dispatcher.overloads and not _on_disk(dispatcher, engine.__name__, folder):
+        if progress and not dispatcher.overloads:
             label = getattr(model, "__name__", repr(model))
-            print(f"compiling the compiled engine for {label} once (numba: {_COMPILE_MEASURED}; several "
-                  f"minutes of wall time when the cores are shared; cached in {folder} for next time)",
-                  file=sys.stderr)  # fmt: skip
+            _announce(dispatcher, f"compiling the compiled engine for {label} once (numba: "
+                                  f"{_COMPILE_MEASURED}; several minutes of wall time when the cores are "
+                                  f"shared; cached in {cache_folder()} for next time)")  # fmt: skip
         _CHOSEN[chosen] = engine
     return engine
 
@@ -231,16 +236,48 @@ def _load(model: Any, six_dof: bool, probes: Any, features: Features) -> ModuleT
     return engine
 
 
-def _on_disk(dispatcher: Any, stem: str, folder: Path) -> bool:
-    """Whether numba's disk cache holds ``dispatcher`` (else its first call compiles).
+# id(dispatcher) -> (dispatcher, line): said on standard error when numba starts compiling it.
+_NOTICES: dict[int, tuple[Any, str]] = {}
 
-    numba keeps its index files in the dispatcher cache's ``cache_path``: beside the
-    source (``__pycache__``) by default, under ``NUMBA_CACHE_DIR`` when that is set.
+
+def _announce(dispatcher: Any, line: str) -> None:
+    """Say ``line`` on standard error when numba starts to compile ``dispatcher`` (not when it loads it
+    from its disk cache).
+
+    numba signals a compile (``numba:compile``, :mod:`numba.core.event`) only once its cache has
+    missed, whatever the reason: no entry yet, an entry under another key (a source of the
+    engine edited), a stale index (the engine file rewritten) or a new signature; so the line
+    is said exactly when the minutes of compiling begin. Looking for the cache's index file
+    instead, as before, missed every reason but the first.
     """
-    where = getattr(getattr(dispatcher, "_cache", None), "cache_path", None)
-    index_folder = Path(where) if where else folder / "__pycache__"
-    return bool(glob.glob(str(index_folder / f"{stem}.{dispatcher.__name__}-*.nbi")))
+    with _LOCK:
+        _NOTICES[id(dispatcher)] = (dispatcher, line)
 
+
+def _compile_started(dispatcher: Any) -> None:
+    with _LOCK:
+        notice = _NOTICES.get(id(dispatcher))
+        if notice is None or notice[0] is not dispatcher:
+            return
+        del _NOTICES[id(dispatcher)]
+    print(notice[1], file=sys.stderr)
+
+
+if HAVE_NUMBA:
+    from numba.core import event as _event
+
+    class _CompileNotice(_event.Listener):
+        """The listener of numba's compile events that says :func:`_announce`'s lines."""
+
+        def on_start(self, ev: Any) -> None:
+            dispatcher = (ev.data or {}).get("dispatcher")
+            if dispatcher is not None and _NOTICES:
+                _compile_started(dispatcher)
+
+        def on_end(self, ev: Any) -> None:
+            pass
+
+    _event.register("numba:compile", _CompileNotice())
 
 def forget_engines() -> None:
     """Forget the engines loaded in this process (the next run looks in the cache folder again).
