@@ -231,3 +231,38 @@ def test_the_engine_key_changes_with_the_version_of_an_installed_package(
     upgraded, _ = engine.engine_source(function, False)
     assert upgraded != stem
     assert (package, "1.1") in engine.installed_versions(engine.compiled_dependencies(model))
+
+
+# A fresh process runs spring's fixed-step engine with progress on; with ``edited``, the key of
+# the engine module's entries in numba's cache is changed, as an edit to a module the engine
+# runs does (the engine file, its name and its index file stay as they were: an edit to
+# integrate/tableau.py changes the key of numba's entries, not the engine's name).
+NOTICE_RUN = '''
+import sys
+from rigidmotion.compiled import _jit, simulate_compiled
+from tests.compiled.user_models import spring
+if {edited}:
+    key = _jit._module_key
+    _jit._module_key = lambda name: key(name) + ("-edited" if name.startswith("rm_engine_") else "")
+simulate_compiled(spring, [1.0, 0, 0, 0, 0, 0], [1.0, 0.5], 0.5, six_dof=False, method="RK4", dt=0.25)
+'''
+
+
+def _notice(folder: Path, edited: bool) -> str:
+    root = Path(__file__).resolve().parents[2]
+    env = dict(os.environ, RIGIDMOTION_CACHE_DIR=str(folder), NUMBA_CACHE_DIR=str(folder / "numba"))
+    env["PYTHONPATH"] = os.pathsep.join([str(Path(engine.__file__).parents[2]), str(root),
+                                         env.get("PYTHONPATH", "")])  # fmt: skip
+    done = subprocess.run([sys.executable, "-c", NOTICE_RUN.format(edited=edited)], capture_output=True,
+                          text=True, env=env, cwd=root, timeout=900, check=False)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    return done.stderr
+
+
+def test_the_compile_line_is_said_exactly_when_numba_compiles(tmp_path: Path) -> None:
+    # Before, the line was said when numba's index file of the entry point was missing: a key
+    # miss with the index present (after such an edit, a rewritten engine file, a new
+    # signature) compiled for minutes without a word. Now numba's own compile event says it.
+    assert "compiling the compiled engine for spring once" in _notice(tmp_path, edited=False)
+    assert "compiling" not in _notice(tmp_path, edited=False)  # loaded from numba's disk cache
+    assert "compiling the compiled engine for spring once" in _notice(tmp_path, edited=True)

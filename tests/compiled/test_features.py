@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -34,6 +35,7 @@ from rigidmotion.compiled import (
 from rigidmotion.compiled._options import prepare
 from rigidmotion.compiled.engine import engine_source, forget_engines
 from rigidmotion.compiled.models import no_probes
+from rigidmotion.errors import RigidMotionError
 
 from .user_models import faulty
 
@@ -96,6 +98,26 @@ def test_each_feature_set_is_its_own_engine_file_and_key() -> None:
         assert f"_6{features.code()}_" in stem
         assert text.count(features.line()) == 1
 
+
+
+def test_the_engine_is_the_template_followed_by_its_batch_part(monkeypatch: pytest.MonkeyPatch) -> None:
+    from rigidmotion.compiled import _template, _template_batch, engine
+
+    _, text = engine_source(standard_model, True, no_probes, ALL_FEATURES)
+    for name in ("integrate", "after_step", "lane_block", "integrate_batch", "integrate_lanes"):
+        assert text.count(f"\ndef {name}(") == 1
+    # The batch part's header (its docstring and the imports of the first part's names, for
+    # readers and linters) is not in the engine: the engine defines those names itself.
+    assert _template_batch.__doc__.splitlines()[0] not in text
+    assert "from rigidmotion.compiled._template import" not in text
+    compile(text, "engine", "exec")  # one valid module
+    assert text.index("\ndef integrate(") < text.index("\ndef integrate_batch(")
+    assert _template.__doc__.splitlines()[0] in text
+    batch = Path(_template_batch.__file__).read_text()
+    monkeypatch.setattr(Path, "read_text", lambda self, *a, **k: batch.replace("# @batch", "# batch")
+                        if self.name == "_template_batch.py" else Path.read_bytes(self).decode())  # fmt: skip
+    with pytest.raises(RigidMotionError, match="'# @batch' line exactly once"):
+        engine.template_text()
 
 _P6 = StandardModel(
     mass=12.0,

@@ -121,6 +121,20 @@ def _substitute(template: str, replacements: dict[str, str]) -> str:
     return template
 
 
+#: The line of :mod:`~rigidmotion.compiled._template_batch` after which its text is the engine's.
+_BATCH_MARKER = "\n# @batch\n"
+
+
+def template_text() -> str:
+    """The engine template: :mod:`~rigidmotion.compiled._template` (one body) followed by the part of
+    :mod:`~rigidmotion.compiled._template_batch` (the batches) after its ``# @batch`` line."""
+    first = (_HERE / "_template.py").read_text()
+    _, marker, batch = (_HERE / "_template_batch.py").read_text().partition(_BATCH_MARKER)
+    if not marker or _BATCH_MARKER in batch:
+        raise RigidMotionError("the engine template's batch part must hold the '# @batch' line exactly once")
+    return f"{first.rstrip()}\n\n\n{batch}"
+
+
 def engine_source(model: Any, six_dof: bool, probes: Any = None,
                   features: Features = ALL_FEATURES) -> tuple[str, str]:  # fmt: skip
     """``(stem, text)`` of the engine module of ``model`` and ``probes`` compiled with ``features``;
@@ -129,7 +143,7 @@ def engine_source(model: Any, six_dof: bool, probes: Any = None,
     if probes is None:
         from .models import no_probes as probes
     p_module, p_name = _origin(probes, "probes", "probes(t, s, p, values)")
-    text = _substitute((_HERE / "_template.py").read_text(), {
+    text = _substitute(template_text(), {
         "model": f"from {module} import {name} as model",
         "probes": f"from {p_module} import {p_name} as probes",
         "six_dof": f"six_dof = {bool(six_dof)}",
