@@ -222,12 +222,15 @@ def test_the_engine_key_changes_with_the_version_of_an_installed_package(
     # An installed package's source is not hashed (its files change only with its version), so
     # `pip install -U` of a package holding a jitted helper the model calls must change the key
     # through the version: before, the key ignored such packages and the old machine code ran.
+    from rigidmotion.compiled import _jit
+
     info, model, package = installed_package
     function = sys.modules[model].model
     assert package not in engine.compiled_dependencies(model)  # installed: not followed, its version is
     assert (package, "1.0") in engine.installed_versions(engine.compiled_dependencies(model))
     stem, _ = engine.engine_source(function, False)
     (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {package}\nVersion: 1.1\n")
+    _jit._distribution_version.cache_clear()  # a new process (one process keeps the version it found first)
     upgraded, _ = engine.engine_source(function, False)
     assert upgraded != stem
     assert (package, "1.1") in engine.installed_versions(engine.compiled_dependencies(model))

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import functools
 import hashlib
 import inspect
 import math
@@ -447,6 +448,7 @@ def _installed(name: str) -> bool:
     return bool(_THIRD_PARTY.intersection(Path(path).resolve().parts))
 
 
+@functools.cache
 def _distribution_version(top: str) -> str:
     """The version of the distribution that installed the top-level package ``top``: looked up by
     its name (as pip normalizes it), else among the distributions of its own site folder that
@@ -474,16 +476,34 @@ def installed_versions(modules: Iterable[str]) -> tuple[tuple[str, str], ...]:
     ``modules``' namespaces comes from (see :func:`_named_modules`), sorted: what
     :func:`source_key` adds for the code that it does not hash, since an installed package's
     files change only with its version (``pip install -U``). numba and NumPy are among them:
-    an upgrade compiles the engines again."""
-    named: set[str] = set()
+    an upgrade compiles the engines again. Each version is the one found first in this process
+    (the one of the code it imported, even if the package is upgraded while it runs)."""
+    tops: set[str] = set()
     for name in modules:
-        module = sys.modules.get(name)
-        if module is not None:
-            for key, value in list(vars(module).items()):
-                if not key.startswith("__"):
-                    named.update(_named_modules(value))
-    tops = {target.partition(".")[0] for target in named.difference(modules) if _installed(target)}
+        tops.update(_installed_named(name))
     return tuple(sorted((top, _distribution_version(top)) for top in tops if top in sys.modules))
+
+
+# module name -> (size of its namespace, the installed top-level packages it names)
+_INSTALLED_NAMED: dict[str, tuple[int, frozenset[str]]] = {}
+
+
+def _installed_named(name: str) -> frozenset[str]:
+    """The installed top-level packages that module ``name``'s namespace names, memoized per process
+    (computed again when the namespace changes size, as while it is still being imported)."""
+    module = sys.modules.get(name)
+    if module is None:
+        return frozenset()
+    size = len(vars(module))
+    known = _INSTALLED_NAMED.get(name)
+    if known is None or known[0] != size:
+        named: set[str] = set()
+        for key, value in list(vars(module).items()):
+            if not key.startswith("__"):
+                named.update(_named_modules(value))
+        known = size, frozenset(target.partition(".")[0] for target in named if _installed(target))
+        _INSTALLED_NAMED[name] = known
+    return known[1]
 
 
 # module name -> (size of its namespace, stamps of the files hashed, the modules, their digest)
