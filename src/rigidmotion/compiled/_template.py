@@ -120,7 +120,7 @@ def physical(y, q0, s):
 
 @njit(inline="always")
 def combine(start, h, weights, k, m, out):
-    """``out = start + sum_{l<m} (h weights[l]) k[l]``, term by term (as :func:`stages`)."""
+    """``out = start + sum_{l<m} (h weights[l]) k[l]``, term by term (the stage sums: :func:`stage_state`)."""
     combine_rows(start, h, weights, k, m, out, N)
 
 
