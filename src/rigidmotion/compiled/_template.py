@@ -1,6 +1,7 @@
 """Template of the generated engine modules (private): edit here, never the generated files.
 
-:func:`rigidmotion.compiled.engine.make_engine` copies this file into the engine
+:func:`rigidmotion.compiled.engine.make_engine` copies this file, followed by the batch
+entry points of :mod:`rigidmotion.compiled._template_batch`, into the engine
 cache folder once per (model, probes, kind, features), replacing each line marked
 ``# @model``, ``# @probes``, ``# @six_dof`` and ``# @features`` exactly once, so that
 numba caches the whole loop on disk with the model inlined (numba cannot cache a
@@ -10,7 +11,7 @@ an ``if`` (``if EVENTS:``), which numba's dead-branch pruning resolves before ty
 inference: the code of a part that is off is never typed nor compiled. The step control is the core's
 (:mod:`rigidmotion.integrate.control`), the layout and chart the bodies'
 (:mod:`rigidmotion.bodies.layout`); this file holds only the stepper (stage sums
-as scalar loops) and the driver loop. Numba-compiled code: arguments are untyped.
+as scalar loops) and the driver loop of one body. Numba-compiled code: arguments are untyped.
 """
 
 from __future__ import annotations
@@ -18,14 +19,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import prange
-from numba.typed import List
 
 from rigidmotion.bodies.kernels import angular_acceleration, chart_rate, inverse_symmetric, rotate
 from rigidmotion.bodies.layout import begin_step, chart_from_physical, physical_from_chart
 from rigidmotion.compiled._jit import njit
 from rigidmotion.compiled._loop import (
-    INFO_SIZE,
     RunSpec,
     TableauRecord,
     borrowed,
@@ -121,28 +119,8 @@ def physical(y, q0, s):
 
 
 @njit(inline="always")
-def stages(t, h, y, q0, p, k, a, c, first, last, ytmp):
-    """Stages ``first .. last - 1`` of a step of ``h`` from ``(t, y)`` into ``k``; returns
-    ``(fault, t_fault, stage)`` (``stage`` the faulting one, -1: none). The stage sums
-    ``y + sum_{l<i} (h a[i, l]) k[l]`` are scalar loops (stage 0: ``y`` itself at ``t + 0 h``),
-    one term at a time over the whole row, so that the loop over the row is a vector loop."""
-    for i in range(first, last):
-        for j in range(N):
-            ytmp[j] = y[j]
-        for col in range(i):
-            w = h * a[i, col]
-            for j in range(N):
-                ytmp[j] += w * k[col, j]
-        t_stage = t + c[i] * h
-        fault = rhs(t_stage, ytmp, q0, p, k, i)
-        if fault != 0.0:
-            return fault, t_stage, i
-    return 0.0, t, -1
-
-
-@njit(inline="always")
 def combine(start, h, weights, k, m, out):
-    """``out = start + sum_{l<m} (h weights[l]) k[l]``, term by term (as :func:`stages`)."""
+    """``out = start + sum_{l<m} (h weights[l]) k[l]``, term by term (the stage sums: :func:`stage_state`)."""
     combine_rows(start, h, weights, k, m, out, N)
 
 
@@ -206,66 +184,82 @@ def new_state(y, h, k, tab, ytmp, ynew):
 
 
 @njit(inline="always")
-def try_step(t, h, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first, counts):
-    """One attempt of ``h``: ``(err, fault, t_fault, finite)``; ``ynew`` the new integration array.
-
-    ``work`` (2, N) holds the error norm's buffers. Evaluates stages ``first ..``
-    (``first = 0``: ``f(t, y)`` too, which a retry reuses);
-    ``counts[1]`` (nfev) counts ``f(t, y)`` and the other ``stages - 1``, as before the fold.
-    """
-    fault, t_fault, stage = stages(t, h, y, q0, p, k, tab.a, tab.c, first, tab.stages, ytmp)
-    counts[1] += evaluations(first, tab.stages, stage)
-    if fault != 0.0:
-        return math.inf, fault, t_fault, True
-    m = tab.stages
-    finite = new_state(y, h, k, tab, ytmp, ynew)
-    if ADAPTIVE and adaptive:  # a module constant first: pruned when off (see the module docstring)
-        estimate(h, tab.e, k, m, err_vec)
-        if tab.has_low:
-            estimate(h, tab.e_low, k, m, ytmp)
-        # The core's error_norm, written into buffers (see _loop.error_norm_into and its test).
-        err = error_norm_into(err_vec, y, ynew, config, work[0], work[1], ytmp, tab.has_low)
-        return err, 0.0, t, finite
-    return 0.0, 0.0, t, finite
+def stage_state(t, h, y, k, tab, i, ytmp):
+    """The state ``ytmp = y + sum_{l<i} (h a[i, l]) k[l]`` and the time ``t + c[i] h`` of stage ``i``
+    of a step of ``h`` (stage 0: ``y`` itself at ``t``); returns the time. Term by term, as
+    :func:`combine` (one vector loop over the row per term)."""
+    combine(y, h, tab.a[i], k, i, ytmp)
+    return t + tab.c[i] * h
 
 
 @njit(inline="always")
-def take_step(t, h, t_end, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first,
-              counts):  # fmt: skip
-    """One accepted step from ``t`` trying ``h`` first: ``(h, h_try, t_new, err, rejected, status, t_fault)``
-    with ``h`` the last proposal (``h_try`` is it clipped at ``t_end``).
+def end_attempt(t, h, h_try, y, k, tab, config, ytmp, ynew, err_vec, work, adaptive, first, fault,
+                t_fault, stage, counts):  # fmt: skip
+    """What an attempt of ``h_try`` whose stages ``first ..`` are in ``k`` comes to (``fault`` the
+    model's fault code at stage ``stage``, time ``t_fault``; 0: none): ``(h, err, status, t_fail,
+    retry)``, ``ynew`` the new integration array.
 
-    ``counts``: [n_rejected, nfev, fault code] (updated). ``first = 0`` when ``f(t, y)`` is
-    not in ``k[0]`` yet (the first attempt evaluates it). Rejected attempts retry with
-    the core's :func:`retry_step`; a step that does not advance ``t`` is refused.
-    Inlined into :func:`integrate` (its one caller): the hot loop passes no array to a call.
+    ``counts``: [n_rejected, nfev, fault code] (updated); nfev counts ``f(t, y)`` unless ``first``
+    and the other ``stages - 1`` unless stage 0 faulted. A rejected attempt (step control only)
+    gives the core's :func:`retry_step` as ``h`` and ``retry`` True. Holds no model
+    evaluation: :func:`integrate` evaluates the stages itself, so that the model is inlined
+    once and its copy is not nested in several inlined functions (numba copies an inlined
+    function's IR at every level of nesting, in time quadratic in its size).
     """
-    if ADAPTIVE and adaptive:
-        h = math.copysign(min(max(abs(h), config.min_step), config.max_step), h)
-    rejected = 0
-    while True:
-        h_try, t_new = clip_step(t, h, t_end)
-        if t_new == t:
-            return h, h_try, t_new, 0.0, rejected, int(Status.STALLED.value), t
-        err, fault, t_fault, finite = try_step(t, h_try, y, q0, p, k, tab, config, ytmp, ynew,
-                                               err_vec, work, adaptive, first, counts)  # fmt: skip
-        first = 1
-        if fault != 0.0:
-            counts[2] = fault
-            return h, h_try, t_new, err, rejected, int(Status.MODEL_FAULT.value), t_fault
-        if not finite:
-            return h, h_try, t_new, err, rejected, int(Status.NON_FINITE.value), t
-        if err <= 1.0:  # always without step control (err = 0)
-            return h, h_try, t_new, err, rejected, 0, t
-        if ADAPTIVE:
-            rejected += 1
-            counts[0] += 1
-            h, status = retry_step(t, h_try, err, config)
-            if status != Status.OK:
-                return h, h_try, t_new, err, rejected, int(status.value), t
+    counts[1] += evaluations(first, tab.stages, stage)
+    if fault != 0.0:
+        counts[2] = fault
+        return h, math.inf, int(Status.MODEL_FAULT.value), t_fault, False
+    finite = new_state(y, h_try, k, tab, ytmp, ynew)
+    err = 0.0
+    if ADAPTIVE and adaptive:  # a module constant first: pruned when off (see the module docstring)
+        m = tab.stages
+        estimate(h_try, tab.e, k, m, err_vec)
+        if tab.has_low:
+            estimate(h_try, tab.e_low, k, m, ytmp)
+        # The core's error_norm, written into buffers (see _loop.error_norm_into and its test).
+        err = error_norm_into(err_vec, y, ynew, config, work[0], work[1], ytmp, tab.has_low)
+    if not finite:
+        return h, err, int(Status.NON_FINITE.value), t, False
+    if err <= 1.0:  # always without step control (err = 0)
+        return h, err, 0, t, False
+    if ADAPTIVE:
+        counts[0] += 1
+        h, status = retry_step(t, h_try, err, config)
+        if status != Status.OK:
+            return h, err, int(status.value), t, False
+    return h, err, 0, t, True
 
 
-@njit
+@njit(inline="always")
+def carried_stage(tab, dense_valid):
+    """The stage whose derivative is ``f(t_new, y_new)``, the next step's ``k[0]``: the last one
+    of an FSAL method, else the dense output's end stage when ``dense_valid`` (its stages were
+    evaluated); -1: none (the next step evaluates ``f``). :func:`integrate` and
+    :func:`lane_block` carry it alike."""
+    if tab.fsal:
+        return tab.stages - 1
+    if dense_valid and tab.end_stage >= 0:
+        return tab.end_stage
+    return -1
+
+
+@njit(inline="always")
+def step_limit(n_acc, spec):
+    """``MAX_STEPS`` once ``n_acc`` accepted steps reach ``spec.max_steps`` (checked before each
+    step), else 0."""
+    return int(Status.MAX_STEPS.value) if n_acc >= spec.max_steps else 0
+
+
+@njit(inline="always")
+def bounded_step(t, h, t_end):
+    """The core's :func:`clip_step` of ``h`` at ``t_end``: ``(h_try, t_new, status)``, ``status``
+    ``STALLED`` when the step does not advance ``t`` (``t + h_try == t``), else 0."""
+    h_try, t_new = clip_step(t, h, t_end)
+    return h_try, t_new, int(Status.STALLED.value) if t_new == t else 0
+
+
+@njit(inline="always")
 def start_step(t, t_end, y, q0, p, k, config, ytmp, spec, counts):
     """The signed first step: ``spec.first_step`` or the core's automatic first step."""
     direction = 1.0 if t_end > t else -1.0
@@ -306,15 +300,22 @@ def push(rows, n, lead, t, s, vals, n_probes):
 
 @njit
 def dense_stages(t, h, y, q0, p, k, tab, counts):
-    """The step's continuous extension: extra stages, then the coefficients ``Q`` (core)."""
-    fault, _, _ = stages(t, h, y, q0, p, k, tab.a, tab.c, tab.stages, tab.total_stages, np.empty(N))
+    """The step's continuous extension: extra stages, then the coefficients ``Q`` (core).
+
+    The extra stages call :func:`evaluate` (not the inlined model: one copy fewer to compile;
+    they run only at the steps that need the dense output)."""
+    ytmp = np.empty(N)
+    for i in range(tab.stages, tab.total_stages):
+        t_stage = stage_state(t, h, y, k, tab, i, ytmp)
+        fault = evaluate(t_stage, ytmp, q0, p, k, i)
+        if fault != 0.0:
+            counts[2] = fault
+            break
     counts[1] += tab.total_stages - tab.stages
-    if fault != 0.0:
-        counts[2] = fault
     return dense_coefficients(tab.dense_pt, k, h)
 
 
-@njit
+@njit(inline="always")
 def dense_sample(t, t_old, t_new, y, coef, q0, p, s, vals, n_probes):
     """Sample the step's dense output at ``t`` (physical state in ``s``)."""
     span = t_new - t_old
@@ -331,7 +332,7 @@ def g_values(events, t, s, vals, g):
         g[e] = quantity - events[e, 2]
 
 
-@njit
+@njit(inline="always")
 def locate(e, t_old, t_new, y, coef, q0, p, s, vals, spec, g_old, g_new):
     """Time of event ``e``'s zero in the step, by the core's Brent iterates on the dense output."""
     if g_new == 0.0:
@@ -356,7 +357,7 @@ def locate(e, t_old, t_new, y, coef, q0, p, s, vals, spec, g_old, g_new):
     return state[2]
 
 
-@njit
+@njit(inline="always")
 def find_events(t_old, t_new, y, coef, q0, p, s, vals, spec, g, found):
     """Located crossings of the step in time order into ``found[:, 0:2]`` (time, index); returns
     their number. ``g[0]`` holds the event values at the step start, ``g[1]`` at its end."""
@@ -377,7 +378,7 @@ def find_events(t_old, t_new, y, coef, q0, p, s, vals, spec, g, found):
     return n
 
 
-@njit
+@njit(inline="always")
 def any_crossing(t_new, ynew, q0, p, s, vals, spec, g):
     """Event values at the step end into ``g[1]``; whether any event crosses zero in the step."""
     events = spec.events
@@ -391,7 +392,7 @@ def any_crossing(t_new, ynew, q0, p, s, vals, spec, g):
     return False
 
 
-@njit
+@njit(inline="always")
 def record_events(t_old, t_new, y, ynew, coef, q0, p, s, vals, spec, g, hits, ev, n_ev):
     """Count and record the step's events; returns ``(ev, n_ev, t_stop, stopped)``.
 
@@ -420,7 +421,7 @@ def record_events(t_old, t_new, y, ynew, coef, q0, p, s, vals, spec, g, hits, ev
     return ev, n_ev, t_new, False
 
 
-@njit
+@njit(inline="always")
 def record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows, n_rows, pending):
     """Record the output times in ``(t_old, t_stop]`` from the dense output; returns
     ``(rows, n_rows, pending)`` with ``pending`` the index of the next output time."""
@@ -479,7 +480,7 @@ def after_step(t_old, t_new, h, y, ynew, q0, p, s, vals, k, tab, spec, g, hits, 
     return rows, ev, t_stop, status
 
 
-@njit
+@njit(inline="always")
 def start(state0, p, spec, tab, k, y, q0, s, vals, g):
     """Set up the run at ``t0``: chart, first record, event values; returns the records ``rows``."""
     if six_dof:
@@ -568,7 +569,7 @@ def integrate(state0, p, spec, config, tab):
     rows = start(state0, p, spec, tab, k, y, q0, s, vals, g)
     t, t_end = spec.t0, spec.t_end
     status = 0
-    # Without step control, f(t0, y0) is the first step's stage 0 (take_step with first = 0: the
+    # Without step control, f(t0, y0) is the first step's stage 0 (evaluated with first = 0: the
     # same value, count and fault report), so that the model is compiled into the stage loop only.
     f_valid = False
     if ADAPTIVE:  # the automatic first step needs f(t0, y0) before the first step
@@ -581,15 +582,33 @@ def integrate(state0, p, spec, config, tab):
     err1 = err2 = 1.0
     n_acc = 0
     while status == 0 and t != t_end:
-        if n_acc >= spec.max_steps:
-            status = int(Status.MAX_STEPS.value)
+        status = step_limit(n_acc, spec)
+        if status:
             break
         if six_dof:
             begin_step(y, q0, k[0], f_valid)
-        h, h_try, t_new, err, rejected, status, t_fail = take_step(
-            t, h, t_end, y, q0, p, k, tab, config, ytmp, ynew, err_vec, work, spec.adaptive,
-            1 if f_valid else 0, counts,
-        )  # fmt: skip
+        if ADAPTIVE and spec.adaptive:
+            h = math.copysign(min(max(abs(h), config.min_step), config.max_step), h)
+        first = 1 if f_valid else 0
+        rejected, t_fail, err = 0, t, 0.0
+        while True:  # attempts of the step from t; the stages are evaluated here (see end_attempt)
+            h_try, t_new, status = bounded_step(t, h, t_end)
+            if status:
+                break
+            fault, t_fault, stage = 0.0, t, -1
+            for i in range(first, tab.stages):
+                t_stage = stage_state(t, h_try, y, k, tab, i, ytmp)
+                fault = rhs(t_stage, ytmp, q0, p, k, i)
+                if fault != 0.0:
+                    t_fault, stage = t_stage, i
+                    break
+            h, err, status, t_fail, retry = end_attempt(t, h, h_try, y, k, tab, config, ytmp, ynew, err_vec,
+                                                        work, spec.adaptive, first, fault, t_fault, stage,
+                                                        counts)  # fmt: skip
+            first = 1  # f(t, y) stays in k[0] for a retry
+            if not retry:
+                break
+            rejected += 1
         if status:
             t = t_fail
             break
@@ -604,9 +623,9 @@ def integrate(state0, p, spec, config, tab):
                                                   g, hits, rows, ev, cnt, counts)  # fmt: skip
             if status == int(Status.MODEL_FAULT.value):
                 break
-        f_valid = tab.fsal or (cnt[3] == 1 and tab.end_stage >= 0)
+        last = carried_stage(tab, cnt[3] == 1)
+        f_valid = last >= 0
         if f_valid:
-            last = tab.stages - 1 if tab.fsal else tab.end_stage
             for j in range(N):
                 k[0, j] = k[last, j]
         for j in range(N):
@@ -616,247 +635,3 @@ def integrate(state0, p, spec, config, tab):
     info = np.array([float(status), float(n_acc), counts[0], counts[1], t, counts[2]])
     keep_alive(store)  # the borrowed views are not used after this
     return rows[: cnt[0]].copy(), ev[: cnt[1]].copy(), info
-
-
-@njit
-def _stacked(parts, width):
-    """``parts`` (a typed list of (n_i, width) arrays) stacked into one (sum n_i, width) array, and the
-    start row of every part (``starts[i]:starts[i + 1]``); one serial copy."""
-    starts = np.zeros(len(parts) + 1, dtype=np.int64)
-    for i in range(len(parts)):
-        starts[i + 1] = starts[i] + parts[i].shape[0]
-    flat = np.empty((starts[-1], width))
-    for i in range(len(parts)):
-        part_i = parts[i]
-        for r in range(part_i.shape[0]):
-            for c in range(width):
-                flat[starts[i] + r, c] = part_i[r, c]
-    return flat, starts
-
-
-@njit
-def batch_results(n):
-    """The per-body results a batch fills in: typed lists of ``n`` rows and events arrays (set by
-    each body's thread) and the ``(n, INFO_SIZE)`` info."""
-    rows, events = List(), List()
-    for _ in range(n):
-        rows.append(np.empty((0, 0)))
-        events.append(np.empty((0, 0)))
-    return rows, events, np.empty((n, INFO_SIZE))
-
-
-@njit
-def stacked_results(rows, events, info, spec):
-    """A batch's return value from :func:`batch_results` once filled (see :func:`integrate_batch`)."""
-    flat_rows, row_starts = _stacked(rows, 1 + NP + spec.n_probes)
-    flat_events, event_starts = _stacked(events, 2 + NP + spec.n_probes)
-    return flat_rows, row_starts, flat_events, event_starts, info
-
-
-@njit(parallel=True)
-def integrate_batch(states, params, spec, config, tab):
-    """:func:`integrate` for every row of ``states``/``params``, in parallel over the bodies.
-
-    Returns ``(rows, row_starts, events, event_starts, info)``: every body's recorded rows
-    stacked into one array, body ``i``'s being ``rows[row_starts[i]:row_starts[i + 1]]``
-    (``events`` likewise), and the ``(N, INFO_SIZE)`` info: a few arrays to return, where a
-    typed list of 2 N arrays cost more to read in Python than the integration (measured:
-    0.24 s to list 10,000 rows, and as much again to make the results).
-    """
-    n = states.shape[0]
-    rows, events, info = batch_results(n)
-    for i in prange(n):
-        r, e, body_info = integrate(states[i], params[i], spec, config, tab)
-        rows[i] = r
-        events[i] = e
-        for j in range(INFO_SIZE):
-            info[i, j] = body_info[j]
-    return stacked_results(rows, events, info, spec)
-
-
-# -- lanes: a block of bodies in lockstep (fixed-step batches) --------------------------------
-#
-# One body's step is a chain of dependent operations (each stage needs the one before), and
-# its stage sums are short loops over one body's N components. The bodies of a fixed-step
-# batch share their steps (the same t0, dt and t_end), so a thread can advance a block of
-# them in lockstep (:func:`lane_block`), the layout of :mod:`rigidmotion.compiled.blocked`:
-# the block's states and stages are stored component-major with the body (lane) innermost,
-# ``y[j * m + lane]``, so that each stage sum is one :func:`combine_rows` over the whole
-# block (one vector loop), and the model is evaluated for each lane in turn, the lanes'
-# independent chains interleaved in one loop. Every body's work is the single-body loop's
-# own code: :func:`combine_rows` (the one stage sum), :func:`rhs` (on strided views of its
-# lane), :func:`finite_end`, ``begin_step``, and for records, output times and events
-# :func:`after_step` on a copy of its rows in the single-body layout; each entry gets the
-# float operations it gets alone, so the results are bit-identical. This is the one lane
-# loop; an adaptive run (a step size per body) takes :func:`integrate_batch`.
-
-
-@njit(inline="always")
-def lane_work(store, m, n_stages, n_probes, n_events):
-    """The work arrays of ``m`` lanes as borrowed views of ``store``: the block's states
-    ``yb, ytb, ynb (N, m)`` and stages ``kb (stages, N, m)`` (lane innermost; ``yb[:, lane]``
-    is a lane's state, a strided view made without the division that slicing a flat row by
-    ``m`` would need), and one row per lane in the single-body layout, ``k (m, n_stages, N),
-    y, ynew (m, N), q0 (m, 4), s (m, NP), vals (m, n_probes), g (m, 2, n_events),
-    hits (m, n_events), counts (m, 3)``."""
-    w = N * m
-    yb, ytb, ynb = part(store, 0, (N, m)), part(store, w, (N, m)), part(store, 2 * w, (N, m))
-    kb = part(store, 3 * w, (n_stages, N, m))
-    base = 3 * w + n_stages * w
-    k = part(store, base, (m, n_stages, N))
-    base += n_stages * w
-    y, ynew = part(store, base, (m, N)), part(store, base + w, (m, N))
-    base += 2 * w
-    q0, s = part(store, base, (m, 4)), part(store, base + 4 * m, (m, NP))
-    base += m * (4 + NP)
-    vals, g = part(store, base, (m, n_probes)), part(store, base + m * n_probes, (m, 2, n_events))
-    base += m * (n_probes + 2 * n_events)
-    hits, counts = part(store, base, (m, n_events)), part(store, base + m * n_events, (m, 3))
-    return yb, ytb, ynb, kb, k, y, ynew, q0, s, vals, g, hits, counts
-
-
-@njit(inline="always")
-def lane_size(m, n_stages, n_probes, n_events):
-    """Entries of the store of :func:`lane_work`."""
-    return 3 * N * m + 2 * n_stages * N * m + 2 * N * m + m * (4 + NP + n_probes + 3 * n_events + 3)
-
-
-@njit(inline="always")
-def to_lane(yb, kb, lane, y, k, rows):
-    """Copy lane ``lane`` of the block's ``yb`` and stage rows ``0 .. rows - 1`` of ``kb`` into the
-    single-body layout ``y``, ``k``."""
-    for j in range(N):
-        y[j] = yb[j, lane]
-    for r in range(rows):
-        for j in range(N):
-            k[r, j] = kb[r, j, lane]
-
-
-@njit
-def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
-    """Bodies ``lo .. hi - 1`` of a fixed-step batch in lockstep (see above): each one's rows
-    into ``rows[i]``, events into ``events[i]`` and info into ``info[i]``, as :func:`integrate`
-    returns them for it alone. A body that stops (a fault, a non-finite state, a terminal
-    event) leaves the block; the others go on."""
-    _, spec, config, tab = local_records(params[lo], spec, config, tab)
-    states, params = borrowed(states), borrowed(params)
-    m, n_stages, n_probes, n_events = hi - lo, tab.total_stages, spec.n_probes, spec.events.shape[0]
-    store = np.zeros(lane_size(m, n_stages, n_probes, n_events))
-    yb, ytb, ynb, kb, k, y, ynew, q0, s, vals, g, hits, counts = lane_work(store, m, n_stages, n_probes,
-                                                                          n_events)  # fmt: skip
-    w = N * m  # the block's rows: yb, ytb, ynb and kb as flat rows, for the stage sums
-    yf, ytf, ynf = part(store, 0, (w,)), part(store, w, (w,)), part(store, 2 * w, (w,))
-    kr = part(store, 3 * w, (n_stages, w))
-    cnt = np.zeros((m, 4), dtype=np.int64)  # each lane's cnt of integrate()
-    lanes = np.zeros((m, 3), dtype=np.int64)  # each lane's status, accepted steps, f(t, y) in k[0]
-    times = np.empty(m)  # the time each body reached (or of its failure)
-    t, t_end = spec.t0, spec.t_end
-    h = 0.0
-    running = 0
-    for lane in range(m):
-        body = lo + lane
-        events[body] = np.empty((2, 2 + NP + n_probes))
-        rows[body] = start(states[body], params[body], spec, tab, k[lane], y[lane], q0[lane], s[lane],
-                           vals[lane], g[lane])  # fmt: skip
-        counts[lane, 2] = evaluate(t, y[lane], q0[lane], params[body], k[lane], 0)  # f(t0, y0), step 1's k[0]
-        for j in range(N):
-            yb[j, lane], kb[0, j, lane] = y[lane, j], k[lane, 0, j]
-        cnt[lane, 0], counts[lane, 1], times[lane], lanes[lane, 2] = 1, 1, t, 1
-        lanes[lane, 0] = int(Status.MODEL_FAULT.value) if counts[lane, 2] != 0.0 else 0
-        if lanes[lane, 0] == 0:
-            running += 1
-            h = start_step(t, t_end, y[lane], q0[lane], params[body], k[lane], config, ynew[lane], spec,
-                           counts[lane])  # the fixed step, the same for every lane
-    n_acc = 0
-    while running > 0 and t != t_end:
-        if n_acc >= spec.max_steps:
-            stop_lanes(lanes, times, int(Status.MAX_STEPS.value), t)
-            break
-        if six_dof:
-            for lane in range(m):
-                if lanes[lane, 0] == 0:
-                    begin_step(yb[:, lane], q0[lane], kb[0, :, lane], lanes[lane, 2] == 1)
-        h_try, t_new = clip_step(t, h, t_end)
-        if t_new == t:
-            stop_lanes(lanes, times, int(Status.STALLED.value), t)
-            break
-        for i in range(tab.stages):  # each stage for every lane before the next
-            combine_rows(yf, h_try, tab.a[i], kr, i, ytf, w)  # the block's stage sums: one vector loop
-            t_stage = t + tab.c[i] * h_try
-            for lane in range(m):
-                if lanes[lane, 0] != 0 or i < lanes[lane, 2]:
-                    continue
-                fault = rhs(t_stage, ytb[:, lane], q0[lane], params[lo + lane], kb[:, :, lane], i)
-                if fault != 0.0:
-                    lanes[lane, 0], times[lane] = int(Status.MODEL_FAULT.value), t_stage
-                    counts[lane, 2] = fault
-                    counts[lane, 1] += evaluations(lanes[lane, 2], tab.stages, i)
-        solution(yf, h_try, kr, tab, ytf, ynf, w)
-        for lane in range(m):
-            if lanes[lane, 0] != 0:
-                continue
-            counts[lane, 1] += evaluations(lanes[lane, 2], tab.stages, -1)
-            if not finite_end(ynb[:, lane], kb[tab.stages - 1, :, lane]):
-                lanes[lane, 0], times[lane] = int(Status.NON_FINITE.value), t
-                continue
-            t_stop = t_new
-            cnt[lane, 3] = 0
-            if not quiet_step(t, t_new, spec, cnt[lane, 2]):
-                body = lo + lane
-                to_lane(yb, kb, lane, y[lane], k[lane], tab.stages)
-                to_lane(ynb, kb, lane, ynew[lane], k[lane], 0)
-                rows[body], events[body], t_stop, status = after_step(
-                    t, t_new, h_try, y[lane], ynew[lane], q0[lane], params[body], s[lane], vals[lane],
-                    k[lane], tab, spec, g[lane], hits[lane], rows[body], events[body], cnt[lane],
-                    counts[lane],
-                )  # fmt: skip
-                lanes[lane, 0] = status  # 0, an event that stops the body, or a fault
-                if status == int(Status.MODEL_FAULT.value):
-                    continue
-            fresh = tab.fsal or (cnt[lane, 3] == 1 and tab.end_stage >= 0)
-            lanes[lane, 2] = 1 if fresh else 0
-            if fresh and cnt[lane, 3] == 1:  # the dense output's end stage (or last stage), in k
-                last = tab.stages - 1 if tab.fsal else tab.end_stage
-                for j in range(N):
-                    kb[0, j, lane] = k[lane, last, j]
-            elif fresh:
-                for j in range(N):
-                    kb[0, j, lane] = kb[tab.stages - 1, j, lane]
-            times[lane] = t_stop
-            lanes[lane, 1] += 1
-        for j in range(w):  # the stopped lanes' entries are not used again
-            yf[j] = ynf[j]
-        t = t_new
-        n_acc += 1
-        running = 0
-        for lane in range(m):
-            if lanes[lane, 0] == 0:
-                running += 1
-    for lane in range(m):
-        body = lo + lane
-        info[body, 0], info[body, 1] = float(lanes[lane, 0]), float(lanes[lane, 1])
-        info[body, 2] = counts[lane, 0]
-        info[body, 3], info[body, 4], info[body, 5] = counts[lane, 1], times[lane], counts[lane, 2]
-        rows[body] = rows[body][: cnt[lane, 0]].copy()
-        events[body] = events[body][: cnt[lane, 1]].copy()
-    keep_alive(store)  # the borrowed views are not used after this
-
-
-@njit
-def stop_lanes(lanes, times, status, t):
-    """Stop every running lane with ``status`` at ``t`` (a limit all the block's bodies reach together)."""
-    for lane in range(lanes.shape[0]):
-        if lanes[lane, 0] == 0:
-            lanes[lane, 0], times[lane] = status, t
-
-
-@njit(parallel=True)
-def integrate_lanes(states, params, spec, config, tab, width):
-    """:func:`integrate_batch` for a fixed-step run: blocks of ``width`` bodies in lockstep
-    (:func:`lane_block`), the blocks in parallel over the cores. Returns what
-    :func:`integrate_batch` returns, bit for bit."""
-    n = states.shape[0]
-    rows, events, info = batch_results(n)
-    for b in prange((n + width - 1) // width):
-        lane_block(states, params, b * width, min(n, (b + 1) * width), spec, config, tab, rows, events, info)
-    return stacked_results(rows, events, info, spec)

@@ -30,7 +30,6 @@ expected text before it is imported.
 from __future__ import annotations
 
 import contextlib
-import glob
 import importlib.util
 import os
 import sys
@@ -41,12 +40,19 @@ from types import ModuleType
 from typing import Any
 
 from ..errors import InvalidTypeError, InvalidValueError, RigidMotionError
-from ._jit import compiled_dependencies, engine_module, require_numba, source_key
+from ._jit import (
+    HAVE_NUMBA,
+    compiled_dependencies,
+    engine_module,
+    installed_versions,
+    require_numba,
+    source_key,
+)
 from ._loop import ALL_FEATURES, Features
 
 __all__ = [
     "MODEL_OUTPUTS", "STATUS", "cache_folder", "compiled_dependencies", "engine_source",
-    "forget_engines", "make_engine", "source_key", "write_checked",
+    "forget_engines", "installed_versions", "make_engine", "source_key", "write_checked",
 ]  # fmt: skip
 
 #: Length of the model's output buffer: force (3), moment about the CG (3), gravity
@@ -73,10 +79,10 @@ _ENGINES: dict[tuple[Any, Any, bool, Features], ModuleType] = {}
 _CHOSEN: dict[tuple[Any, Any, bool, Features, str], ModuleType] = {}
 _LOCK = threading.RLock()  # guards _ENGINES, _CHOSEN and the import of an engine module
 # What the first-compile message quotes: the CPU time of cold compiles that
-# benchmarks/bench_compiled.py --start-only measured (docs/compiled.md: 14.7-19.9 s for the standard
-# model's fixed-step engines, 52.2 s for its engine of every feature, 66.9 s for the built-in
-# scenario's; at load 8 on 2 cores, where the wall times were 82-408 s).
-_COMPILE_MEASURED = "15-70 s of CPU time measured, from a fixed-step run to the built-in scenario"
+# benchmarks/bench_compiled.py --start-only measured (docs/compiled.md: 9.9-11.7 s for the standard
+# model's fixed-step engines, 28.9 s for its engine of every feature, 38.3 s for the built-in
+# scenario's; at load 12.5 on 2 cores, where the wall times were 26-223 s).
+_COMPILE_MEASURED = "10-40 s of CPU time measured, from a fixed-step run to the built-in scenario"
 
 
 def cache_folder() -> Path:
@@ -115,6 +121,20 @@ def _substitute(template: str, replacements: dict[str, str]) -> str:
     return template
 
 
+#: The line of :mod:`~rigidmotion.compiled._template_batch` after which its text is the engine's.
+_BATCH_MARKER = "\n# @batch\n"
+
+
+def template_text() -> str:
+    """The engine template: :mod:`~rigidmotion.compiled._template` (one body) followed by the part of
+    :mod:`~rigidmotion.compiled._template_batch` (the batches) after its ``# @batch`` line."""
+    first = (_HERE / "_template.py").read_text()
+    _, marker, batch = (_HERE / "_template_batch.py").read_text().partition(_BATCH_MARKER)
+    if not marker or _BATCH_MARKER in batch:
+        raise RigidMotionError("the engine template's batch part must hold the '# @batch' line exactly once")
+    return f"{first.rstrip()}\n\n\n{batch}"
+
+
 def engine_source(model: Any, six_dof: bool, probes: Any = None,
                   features: Features = ALL_FEATURES) -> tuple[str, str]:  # fmt: skip
     """``(stem, text)`` of the engine module of ``model`` and ``probes`` compiled with ``features``;
@@ -123,7 +143,7 @@ def engine_source(model: Any, six_dof: bool, probes: Any = None,
     if probes is None:
         from .models import no_probes as probes
     p_module, p_name = _origin(probes, "probes", "probes(t, s, p, values)")
-    text = _substitute((_HERE / "_template.py").read_text(), {
+    text = _substitute(template_text(), {
         "model": f"from {module} import {name} as model",
         "probes": f"from {p_module} import {p_name} as probes",
         "six_dof": f"six_dof = {bool(six_dof)}",
@@ -191,12 +211,11 @@ def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool
             engine = _load(model, six_dof, probes, features)
             _ENGINES[memo] = engine
         dispatcher = getattr(engine, entry)
-        folder = cache_folder()
-        if progress and not dispatcher.overloads and not _on_disk(dispatcher, engine.__name__, folder):
+        if progress and not dispatcher.overloads:
             label = getattr(model, "__name__", repr(model))
-            print(f"compiling the compiled engine for {label} once (numba: {_COMPILE_MEASURED}; several "
-                  f"minutes of wall time when the cores are shared; cached in {folder} for next time)",
-                  file=sys.stderr)  # fmt: skip
+            _announce(dispatcher, f"compiling the compiled engine for {label} once (numba: "
+                                  f"{_COMPILE_MEASURED}; several minutes of wall time when the cores are "
+                                  f"shared; cached in {cache_folder()} for next time)")  # fmt: skip
         _CHOSEN[chosen] = engine
     return engine
 
@@ -231,16 +250,48 @@ def _load(model: Any, six_dof: bool, probes: Any, features: Features) -> ModuleT
     return engine
 
 
-def _on_disk(dispatcher: Any, stem: str, folder: Path) -> bool:
-    """Whether numba's disk cache holds ``dispatcher`` (else its first call compiles).
+# id(dispatcher) -> (dispatcher, line): said on standard error when numba starts compiling it.
+_NOTICES: dict[int, tuple[Any, str]] = {}
 
-    numba keeps its index files in the dispatcher cache's ``cache_path``: beside the
-    source (``__pycache__``) by default, under ``NUMBA_CACHE_DIR`` when that is set.
+
+def _announce(dispatcher: Any, line: str) -> None:
+    """Say ``line`` on standard error when numba starts to compile ``dispatcher`` (not when it loads it
+    from its disk cache).
+
+    numba signals a compile (``numba:compile``, :mod:`numba.core.event`) only once its cache has
+    missed, whatever the reason: no entry yet, an entry under another key (a source of the
+    engine edited), a stale index (the engine file rewritten) or a new signature; so the line
+    is said exactly when the minutes of compiling begin. Looking for the cache's index file
+    instead, as before, missed every reason but the first.
     """
-    where = getattr(getattr(dispatcher, "_cache", None), "cache_path", None)
-    index_folder = Path(where) if where else folder / "__pycache__"
-    return bool(glob.glob(str(index_folder / f"{stem}.{dispatcher.__name__}-*.nbi")))
+    with _LOCK:
+        _NOTICES[id(dispatcher)] = (dispatcher, line)
 
+
+def _compile_started(dispatcher: Any) -> None:
+    with _LOCK:
+        notice = _NOTICES.get(id(dispatcher))
+        if notice is None or notice[0] is not dispatcher:
+            return
+        del _NOTICES[id(dispatcher)]
+    print(notice[1], file=sys.stderr)
+
+
+if HAVE_NUMBA:
+    from numba.core import event as _event
+
+    class _CompileNotice(_event.Listener):
+        """The listener of numba's compile events that says :func:`_announce`'s lines."""
+
+        def on_start(self, ev: Any) -> None:
+            dispatcher = (ev.data or {}).get("dispatcher")
+            if dispatcher is not None and _NOTICES:
+                _compile_started(dispatcher)
+
+        def on_end(self, ev: Any) -> None:
+            pass
+
+    _event.register("numba:compile", _CompileNotice())
 
 def forget_engines() -> None:
     """Forget the engines loaded in this process (the next run looks in the cache folder again).
