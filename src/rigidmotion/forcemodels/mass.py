@@ -35,7 +35,7 @@ from typing import Any
 from .._validation import finite_float
 from ..errors import InvalidTypeError, InvalidValueError
 from ..inertia import Inertia
-from ..inertia_rate import InertiaRate
+from ..inertia_rate import ZERO_RATE, InertiaRate
 from ..vector import Vector
 from .formulas import impulse_and_thrust, parallel_axis, parallel_axis_rate
 from .thrust import ThrustCurve
@@ -262,8 +262,8 @@ class BurningMassModel(MassModel):
         set_(self, "_grains", tuple(terms))
         set_(self, "_dry_acc", (*self._dry_terms, *_ZERO6[:4], *_ZERO6))
         set_(self, "_plain_grains", tuple((g[0], g[1], g[2], g[3], (*g[4:8], *g[8])) for g in terms))
-        set_(self, "_full", (Inertia.combine([dry, *(g.inertia for g in grains)]), InertiaRate()))
-        set_(self, "_empty", (dry, InertiaRate()))
+        set_(self, "_full", (Inertia.combine([dry, *(g.inertia for g in grains)]), ZERO_RATE))
+        set_(self, "_empty", (dry, ZERO_RATE))
 
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError(f"BurningMassModel is immutable; cannot set {name!r}")
@@ -360,8 +360,8 @@ class InterpolatedMassModel(MassModel):
             raise InvalidTypeError(f"curve must be a ThrustCurve, got {curve!r}")
         object.__setattr__(self, "curve", curve)
         object.__setattr__(self, "ignition_time", finite_float(ignition_time, "ignition_time"))
-        object.__setattr__(self, "_full", (full, InertiaRate()))
-        object.__setattr__(self, "_empty", (empty, InertiaRate()))
+        object.__setattr__(self, "_full", (full, ZERO_RATE))
+        object.__setattr__(self, "_empty", (empty, ZERO_RATE))
         ends = [(full.mass, *full.cg, *_unique6(full.tensor_tuple)),
                 (empty.mass, *empty.cg, *_unique6(empty.tensor_tuple))]  # fmt: skip
         object.__setattr__(self, "_ends", (ends[0], tuple(b - a for a, b in zip(*ends, strict=True))))
