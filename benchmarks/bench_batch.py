@@ -52,7 +52,14 @@ import numba
 import numpy as np
 
 from batch_models import drag_gravity  # benchmarks/, on the path when run as a script
-from rigidmotion.compiled import StandardModel, make_engine, pad_parameters, simulate_batch, standard_model
+from rigidmotion.compiled import (
+    Features,
+    StandardModel,
+    make_engine,
+    pad_parameters,
+    simulate_batch,
+    standard_model,
+)
 from rigidmotion.compiled.batch import LANES
 from rigidmotion.compiled.blocked import rk4_point_mass_drag
 from rigidmotion.compiled.kinds import specialised
@@ -225,11 +232,12 @@ def main() -> None:
     res = general()  # compile or load
     o = res.options  # the run as the engine receives it
     model = specialised(standard_model, params, False)  # the model simulate_batch ran
-    engine = make_engine(model, False, entry="integrate_batch")
+    needs = Features.of(o.spec)  # the engine of the run's features, as simulate_batch takes
+    engine = make_engine(model, False, entry="integrate_batch", needs=needs)
     run = (o.state, params, o.spec, o.config, o.tableau)
     per_body = lambda: engine.integrate_batch(*run)  # noqa: E731
     per_body_rows = per_body()[0]  # compile or load
-    generic_engine = make_engine(standard_model, False, entry="integrate_lanes")
+    generic_engine = make_engine(standard_model, False, entry="integrate_lanes", needs=needs)
     generic = lambda: generic_engine.integrate_lanes(*run, LANES)  # noqa: E731
     generic_rows = generic()[0]  # compile or load
     widths = [int(w) for w in args.lanes.split(",") if w]
