@@ -94,6 +94,12 @@ def test_lin_interp_follows_a_key_list_changed_in_place():
         linInterp(keys, values, 1.5)
 
 
+@pytest.mark.parametrize("x", [1, 1.0])  # an int takes the general path, a float the fast one
+def test_lin_interp_of_empty_tables_is_a_library_error_on_both_paths(x):
+    with pytest.raises(TableError):
+        linInterp([], [], x)
+
+
 def test_a_record_without_speed_of_sound_gets_the_constant_atmospheres():
     wind = Vector(1.0, -2.0, 0.0)
     record = MapleafRecord(150.0, 287.2, 99000.0, 1.2, 1.79e-5, wind, wind, Vector(0, 0, 0))

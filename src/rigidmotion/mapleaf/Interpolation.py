@@ -61,7 +61,7 @@ def linInterp(X: Any, Y: Any, desiredX: float) -> Any:
     >>> linInterp([0.0, 10.0], [Vector(0, 0, 0), Vector(10, 20, 0)], 2.5)
     Vector(2.5, 5.0, 0.0)
     """
-    if type(X) is list and type(desiredX) is float and desiredX - desiredX == 0.0 and len(Y) == len(X):
+    if type(X) is list and X and type(desiredX) is float and desiredX - desiredX == 0.0 and len(Y) == len(X):
         # The common case (MAPLEAF's motor and mass tables): the weights of the table's
         # clamped look-up, segment_weights on its validated keys, without the table call.
         first = Y[0]
