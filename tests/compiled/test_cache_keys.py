@@ -236,6 +236,25 @@ def test_the_engine_key_changes_with_the_version_of_an_installed_package(
     assert (package, "1.1") in engine.installed_versions(engine.compiled_dependencies(model))
 
 
+def test_a_model_naming_a_namespace_package_has_a_key(tmp_path: Path) -> None:
+    # A namespace package (no __init__.py, as mpl_toolkits) installed by hand has no file and no
+    # distribution: the key names its folder; before, Path(None) raised a bare TypeError.
+    site = tmp_path / "site-packages"
+    (site / "rmnamespace" / "inner").mkdir(parents=True)
+    (site / "rmnamespace" / "inner" / "__init__.py").write_text(INSTALLED_HELPER)
+    (tmp_path / "nsmodel.py").write_text("from rmnamespace.inner import gain\n")
+    sys.path[:0] = [str(tmp_path), str(site)]
+    try:
+        importlib.import_module("nsmodel")
+        versions = dict(engine.installed_versions(["nsmodel"]))
+    finally:
+        sys.path.remove(str(tmp_path))
+        sys.path.remove(str(site))
+        for name in ("nsmodel", "rmnamespace.inner", "rmnamespace"):
+            sys.modules.pop(name, None)
+    assert versions["rmnamespace"] == f"namespace {(site / 'rmnamespace').resolve()}"
+
+
 # A fresh process runs spring's fixed-step engine with progress on; with ``edited``, the key of
 # the engine module's entries in numba's cache is changed, as an edit to a module the engine
 # runs does (the engine file, its name and its index file stay as they were: an edit to

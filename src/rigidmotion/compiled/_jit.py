@@ -461,14 +461,20 @@ def _distribution_version(top: str) -> str:
             return metadata.version(name)
         except metadata.PackageNotFoundError:
             pass
-    path = Path(sys.modules[top].__file__).resolve()
-    site = next((folder for folder in path.parents if folder.name in _THIRD_PARTY), path.parent)
+    module = sys.modules[top]
+    file = getattr(module, "__file__", None)
+    # A namespace package (no __init__, e.g. mpl_toolkits) has no file: its first folder instead.
+    folder = Path(file).parent if isinstance(file, str) else Path(next(iter(module.__path__)))
+    folder = folder.resolve()
+    site = next((parent for parent in folder.parents if parent.name in _THIRD_PARTY), folder.parent)
     for dist in metadata.distributions(path=[str(site)]):
         declared = (dist.read_text("top_level.txt") or "").split()
         files = () if declared else (dist.files or ())
         if top in declared or any(file.parts[:1] == (top,) for file in files):
             return f"{dist.metadata['Name']} {dist.version}"
-    return "file " + hashlib.sha256(path.read_bytes()).hexdigest()
+    if not isinstance(file, str):  # its modules are keyed by their own packages; the folder names it
+        return f"namespace {folder}"
+    return "file " + hashlib.sha256(Path(file).read_bytes()).hexdigest()
 
 
 def installed_versions(modules: Iterable[str]) -> tuple[tuple[str, str], ...]:
