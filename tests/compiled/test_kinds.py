@@ -184,3 +184,48 @@ def test_only_the_scenario_blocks_used_are_compiled(tmp_path: Path) -> None:
                  "_global_thrust", "_constant_block", "_damping_block"):  # fmt: skip
         assert compiled[name] is False, name
     assert compiled["_gravity"] is True  # what the body uses was compiled
+
+
+USER_MODEL = '''
+from rigidmotion.compiled import njit
+
+
+@njit
+def model(t, s, p, out):
+    k = p[0]  # @kind
+    if k == 0.0:
+        out[0] = {value}
+    else:
+        out[0] = -1.0
+'''
+
+
+def test_a_reloaded_model_is_specialised_from_its_new_code_and_an_unreloaded_edit_not_at_all(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Before, the plan was memoized by module name and the generated module found by name, so a
+    # model edited and reloaded (Jupyter's autoreload) was specialised from its old text: batches
+    # ran the old code, single runs the new.
+    import importlib
+
+    path = tmp_path / "rm_user_kinds.py"
+    path.write_text(USER_MODEL.format(value="1.0"))
+    monkeypatch.syspath_prepend(str(tmp_path))
+    module = importlib.import_module("rm_user_kinds")
+    try:
+        p = np.zeros(1)
+        first = specialised(module.model, p, False)
+        assert first is not module.model and "out[0] = 1.0" in specialised_source(module.model, kinds_of(
+            module.model, p, False))  # fmt: skip
+        path.write_text(USER_MODEL.format(value="100.0"))
+        importlib.reload(module)
+        second = specialised(module.model, p, False)
+        assert second is not first
+        assert "out[0] = 100.0" in sys.modules[second.py_func.__module__].__loader__.get_source(
+            second.py_func.__module__)  # fmt: skip
+        path.write_text(USER_MODEL.format(value="5.0"))
+        importlib.reload(module)
+        path.write_text(USER_MODEL.format(value="7.0"))  # edited, not reloaded: the module runs 5.0
+        assert specialised(module.model, p, False) is module.model  # the generic model, as it runs
+    finally:
+        sys.modules.pop("rm_user_kinds", None)

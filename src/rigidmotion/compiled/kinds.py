@@ -58,7 +58,7 @@ _KIND_LINE = re.compile(r"^(?P<indent>[ \t]*)(?P<name>\w+) = (?P<expr>.+?)  # @k
 _UNROLL_LINE = re.compile(r"^(?P<indent>[ \t]*)for (?P<var>\w+) in range\((?P<expr>.+)\):  # @unroll$")
 _FIXED = "  # kind fixed at compile time: "
 _MODELS: dict[tuple[Any, bool, tuple[Any, ...]], Any] = {}  # (model, six_dof, kinds) -> specialised model
-_PLANS: dict[str, tuple[Any, ...]] = {}  # module name -> its plan (see _plan)
+_PLANS: dict[tuple[str, Any], tuple[Any, ...]] = {}  # (module name, model) -> its plan (see _plan)
 _LOCK = threading.RLock()
 
 
@@ -106,17 +106,37 @@ def _module_plan(model: Any) -> tuple[Any, ...]:
     module = _module_of(model)
     if module is None or getattr(module, "__kinds__", None) is not None:
         return ()  # not a module-level model, or already specialised
-    plan = _PLANS.get(module.__name__)
+    memo = (module.__name__, model)  # a reloaded module's model is another object: read again
+    plan = _PLANS.get(memo)
     if plan is None:
         try:
             text = inspect.getsource(module)
         except (OSError, TypeError):
             text = ""
-        plan = _plan(text.splitlines())
+        plan = _plan(text.splitlines()) if _is_running(module, text) else ()
         if not any(segment[0] != "text" for segment in plan):
             plan = ()
-        _PLANS[module.__name__] = plan
+        _PLANS[memo] = plan
     return plan
+
+
+def _is_running(module: ModuleType, text: str) -> bool:
+    """Whether ``text`` (the module's file now) is the code ``module`` runs: each function it
+    defines at module level compiles to the code object (bytecode, constants, names, line
+    numbers) of the module's function of that name (a jitted one's ``py_func``). A file
+    edited but not reloaded is not: specialising it would run the new code in batches and the
+    old one everywhere else, so the generic model runs."""
+    try:  # dont_inherit: the flags of the module's own future imports, not this module's
+        code = compile(text, getattr(module, "__file__", None) or "<module>", "exec", dont_inherit=True)
+    except (SyntaxError, ValueError):
+        return False
+    defined = [c for c in code.co_consts if hasattr(c, "co_code") and c.co_name != "<lambda>"]
+    for const in defined:
+        live = getattr(vars(module).get(const.co_name), "py_func", vars(module).get(const.co_name))
+        live_code = getattr(live, "__code__", None)
+        if live_code is not None and live_code != const:  # bytecode, constants, names, lines
+            return False
+    return bool(defined)
 
 
 def kind_lines(model: Any) -> tuple[tuple[str, str], ...]:
