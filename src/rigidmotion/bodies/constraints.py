@@ -67,7 +67,12 @@ class LaunchRail:
                 f"friction={self.friction!r})")  # fmt: skip
 
     def acceleration(self, ax: float, ay: float, az: float, s: Any) -> tuple[float, float, float]:
-        """The guided acceleration for the free acceleration ``a`` at flat state ``s`` (global)."""
+        """The guided acceleration for the free acceleration ``a`` at flat state ``s`` (global).
+
+        Only ``s[0:6]``, position and velocity, may be read: the rest of ``s`` is the array
+        being integrated, the physical state (quaternion, rates) or the attitude chart's
+        (``theta``, rates), depending on the body's path (``FusedRates.rates``).
+        """
         ux, uy, uz = self.direction
         ox, oy, oz = self.origin
         speed = s[3] * ux + s[4] * uy + s[5] * uz
