@@ -64,7 +64,11 @@ def test_classical_methods_equal_the_core_engine(method):
     integrator = integratorFactory(method)
     assert isinstance(integrator, ClassicalIntegrator) and integrator.method == method
     result = integrator(1.0, 0.0, decay, 0.1)
-    core = Integrator(lambda t, y: -y, 0.0, [1.0], method=method, adaptive=False).step(0.1)
+    # The layer's fixed steps run on the core's float path (float_fun), which sums the stages of
+    # equal weight first: bit-equal to the core on that path (the NumPy stepper's order differs
+    # by rounding).
+    core = Integrator(lambda t, y: -y, 0.0, [1.0], method=method, adaptive=False,
+                      float_fun=lambda t, y: (-y[0],)).step(0.1)  # fmt: skip
     assert isinstance(result, IntegrationResult)
     assert result.newValue == core.y[0] and result.dt == 0.1
     assert result.timeStepAdaptationFactor == 1.0 and result.errorMagEstimate == 0.0
