@@ -8,9 +8,8 @@ errors.
 Rounding bound used below (one step from the same state, the right-hand side evaluated
 by the same float code on both paths): a stage argument or the new state is a sum of at
 most ``m = s + 1`` terms ``y, (h c_j) k_j``; each path rounds at most ``m`` products and
-``m - 1`` additions, every term through at most ``m`` roundings (the float path adds the
-stages of equal weight before their product, NumPy's dot product may sum in another
-order, or fuse), so each is
+``m - 1`` additions, every term through at most ``m`` roundings (NumPy's dot product may
+sum in another order, or fuse), so each is
 within ``m eps`` of the exact sum, relative to ``S = |y| + sum_j |h c_j| |k_j|``
 (Higham, *Accuracy and Stability of Numerical Algorithms*, Sect. 3.1: ``gamma_m`` with
 ``u = eps/2``), and the two paths within ``2 m eps S``. A difference in a stage argument

@@ -13,12 +13,13 @@ method without an error estimate when it is given the right-hand side on floats
 
 The arithmetic is the generic stepper's (:class:`~rigidmotion.integrate.stepper.RKStepper`):
 stage arguments ``y + sum_j (h a_ij) k_j`` and ``y_new = y + sum_j (h b_j) k_j``
-with the same factors ``h a_ij``, summed left to right, the stages of equal weight
-added before their product (``y + (h/6) (k1 + k4) + (h/3) (k2 + k3)`` for RK4: six
-operations a component instead of eight), where NumPy's dot product may sum in
-another order or fuse a multiply and an add. Every term still passes through at
-most ``s + 1`` roundings, so the two agree to rounding
-(``tests/integrate/test_unrolled.py`` derives the bound).
+with the same products, summed left to right, as the compiled engine's stage sum
+(:func:`~rigidmotion.compiled._template.combine_rows`), where NumPy's dot product may
+sum in another order or fuse a multiply and an add; so the two agree to rounding
+(``tests/integrate/test_unrolled.py`` derives the bound). Stages of equal weight are
+not added before their product (``(h/6) (k1 + k4)`` for RK4 would save two operations
+a component): that is another rounding than the compiled engine's, whose trajectories
+then part from this path's beyond the published data's resolution (F-16 case 13.4).
 
 >>> from rigidmotion.integrate import get_tableau
 >>> step = float_step(get_tableau("RK4"), 1)
@@ -81,17 +82,8 @@ def float_step_source(tableau: ButcherTableau, n: int) -> str:
         return products[value]
 
     def combination(row: list[float]) -> list[str]:  # y + sum_j (h row_j) k_j, component by component
-        groups: dict[float, list[int]] = {}  # the stages of each distinct non-zero weight, in order
-        for j, weight in enumerate(row):
-            if weight != 0.0:
-                groups.setdefault(weight, []).append(j)
-        terms = [(times_h(weight), stages) for weight, stages in groups.items()]
-
-        def term(p: str, stages: list[int], i: int) -> str:
-            ks = " + ".join(f"k{j}_{i}" for j in stages)
-            return f" + {p} * ({ks})" if len(stages) > 1 else f" + {p} * {ks}"
-
-        return [f"y{i}" + "".join(term(p, stages, i) for p, stages in terms) for i in range(n)]
+        terms = [(times_h(weight), j) for j, weight in enumerate(row) if weight != 0.0]
+        return [f"y{i}" + "".join(f" + {p} * k{j}_{i}" for p, j in terms) for i in range(n)]
 
     lines.append(f"    r0 = fun(t, ({_names('y', n)})) if f is None else f")
     lines.append(f"    {_names('k0_', n)} = r0")
