@@ -104,6 +104,7 @@ def test_loading_a_batch_engine_before_a_fork_starts_no_thread_and_the_fork_inhe
         import numba, numpy as np
         from rigidmotion.compiled import StandardModel, make_engine, simulate_batch, standard_model
         from rigidmotion.compiled.batch import engine_of_batch
+        from rigidmotion.compiled.kinds import specialised
         from rigidmotion.montecarlo.executors import ProcessExecutor
 
         states = np.array([[0.0, 0.0, 1.0, 30.0, 0.0, 20.0 + k] for k in range(3)])
@@ -121,8 +122,10 @@ def test_loading_a_batch_engine_before_a_fork_starts_no_thread_and_the_fork_inhe
         assert ProcessExecutor(2).inherits(), "the executor would not fork from this process"
 
         def child(queue):
-            # The module is the parent's (memoized), and the batch runs in the child.
-            queue.put((make_engine(standard_model, False, needs=engine_features, progress=False) is engine,
+            # The module is the parent's (memoized), and the batch runs in the child. A batch
+            # runs the model specialised to its bodies' kinds (rigidmotion.compiled.kinds).
+            model = specialised(standard_model, p, False)
+            queue.put((make_engine(model, False, needs=engine_features, progress=False) is engine,
                        simulate_batch(standard_model, states, p, 4.0, **options).rows.tolist()))
 
         from rigidmotion.compiled import Features
