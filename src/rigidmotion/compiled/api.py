@@ -42,6 +42,18 @@ def engine_for(model: Any, six_dof: bool, probes: Any = None, progress: bool = T
     return make_engine(model, bool(six_dof), probes, progress=progress)
 
 
+def bound_arguments(function: Any, caller: str, *args: Any, **options: Any) -> dict[str, Any]:
+    """``function``'s arguments (name -> value, its defaults filled in) for a call with ``args`` and
+    ``options``: what ``caller``, which takes ``function``'s arguments, runs on (an
+    :class:`~rigidmotion.errors.InvalidTypeError` naming both for arguments it does not take)."""
+    try:
+        bound = inspect.signature(function).bind(*args, **options)
+    except TypeError as exc:
+        raise InvalidTypeError(f"{caller} takes the arguments of {function.__name__}: {exc}") from None
+    bound.apply_defaults()
+    return dict(bound.arguments)
+
+
 def engine_of_run(model: Any, state: Any, params: Any, t_end: float, **options: Any) -> Any:
     """The engine module that ``simulate_compiled(model, state, params, t_end, **options)`` runs on,
     loaded (and compiled, on the first run ever) without running it.
@@ -49,12 +61,7 @@ def engine_of_run(model: Any, state: Any, params: Any, t_end: float, **options: 
     It has the features that run needs (see :class:`~rigidmotion.compiled.Features`),
     and later runs in this process that need no more use it too.
     """
-    try:  # simulate_compiled's own defaults and argument names
-        bound = inspect.signature(simulate_compiled).bind(model, state, params, t_end, **options)
-    except TypeError as exc:
-        raise InvalidTypeError(f"engine_of_run takes the arguments of simulate_compiled: {exc}") from None
-    bound.apply_defaults()
-    arguments = dict(bound.arguments)
+    arguments = bound_arguments(simulate_compiled, "engine_of_run", model, state, params, t_end, **options)
     model, state, probes, progress = (arguments.pop(k) for k in ("model", "state", "probes", "progress"))
     _parameters(arguments.pop("params"))
     checked = prepare(state, arguments.pop("t_end"), **arguments)

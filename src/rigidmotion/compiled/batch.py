@@ -24,7 +24,6 @@ it alone through :func:`~rigidmotion.compiled.simulate_compiled`:
 
 from __future__ import annotations
 
-import inspect
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -35,7 +34,7 @@ import numpy as np
 from ..errors import InvalidTypeError, InvalidValueError
 from ._loop import Features
 from ._options import RunOptions, prepare
-from .api import CompiledResult, raise_failure, result_of
+from .api import CompiledResult, bound_arguments, raise_failure, result_of
 from .engine import STATUS, make_engine
 from .kinds import specialised
 
@@ -238,12 +237,7 @@ def engine_of_batch(model: Any, states: Any, params: Any, t_end: float, *, start
     >>> bool(engine.integrate_lanes.signatures)  # a fixed-step batch's entry point is loaded
     True
     """
-    try:  # simulate_batch's own defaults and argument names
-        bound = inspect.signature(simulate_batch).bind(model, states, params, t_end, **options)
-    except TypeError as exc:
-        raise InvalidTypeError(f"engine_of_batch takes the arguments of simulate_batch: {exc}") from None
-    bound.apply_defaults()
-    arguments = dict(bound.arguments)
+    arguments = bound_arguments(simulate_batch, "engine_of_batch", model, states, params, t_end, **options)
     names = ("model", "states", "params", "probes", "progress")
     model, states, params, probes, progress = (arguments.pop(k) for k in names)
     checked = prepare(states, arguments.pop("t_end"), **arguments, batch=True)
