@@ -32,6 +32,7 @@ from ..states import RigidBodyState
 from ..vector import Vector, as_vector
 from ._base import callback_name, check_callback_result_finite
 from .constraints import LaunchRail
+from .inliner import inlined
 from .kernels import (
     angular_acceleration,
     chart_attitude,
@@ -355,6 +356,8 @@ class FusedRates:
     def __setstate__(self, state: tuple[Any, Any]) -> None:
         self.__init__(*state)
 
+    @inlined(chart_attitude, chart_rate, rotate, principal_angular_acceleration, holding_moment,
+             angular_acceleration)  # fmt: skip
     def rates(self, t: float, y: Any, state: Any = None) -> tuple[float, ...]:
         """The 12 rates of a 6-DoF body: dr/dt (3), dv/dt (3), the attitude's rate (3), dw/dt (3).
 

@@ -1,0 +1,334 @@
+"""Inline the calls of small kernels into a function, from their own source, once at import.
+
+A Python function call costs more than the arithmetic of a kernel such as
+:func:`~rigidmotion.bodies.kernels.rotate` (six products). :func:`inline_calls` writes a
+function's source again with every call of a given kernel replaced by the kernel's
+body, so a hot function keeps calling the kernels in its source (each formula is
+written once, in :mod:`~rigidmotion.bodies.kernels`, which numba compiles unchanged)
+while the function that runs makes no call to them.
+
+A call is inlined where it is a whole statement: ``target = kernel(...)``,
+``return kernel(...)`` or ``kernel(...)``, with one positional argument for each
+parameter (no keywords, no ``*args``, no defaults taken); any other call is left as it
+is. In the inlined body:
+
+- every local of the kernel (its parameters, and every name it assigns) gets a
+  name of its own, ``<kernel>_<n>_<name>``;
+- a parameter whose argument is a name or a constant is that name or constant
+  (the kernel never assigns it); any other argument is evaluated once, in argument
+  order, into the parameter's local before the body, as a call would;
+- a global of the kernel's module that is a number (a threshold such as
+  ``_SERIES_ANGLE2``) is written as its value (``repr`` of a float reads back to the
+  same float); any other (``math``, another kernel) is bound to the function as a
+  closure variable ``_inline_<name>``;
+- an ``if`` with a ``return`` in a branch gets the statements after it copied into
+  each branch (tail duplication), so every ``return`` ends its path; it then becomes
+  the assignment of the call's target (or the caller's ``return``).
+
+So the inlined function evaluates the same floating-point operations on the same
+operands in the same order as the original: its results are the same to the bit.
+Kernels called by a kernel are inlined in turn if they are in the set.
+
+The generated source is registered with :mod:`linecache` (tracebacks show it) and
+kept as the function's ``__inlined_source__``; ``__wrapped__`` is the original.
+Without the source (a build without ``.py`` files) the original function is used
+unchanged: the same results, only slower.
+
+>>> def norm2(x, y):
+...     return x * x + y * y
+>>> def length(x, y):
+...     s = norm2(x, y)
+...     return s ** 0.5
+>>> fast = inline_calls(length, [norm2])  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import ast
+import builtins
+import copy
+import functools
+import inspect
+import itertools
+import linecache
+import textwrap
+from collections.abc import Callable, Iterable
+from typing import Any
+
+from ..errors import InvalidValueError
+
+__all__ = ["inline_calls", "inlined", "inlined_source"]
+
+_counter = itertools.count()
+
+
+def inlined(*kernels: Callable[..., Any]) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    """Decorator: :func:`inline_calls` of the decorated function with ``kernels``."""
+
+    def decorate(function: Callable[..., Any]) -> Callable[..., Any]:
+        return inline_calls(function, kernels)
+
+    return decorate
+
+
+def inline_calls(function: Callable[..., Any], kernels: Iterable[Callable[..., Any]]) -> Callable[..., Any]:
+    """``function`` with every statement-level call of one of ``kernels`` replaced by its body.
+
+    Raises InvalidValueError if ``function`` or a kernel is of a form the inliner does not
+    take (a closure, a kernel with ``*args``, a ``return`` inside a loop, a path without
+    ``return``): a mistake in the library's source, reported at import.
+    """
+    try:
+        source = textwrap.dedent(inspect.getsource(function))
+    except (OSError, TypeError):
+        return function  # no source to work from: the original, with the same results
+    inliner = _Inliner(function, tuple(kernels))
+    text = inliner.generate(source)
+    filename = f"<inlined {function.__module__}.{function.__qualname__}-{next(_counter)}>"
+    linecache.cache[filename] = (len(text), None, text.splitlines(True), filename)
+    namespace: dict[str, Any] = {}
+    exec(compile(text, filename, "exec", dont_inherit=True), function.__globals__, namespace)
+    result = namespace["_make_inlined"](*inliner.free.values())
+    result.__defaults__ = function.__defaults__
+    result.__kwdefaults__ = function.__kwdefaults__
+    functools.update_wrapper(result, function)
+    result.__inlined_source__ = text
+    return result
+
+
+def inlined_source(function: Callable[..., Any]) -> str | None:
+    """The source :func:`inline_calls` generated for ``function``, or None if it is not inlined."""
+    return getattr(function, "__inlined_source__", None)
+
+
+def _stored_names(nodes: list[ast.stmt]) -> set[str]:
+    return {
+        node.id for stmt in nodes for node in ast.walk(stmt) if isinstance(node, ast.Name)
+        and isinstance(node.ctx, ast.Store)
+    }  # fmt: skip
+
+
+def _has_return(node: ast.AST) -> bool:
+    return any(isinstance(child, ast.Return) for child in ast.walk(node))
+
+
+def _function_node(function: Callable[..., Any], source: str) -> ast.FunctionDef:
+    tree = ast.parse(source)
+    node = tree.body[0] if len(tree.body) == 1 else None
+    if not isinstance(node, ast.FunctionDef):
+        raise InvalidValueError(f"cannot inline into {function!r}: its source is not one function definition")
+    return node
+
+
+class _Inliner:
+    """One generation: the caller, the kernels by identity and the closure variables bound."""
+
+    def __init__(self, function: Callable[..., Any], kernels: tuple[Callable[..., Any], ...]) -> None:
+        if function.__code__.co_freevars:
+            raise InvalidValueError(
+                f"cannot inline into {function.__qualname__}: it has free variables "
+                f"{function.__code__.co_freevars} (a closure, or super())"
+            )
+        self.function = function
+        self.kernels = {id(kernel): kernel for kernel in kernels}
+        self.free: dict[str, Any] = {}  # closure variable name -> object
+        self.uses = itertools.count(1)
+        self.parsed: dict[int, ast.FunctionDef] = {}
+
+    # -- the caller ---------------------------------------------------------------------------
+    def generate(self, source: str) -> str:
+        node = _function_node(self.function, source)
+        node.decorator_list = []
+        node.returns = None  # annotations are the original's (copied by update_wrapper)
+        for arg in (*node.args.posonlyargs, *node.args.args, *node.args.kwonlyargs):
+            arg.annotation = None
+        for arg in (node.args.vararg, node.args.kwarg):
+            if arg is not None:
+                arg.annotation = None
+        params = {arg.arg for arg in ast.walk(node.args) if isinstance(arg, ast.arg)}
+        caller_locals = params | _stored_names(node.body)
+        globals_ = self.function.__globals__
+
+        def resolve(name: str) -> Any:
+            if name in caller_locals:
+                return None
+            return globals_.get(name, getattr(builtins, name, None))
+
+        node.body = self.expand(node.body, resolve)
+        factory = ast.FunctionDef(
+            name="_make_inlined",
+            args=ast.arguments(
+                posonlyargs=[],
+                args=[ast.arg(arg=name) for name in self.free],
+                kwonlyargs=[],
+                kw_defaults=[],
+                defaults=[],
+            ),
+            body=[node, ast.Return(value=ast.Name(id=node.name, ctx=ast.Load()))],
+            decorator_list=[],
+        )
+        module = ast.fix_missing_locations(ast.Module(body=[factory], type_ignores=[]))
+        return ast.unparse(module) + "\n"
+
+    # -- statements ---------------------------------------------------------------------------
+    def expand(self, body: list[ast.stmt], resolve: Callable[[str], Any]) -> list[ast.stmt]:
+        """``body`` with every statement-level kernel call inlined (recursively in blocks)."""
+        out: list[ast.stmt] = []
+        for stmt in body:
+            call, sink = self._site(stmt, resolve)
+            if call is not None:
+                out.extend(self.inline(self.kernels[id(resolve(call.func.id))], call, sink))
+                continue
+            for field in ("body", "orelse", "finalbody"):
+                block = getattr(stmt, field, None)
+                if isinstance(block, list) and block and isinstance(block[0], ast.stmt):
+                    setattr(stmt, field, self.expand(block, resolve))
+            for handler in getattr(stmt, "handlers", ()):
+                handler.body = self.expand(handler.body, resolve)
+            out.append(stmt)
+        return out
+
+    def _site(self, stmt: ast.stmt, resolve: Callable[[str], Any]) -> tuple[Any, Any]:
+        """``(call, sink)`` if ``stmt`` is an inlinable kernel call, else ``(None, None)``."""
+        if isinstance(stmt, ast.Assign) and len(stmt.targets) == 1:
+            target = stmt.targets[0]
+
+            def sink(value: ast.expr) -> ast.stmt:
+                return ast.Assign(targets=[copy.deepcopy(target)], value=value)
+
+        elif isinstance(stmt, ast.Return):
+
+            def sink(value: ast.expr) -> ast.stmt:
+                return ast.Return(value=value)
+
+        elif isinstance(stmt, ast.Expr):
+
+            def sink(value: ast.expr) -> ast.stmt:
+                return ast.Expr(value=value)
+
+        else:
+            return None, None
+        call = stmt.value
+        if not (isinstance(call, ast.Call) and isinstance(call.func, ast.Name)):
+            return None, None
+        kernel = resolve(call.func.id)
+        if id(kernel) not in self.kernels or any(isinstance(a, ast.Starred) for a in call.args):
+            return None, None
+        if call.keywords or len(call.args) != kernel.__code__.co_argcount:  # left as a call (as it fails)
+            return None, None
+        return call, sink
+
+    # -- one call -----------------------------------------------------------------------------
+    def _kernel_node(self, kernel: Callable[..., Any]) -> ast.FunctionDef:
+        if id(kernel) not in self.parsed:
+            node = _function_node(kernel, textwrap.dedent(inspect.getsource(kernel)))
+            args = node.args
+            if args.vararg or args.kwarg or args.posonlyargs or args.kwonlyargs or args.defaults:
+                raise InvalidValueError(
+                    f"cannot inline {kernel.__qualname__}: positional parameters only, no defaults"
+                )
+            self.parsed[id(kernel)] = node
+        return copy.deepcopy(self.parsed[id(kernel)])
+
+    def inline(self, kernel: Callable[..., Any], call: ast.Call, sink: Any) -> list[ast.stmt]:
+        """The statements replacing ``call`` (a call of ``kernel``), ending in ``sink`` of its result."""
+        node = self._kernel_node(kernel)
+        prefix = f"{kernel.__name__}_{next(self.uses)}_"
+        params = [arg.arg for arg in node.args.args]
+        body = node.body
+        if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
+            body = body[1:]  # the docstring
+        stored = _stored_names(body)
+        arguments = dict(zip(params, call.args, strict=True))  # (_site: the same count, positional)
+        before: list[ast.stmt] = []
+        substitute: dict[str, ast.expr] = {}
+        for name in params:  # in the order of the parameters: that of evaluation for positional calls
+            value = arguments[name]
+            if isinstance(value, ast.Constant) or (isinstance(value, ast.Name) and name not in stored):
+                substitute[name] = value
+            else:
+                before.append(ast.Assign(targets=[ast.Name(id=prefix + name, ctx=ast.Store())], value=value))
+        local = set(params) | stored
+        body = [_Rename(self, kernel, prefix, local, substitute).visit(stmt) for stmt in body]
+        free = self.free
+        body = self.expand(body, lambda name: free.get(name))  # kernels calling kernels
+        body = _tail(body, kernel)
+        return before + [_Returns(sink).visit(stmt) for stmt in body]
+
+    def bind_free(self, kernel: Callable[..., Any], name: str) -> ast.expr:
+        """A kernel's global ``name``: its value if a number, else a closure variable bound to it."""
+        globals_ = kernel.__globals__
+        if name in globals_:
+            value = globals_[name]
+        elif hasattr(builtins, name):
+            value = getattr(builtins, name)
+        else:
+            raise InvalidValueError(f"cannot inline {kernel.__qualname__}: global {name!r} is not defined")
+        if type(value) in (float, int):
+            return ast.Constant(value=value)
+        closure = f"_inline_{name}"
+        if closure in self.free and self.free[closure] is not value:
+            raise InvalidValueError(
+                f"cannot inline {kernel.__qualname__}: two kernels' globals named {name!r} differ"
+            )
+        self.free[closure] = value
+        return ast.Name(id=closure, ctx=ast.Load())
+
+
+class _Rename(ast.NodeTransformer):
+    """A kernel body's names: locals renamed, parameters substituted, globals bound."""
+
+    def __init__(self, inliner: _Inliner, kernel: Any, prefix: str, local: set[str],
+                 substitute: dict[str, ast.expr]) -> None:  # fmt: skip
+        self.inliner, self.kernel, self.prefix = inliner, kernel, prefix
+        self.local, self.substitute = local, substitute
+
+    def visit_Name(self, node: ast.Name) -> ast.expr:
+        if node.id in self.substitute:
+            return copy.deepcopy(self.substitute[node.id])
+        if node.id in self.local:
+            return ast.Name(id=self.prefix + node.id, ctx=node.ctx)
+        return self.inliner.bind_free(self.kernel, node.id)
+
+    def generic_visit(self, node: ast.AST) -> ast.AST:
+        if isinstance(
+            node,
+            ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda | ast.ClassDef | ast.Global | ast.Nonlocal,
+        ):
+            raise InvalidValueError(
+                f"cannot inline {self.kernel.__qualname__}: it defines a scope or declares a global"
+            )
+        return super().generic_visit(node)
+
+
+class _Returns(ast.NodeTransformer):
+    """Each ``return value`` (all in tail position, see :func:`_tail`) made the call site's sink."""
+
+    def __init__(self, sink: Callable[[ast.expr], ast.stmt]) -> None:
+        self.sink = sink
+
+    def visit_Return(self, node: ast.Return) -> ast.stmt:
+        return self.sink(node.value if node.value is not None else ast.Constant(value=None))
+
+
+def _tail(body: list[ast.stmt], kernel: Any) -> list[ast.stmt]:
+    """``body`` with every ``return`` ending its path: the statements after an ``if`` holding a
+    ``return`` copied into both branches, dead code after a ``return`` dropped. Raises
+    InvalidValueError for a path that ends without ``return`` or a ``return`` in a loop."""
+    out: list[ast.stmt] = []
+    for i, stmt in enumerate(body):
+        if isinstance(stmt, ast.Return):
+            out.append(stmt)
+            return out
+        if isinstance(stmt, ast.If) and _has_return(stmt):
+            rest = body[i + 1 :]
+            stmt.body = _tail(stmt.body + copy.deepcopy(rest), kernel)
+            stmt.orelse = _tail(stmt.orelse + copy.deepcopy(rest), kernel)
+            out.append(stmt)
+            return out
+        if _has_return(stmt):
+            raise InvalidValueError(
+                f"cannot inline {kernel.__qualname__}: a return inside a {type(stmt).__name__}"
+            )
+        out.append(stmt)
+    raise InvalidValueError(f"cannot inline {kernel.__qualname__}: a path of it ends without return")
