@@ -32,7 +32,8 @@ from ..states import (
 from ..vector import Vector
 from ._base import _Body, callback_name, check_callback_result_finite
 from .equations import SixDoFEquations, ThreeDoFEquations
-from .kernels import chart_rate
+from .inliner import inlined
+from .kernels import chart_attitude, chart_rate
 from .layout import (
     CHART_SIZE_SIX_DOF,
     GROUPS_SIX_DOF,
@@ -170,8 +171,10 @@ class _ChartBody(_Body):
         return out
 
     # ------------------------------------------------------------------ chart re-centring
+    @inlined(begin_step, chart_attitude)
     def _recentre(self, y: np.ndarray, f: np.ndarray, f_valid: bool) -> bool:
-        """The Integrator's ``begin_step`` hook: re-centre the chart in place (see ``layout.begin_step``)."""
+        """The Integrator's ``begin_step`` hook: re-centre the chart in place (see ``layout.begin_step``;
+        inlined with its kernel, once a step)."""
         return begin_step(y, self._q0, f, f_valid)
 
     def dense_output(self) -> Any:

@@ -307,9 +307,11 @@ class FusedRates:
     :func:`~.kernels.principal_axes`). The same operations on the same floats as
     evaluating every term per call, so the results are the same to the bit. The force
     callback's result is checked inline (what :meth:`SixDoFEquations.force_moment`
-    checks, with its messages): a ForceMomentSystem whose 9 values sum to a finite
-    number (a sum is non-finite iff an entry is, or the entries overflow; both are
-    reported).
+    checks, with its messages): a ForceMomentSystem whose force and moment, and its
+    location unless it is the CG (then finite), sum to a finite number (a sum is
+    non-finite iff an entry is, or the entries overflow; both are reported). The kernels
+    are inlined into :meth:`rates` from their own source (:mod:`~.inliner`): no call
+    of them is made, and the results are those of the calls to the bit.
 
     Parameters
     ----------
@@ -394,15 +396,16 @@ class FusedRates:
         if type(fms) is not ForceMomentSystem and not isinstance(fms, ForceMomentSystem):
             raise self.not_a_system(fms)
         (fx, fy, fz), (lx, ly, lz), (mx, my, mz) = fms
-        total = fx + fy + fz + lx + ly + lz + mx + my + mz
-        if total - total != 0.0:  # inf or nan
-            check_callback_result_finite((*fms[0], *fms[1], *fms[2]), self.forces, t, "force-moment system")
-        if (lx, ly, lz) != cg:  # (finite: checked) the force acts off the CG: move it there
-            cx, cy, cz = cg
+        total = fx + fy + fz + mx + my + mz
+        cx, cy, cz = cg
+        if lx != cx or ly != cy or lz != cz:  # the force acts off the CG (or at a non-finite location)
+            total += lx + ly + lz  # a location equal to the (finite) CG is finite
             ax, ay, az = lx - cx, ly - cy, lz - cz
             mx += ay * fz - az * fy
             my += az * fx - ax * fz
             mz += ax * fy - ay * fx
+        if total - total != 0.0:  # inf or nan (nothing computed above is used before this check)
+            check_callback_result_finite((*fms[0], *fms[1], *fms[2]), self.forces, t, "force-moment system")
         gravity_at = self.gravity_at
         gx, gy, gz = self.g_constant if gravity_at is None else gravity_at(t, rx, ry, rz)
         ax, ay, az = rotate(qw, qx, qy, qz, fx, fy, fz)
