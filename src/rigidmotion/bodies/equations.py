@@ -392,7 +392,8 @@ class FusedRates:
         else:
             mass, cg, j, j_inv, j_dot = self.mass_properties(t, state)
             inv_m = 1.0 / mass
-        fms = self.forces(t, state)
+        forces = self.forces  # a slot holding a function: called from a local (no method lookup)
+        fms = forces(t, state)
         if type(fms) is not ForceMomentSystem and not isinstance(fms, ForceMomentSystem):
             raise self.not_a_system(fms)
         (fx, fy, fz), (lx, ly, lz), (mx, my, mz) = fms

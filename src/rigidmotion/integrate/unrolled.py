@@ -237,7 +237,8 @@ class FloatPath:
             y = floats.y = buf[0].tolist()
             floats.f = buf[1].tolist() if self._f_valid else None
         f = floats.f
-        if self._begin is not None and self._begin(y, floats.scratch if f is None else f, f is not None):
+        begin = self._begin  # slots holding functions are called from locals (no method lookup)
+        if begin is not None and begin(y, floats.scratch if f is None else f, f is not None):
             floats.last = self._last = None
         if self._n_accepted >= self._max_steps:
             raise _limits.max_steps_error(self, h)
@@ -251,7 +252,8 @@ class FloatPath:
             self._settle()
             raise _limits.step_failure(self, Status.STALLED, t, h, h, math.nan, self._which, None)
         try:
-            y_new, stages, total = floats.step(floats.fun, t, h, y, f)
+            step = floats.step
+            y_new, stages, total = step(floats.fun, t, h, y, f)
         except (TypeError, ValueError) as exc:
             error = floats.return_error(exc, t, h)
             if error is not None:
