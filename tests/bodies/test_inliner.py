@@ -86,6 +86,22 @@ def calls_no_return(x):
     return y
 
 
+def countdown(n):
+    if n <= 0.0:
+        return 0.0
+    m = countdown(n - 1.0)  # recursive: the inner call is left as a call
+    return m + 1.0
+
+
+def calls_countdown(n):
+    return countdown(n)
+
+
+def clashing(x):
+    square_plus_1_a = x  # the name the inliner would give square_plus's local
+    return square_plus(square_plus_1_a, 1.0)
+
+
 KERNELS = [clamp_sign, square_plus, nested, uses_kernel_in_test]
 
 
@@ -144,6 +160,14 @@ def test_inliner_refuses_what_it_cannot_inline():
 
     with pytest.raises(InvalidValueError, match="free variables"):
         inline_calls(closure, KERNELS)
+    with pytest.raises(InvalidValueError, match=r"the caller has names \['square_plus_1_a'\]"):
+        inline_calls(clashing, KERNELS)
+
+
+def test_a_recursive_kernel_is_inlined_once_and_calls_itself():
+    fast = inline_calls(calls_countdown, [countdown])
+    assert calls_of(inlined_source(fast), {"_inline_countdown"}) == ["_inline_countdown"]
+    assert [fast(float(n)) for n in range(4)] == [0.0, 1.0, 2.0, 3.0]
 
 
 def test_without_source_the_original_is_used():

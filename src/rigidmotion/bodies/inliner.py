@@ -34,12 +34,10 @@ kept as the function's ``__inlined_source__``; ``__wrapped__`` is the original.
 Without the source (a build without ``.py`` files) the original function is used
 unchanged: the same results, only slower.
 
->>> def norm2(x, y):
-...     return x * x + y * y
->>> def length(x, y):
-...     s = norm2(x, y)
-...     return s ** 0.5
->>> fast = inline_calls(length, [norm2])  # doctest: +SKIP
+>>> from rigidmotion.bodies.equations import FusedRates
+>>> source = inlined_source(FusedRates.rates)  # the kernels' bodies written in, renamed
+>>> "rotate(" in source, "rotate_3_cx = qy * fz - qz * fy" in source
+(False, True)
 """
 
 from __future__ import annotations
@@ -134,6 +132,8 @@ class _Inliner:
         self.free: dict[str, Any] = {}  # closure variable name -> object
         self.uses = itertools.count(1)
         self.parsed: dict[int, ast.FunctionDef] = {}
+        self.active: list[int] = []  # the kernels being inlined (a recursive call is left as a call)
+        self.taken: set[str] = set()  # the caller's names, which no generated name may take
 
     # -- the caller ---------------------------------------------------------------------------
     def generate(self, source: str) -> str:
@@ -146,6 +146,7 @@ class _Inliner:
             if arg is not None:
                 arg.annotation = None
         params = {arg.arg for arg in ast.walk(node.args) if isinstance(arg, ast.arg)}
+        self.taken = params | {name.id for name in ast.walk(node) if isinstance(name, ast.Name)}
         caller_locals = params | _stored_names(node.body)
         globals_ = self.function.__globals__
 
@@ -212,7 +213,9 @@ class _Inliner:
         if not (isinstance(call, ast.Call) and isinstance(call.func, ast.Name)):
             return None, None
         kernel = resolve(call.func.id)
-        if id(kernel) not in self.kernels or any(isinstance(a, ast.Starred) for a in call.args):
+        if id(kernel) not in self.kernels or id(kernel) in self.active:
+            return None, None
+        if any(isinstance(a, ast.Starred) for a in call.args):
             return None, None
         if call.keywords or len(call.args) != kernel.__code__.co_argcount:  # left as a call (as it fails)
             return None, None
@@ -249,9 +252,14 @@ class _Inliner:
             else:
                 before.append(ast.Assign(targets=[ast.Name(id=prefix + name, ctx=ast.Store())], value=value))
         local = set(params) | stored
+        clash = sorted(prefix + name for name in local if prefix + name in self.taken)
+        if clash:
+            raise InvalidValueError(f"cannot inline {kernel.__qualname__}: the caller has names {clash}")
         body = [_Rename(self, kernel, prefix, local, substitute).visit(stmt) for stmt in body]
         free = self.free
+        self.active.append(id(kernel))
         body = self.expand(body, lambda name: free.get(name))  # kernels calling kernels
+        self.active.pop()
         body = _tail(body, kernel)
         return before + [_Returns(sink).visit(stmt) for stmt in body]
 
