@@ -263,3 +263,29 @@ def test_generated_fused_rates_equal_the_original_to_the_bit(case):
     s = (*y[0:6], *centre, *y[9:12])
     state = tuple.__new__(RigidBodyState, s)  # as the bodies build the callbacks' states
     assert same_bits(fused.rates(t, s, state), original(fused, t, s, state))  # the physical state (13)
+
+
+def spin_and_drag(t, state):
+    v, w = state.velocity, state.angular_velocity
+    return ForceMomentSystem(Vector(-0.1 * v.x, 2.0 - 0.2 * v.y, 30.0 - 0.3 * v.z), Vector(0.3, -0.1, 0.2),
+                             Vector(0.2 - 0.05 * w.x, -0.1 * w.y, 0.05 * math.sin(t)))  # fmt: skip
+
+
+@pytest.mark.parametrize("method", ["RK4", "RK45"])
+def test_a_body_steps_to_the_bit_as_with_the_original_functions(method, monkeypatch):
+    from rigidmotion import AngularVelocity, Quaternion, RigidBody
+    from rigidmotion.bodies.body import _ChartBody
+
+    tensor = ((2.0, 0.05, 0.0), (0.05, 2.5, -0.1), (0.0, -0.1, 3.0))
+
+    def run():  # rates fast enough (|w| h > 0.063) that the chart leaves its series range
+        start = RigidBodyState(Vector(0, 0, 10), Vector(20, 1, 5), Quaternion.from_euler(0.2, -0.4, 1.0),
+                               AngularVelocity(3.0, -8.0, 20.0))  # fmt: skip
+        inertia = Inertia(5.0, Vector(0.1, 0.0, -0.2), tensor)
+        body = RigidBody(start, spin_and_drag, inertia, method=method, gravity=Vector(0, 0, -9.81))
+        return [tuple(body.state) for _ in range(40) if body.step(0.01)]
+
+    inlined_run = run()
+    monkeypatch.setattr(FusedRates, "rates", FusedRates.rates.__wrapped__)
+    monkeypatch.setattr(_ChartBody, "_recentre", _ChartBody._recentre.__wrapped__)
+    assert same_bits(inlined_run, run())
