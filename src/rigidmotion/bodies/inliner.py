@@ -1,4 +1,4 @@
-"""Inline the calls of small kernels into a function, from their own source, once at import.
+"""Inline the calls of small kernels into a function, from their own source, once per process.
 
 A Python function call costs more than the arithmetic of a kernel such as
 :func:`~rigidmotion.bodies.kernels.rotate` (six products). :func:`inline_calls` writes a
@@ -44,7 +44,6 @@ from __future__ import annotations
 
 import ast
 import builtins
-import copy
 import functools
 import inspect
 import itertools
@@ -60,13 +59,36 @@ __all__ = ["inline_calls", "inlined", "inlined_source"]
 _counter = itertools.count()
 
 
-def inlined(*kernels: Callable[..., Any]) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
-    """Decorator: :func:`inline_calls` of the decorated function with ``kernels``."""
+def inlined(*kernels: Callable[..., Any]) -> Callable[[Callable[..., Any]], Any]:
+    """Decorator of a method: :func:`inline_calls` of it with ``kernels``, made at its first look-up.
 
-    def decorate(function: Callable[..., Any]) -> Callable[..., Any]:
-        return inline_calls(function, kernels)
+    Until then the class holds a descriptor; the first look-up (on the class or an
+    instance) generates the function (some 10-30 ms) and puts it in the class in its
+    place, so importing the module costs nothing and every later call is a plain method.
+    """
+
+    def decorate(function: Callable[..., Any]) -> _LazyInlined:
+        return _LazyInlined(function, kernels)
 
     return decorate
+
+
+class _LazyInlined:
+    """A class attribute that becomes ``inline_calls(function, kernels)`` when first looked up."""
+
+    def __init__(self, function: Callable[..., Any], kernels: tuple[Callable[..., Any], ...]) -> None:
+        self.function, self.kernels = function, kernels
+        self.owner: Any = None
+        self.name = function.__name__
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.owner, self.name = owner, name
+
+    def __get__(self, obj: Any, objtype: Any = None) -> Any:
+        generated = inline_calls(self.function, self.kernels)
+        if self.owner is not None:
+            setattr(self.owner, self.name, generated)  # (two threads may both generate: equal functions)
+        return generated.__get__(obj, objtype)
 
 
 def inline_calls(function: Callable[..., Any], kernels: Iterable[Callable[..., Any]]) -> Callable[..., Any]:
@@ -74,7 +96,7 @@ def inline_calls(function: Callable[..., Any], kernels: Iterable[Callable[..., A
 
     Raises InvalidValueError if ``function`` or a kernel is of a form the inliner does not
     take (a closure, a kernel with ``*args``, a ``return`` inside a loop, a path without
-    ``return``): a mistake in the library's source, reported at import.
+    ``return``): a mistake in the library's source.
     """
     try:
         source = textwrap.dedent(inspect.getsource(function))
@@ -97,6 +119,21 @@ def inline_calls(function: Callable[..., Any], kernels: Iterable[Callable[..., A
 def inlined_source(function: Callable[..., Any]) -> str | None:
     """The source :func:`inline_calls` generated for ``function``, or None if it is not inlined."""
     return getattr(function, "__inlined_source__", None)
+
+
+def _clone(node: Any) -> Any:
+    """A copy of an AST node, a list of them or a leaf value (``copy.deepcopy`` without its memo)."""
+    if isinstance(node, ast.AST):
+        copied = type(node)(
+            **{field: _clone(getattr(node, field)) for field in node._fields if hasattr(node, field)}
+        )
+        for attribute in node._attributes:
+            if hasattr(node, attribute):
+                setattr(copied, attribute, getattr(node, attribute))
+        return copied
+    if isinstance(node, list):
+        return [_clone(item) for item in node]
+    return node  # str, int, float, None, ...: immutable
 
 
 def _stored_names(nodes: list[ast.stmt]) -> set[str]:
@@ -131,7 +168,7 @@ class _Inliner:
         self.kernels = {id(kernel): kernel for kernel in kernels}
         self.free: dict[str, Any] = {}  # closure variable name -> object
         self.uses = itertools.count(1)
-        self.parsed: dict[int, ast.FunctionDef] = {}
+        self.parsed: dict[int, str] = {}  # kernel -> its source
         self.active: list[int] = []  # the kernels being inlined (a recursive call is left as a call)
         self.taken: set[str] = set()  # the caller's names, which no generated name may take
 
@@ -168,7 +205,9 @@ class _Inliner:
             body=[node, ast.Return(value=ast.Name(id=node.name, ctx=ast.Load()))],
             decorator_list=[],
         )
-        module = ast.fix_missing_locations(ast.Module(body=[factory], type_ignores=[]))
+        module = ast.fix_missing_locations(
+            ast.Module(body=[factory], type_ignores=[])
+        )  # unparse reads lineno
         return ast.unparse(module) + "\n"
 
     # -- statements ---------------------------------------------------------------------------
@@ -195,7 +234,7 @@ class _Inliner:
             target = stmt.targets[0]
 
             def sink(value: ast.expr) -> ast.stmt:
-                return ast.Assign(targets=[copy.deepcopy(target)], value=value)
+                return ast.Assign(targets=[_clone(target)], value=value)
 
         elif isinstance(stmt, ast.Return):
 
@@ -223,15 +262,16 @@ class _Inliner:
 
     # -- one call -----------------------------------------------------------------------------
     def _kernel_node(self, kernel: Callable[..., Any]) -> ast.FunctionDef:
+        """A fresh tree of ``kernel`` (parsed again from its source: cheaper than copying a tree)."""
         if id(kernel) not in self.parsed:
-            node = _function_node(kernel, textwrap.dedent(inspect.getsource(kernel)))
-            args = node.args
+            source = textwrap.dedent(inspect.getsource(kernel))
+            args = _function_node(kernel, source).args
             if args.vararg or args.kwarg or args.posonlyargs or args.kwonlyargs or args.defaults:
                 raise InvalidValueError(
                     f"cannot inline {kernel.__qualname__}: positional parameters only, no defaults"
                 )
-            self.parsed[id(kernel)] = node
-        return copy.deepcopy(self.parsed[id(kernel)])
+            self.parsed[id(kernel)] = source
+        return _function_node(kernel, self.parsed[id(kernel)])
 
     def inline(self, kernel: Callable[..., Any], call: ast.Call, sink: Any) -> list[ast.stmt]:
         """The statements replacing ``call`` (a call of ``kernel``), ending in ``sink`` of its result."""
@@ -293,7 +333,7 @@ class _Rename(ast.NodeTransformer):
 
     def visit_Name(self, node: ast.Name) -> ast.expr:
         if node.id in self.substitute:
-            return copy.deepcopy(self.substitute[node.id])
+            return _clone(self.substitute[node.id])
         if node.id in self.local:
             return ast.Name(id=self.prefix + node.id, ctx=node.ctx)
         return self.inliner.bind_free(self.kernel, node.id)
@@ -330,8 +370,8 @@ def _tail(body: list[ast.stmt], kernel: Any) -> list[ast.stmt]:
             return out
         if isinstance(stmt, ast.If) and _has_return(stmt):
             rest = body[i + 1 :]
-            stmt.body = _tail(stmt.body + copy.deepcopy(rest), kernel)
-            stmt.orelse = _tail(stmt.orelse + copy.deepcopy(rest), kernel)
+            stmt.body = _tail(stmt.body + _clone(rest), kernel)
+            stmt.orelse = _tail(stmt.orelse + _clone(rest), kernel)
             out.append(stmt)
             return out
         if _has_return(stmt):
