@@ -289,3 +289,20 @@ def test_a_body_steps_to_the_bit_as_with_the_original_functions(method, monkeypa
     monkeypatch.setattr(FusedRates, "rates", FusedRates.rates.__wrapped__)
     monkeypatch.setattr(_ChartBody, "_recentre", _ChartBody._recentre.__wrapped__)
     assert same_bits(inlined_run, run())
+
+
+def test_a_source_file_edited_since_import_is_not_used(tmp_path):
+    import importlib.util
+
+    path = tmp_path / "edited_kernels.py"
+    text = "def twice(x):\n    return 2.0 * x\n\n\ndef caller(x):\n    y = twice(x)\n    return y\n"
+    path.write_text(text)
+    spec = importlib.util.spec_from_file_location("edited_kernels", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    fresh = inline_calls(module.caller, [module.twice])
+    assert fresh is not module.caller and fresh(1.5) == 3.0  # the file is the running code: inlined
+    path.write_text(text.replace("return y\n", "return y + 0.0\n"))
+    assert inline_calls(module.caller, [module.twice]) is module.caller  # the caller's file changed
+    path.write_text(text.replace("2.0 * x", "30.0 * x"))  # the same bytecode, another constant
+    assert inline_calls(module.caller, [module.twice]) is module.caller  # the kernel's file changed

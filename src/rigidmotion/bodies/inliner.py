@@ -31,7 +31,8 @@ Kernels called by a kernel are inlined in turn if they are in the set.
 
 The generated source is registered with :mod:`linecache` (tracebacks show it) and
 kept as the function's ``__inlined_source__``; ``__wrapped__`` is the original.
-Without the source (a build without ``.py`` files) the original function is used
+Without the source of the running code (a build without ``.py`` files, or a file
+edited since it was imported: :func:`source_of`) the original function is used
 unchanged: the same results, only slower.
 
 >>> from rigidmotion.bodies.equations import FusedRates
@@ -54,7 +55,7 @@ from typing import Any
 
 from ..errors import InvalidValueError
 
-__all__ = ["inline_calls", "inlined", "inlined_source"]
+__all__ = ["inline_calls", "inlined", "inlined_source", "source_of"]
 
 _counter = itertools.count()
 
@@ -98,12 +99,14 @@ def inline_calls(function: Callable[..., Any], kernels: Iterable[Callable[..., A
     take (a closure, a kernel with ``*args``, a ``return`` inside a loop, a path without
     ``return``): a mistake in the library's source.
     """
-    try:
-        source = textwrap.dedent(inspect.getsource(function))
-    except (OSError, TypeError):
+    source = source_of(function)
+    if source is None:
         return function  # no source to work from: the original, with the same results
     inliner = _Inliner(function, tuple(kernels))
-    text = inliner.generate(source)
+    try:
+        text = inliner.generate(source)
+    except _StaleSourceError:
+        return function
     filename = f"<inlined {function.__module__}.{function.__qualname__}-{next(_counter)}>"
     linecache.cache[filename] = (len(text), None, text.splitlines(True), filename)
     namespace: dict[str, Any] = {}
@@ -114,6 +117,58 @@ def inline_calls(function: Callable[..., Any], kernels: Iterable[Callable[..., A
     functools.update_wrapper(result, function)
     result.__inlined_source__ = text
     return result
+
+
+def source_of(function: Callable[..., Any]) -> str | None:
+    """The source of ``function`` (dedented) if it is the source of the running code, else None.
+
+    None when there is no source file, or when the file has changed since the function
+    was compiled (an edited install): the file is compiled again and the function's
+    bytecode, constants and names compared with those of the function defined at its line.
+    """
+    try:
+        source = textwrap.dedent(inspect.getsource(function))  # (reads the file as it is now)
+        filename = inspect.getsourcefile(function)
+    except (OSError, TypeError):
+        return None
+    module = _compiled_file(filename, "".join(linecache.getlines(filename)))
+    code = function.__code__
+    found = None if module is None else _code_at(module, code.co_name, code.co_firstlineno)
+    return source if found is not None and _same_code(found, code) else None
+
+
+def _same_code(a: Any, b: Any) -> bool:
+    """Whether two code objects compute the same: bytecode, constants and names."""
+    return (a.co_code, a.co_consts, a.co_names, a.co_varnames) == (
+        b.co_code,
+        b.co_consts,
+        b.co_names,
+        b.co_varnames,
+    )
+
+
+@functools.lru_cache(maxsize=8)
+def _compiled_file(filename: str, text: str) -> Any:
+    try:
+        return compile(text, filename, "exec", dont_inherit=True)
+    except (SyntaxError, ValueError):
+        return None
+
+
+def _code_at(code: Any, name: str, line: int) -> Any:
+    """The code object named ``name`` defined at ``line`` in ``code`` (searched recursively), or None."""
+    for const in code.co_consts:
+        if hasattr(const, "co_code"):
+            if const.co_name == name and const.co_firstlineno == line:
+                return const
+            found = _code_at(const, name, line)
+            if found is not None:
+                return found
+    return None
+
+
+class _StaleSourceError(Exception):
+    """A kernel's source on disk is not that of the running kernel (see :func:`source_of`)."""
 
 
 def inlined_source(function: Callable[..., Any]) -> str | None:
@@ -264,7 +319,9 @@ class _Inliner:
     def _kernel_node(self, kernel: Callable[..., Any]) -> ast.FunctionDef:
         """A fresh tree of ``kernel`` (parsed again from its source: cheaper than copying a tree)."""
         if id(kernel) not in self.parsed:
-            source = textwrap.dedent(inspect.getsource(kernel))
+            source = source_of(kernel)
+            if source is None:  # then the original function is used (inline_calls)
+                raise _StaleSourceError(kernel.__qualname__)
             args = _function_node(kernel, source).args
             if args.vararg or args.kwarg or args.posonlyargs or args.kwonlyargs or args.defaults:
                 raise InvalidValueError(
