@@ -9,171 +9,55 @@ are described in the README and in ``docs/``.
 Vector(2.220446049250313e-16, 1.0, 0.0)
 """
 
-from importlib.metadata import PackageNotFoundError, version
+from ._lazy import lazy_exports
 
-from .bodies import BodyStep, RigidBody, RigidBody3DoF, StatefulRigidBody
-from .environment import (
-    CallableWind,
-    ConstantAtmosphere,
-    ConstantWind,
-    Environment,
-    J2Gravity,
-    LocalConditions,
-    PointMassGravity,
-    ProfileWind,
-    StandardAtmosphere1976,
-    TableAtmosphere,
-    UniformGravity,
-)
-from .errors import (
-    CallbackError,
-    EventError,
-    IntegrationError,
-    InvalidTypeError,
-    InvalidValueError,
-    MassPropertiesError,
-    NonFiniteError,
-    RigidMotionError,
-    ScenarioError,
-    StepSizeError,
-    TableauError,
-    TableError,
-    UnknownNameError,
-)
-from .forcemodels import (
-    BurningMassModel,
-    CompositeForces,
-    ConstantForce,
-    ConstantMoment,
-    DampingMoments,
-    Drag,
-    ForceModel,
-    InterpolatedMassModel,
-    MachCoefficient,
-    MassModel,
-    NormalForce,
-    Propellant,
-    Thrust,
-    ThrustCurve,
-)
-from .forces import ForceMomentSystem
-from .inertia import Inertia
-from .inertia_rate import InertiaRate
-from .integrate import (
-    ButcherTableau,
-    ConstantController,
-    IController,
-    Integrator,
-    MethodInfo,
-    PIController,
-    PIDController,
-    Solution,
-    StepResult,
-    get_tableau,
-    methods,
-    register_tableau,
-    solve,
-)
-from .interpolation import LinearNDTable, LinearTable, cubic_hermite
-from .quaternion import Quaternion
-from .scenario import Scenario, load_scenario, scenario_from_dict
-from .simulation import Trajectory
-from .simulation.events import Apogee, Condition, Event, GroundImpact
-from .simulation.runner import Simulation
-from .states import (
-    RigidBodyState,
-    RigidBodyState3DoF,
-    RigidBodyStateDerivative,
-    RigidBodyStateDerivative3DoF,
-    StateList,
-    interpolate_states,
-)
-from .vector import AngularVelocity, Vector
+#: Where each public name lives: imported on first access (PEP 562), so that importing
+#: ``rigidmotion`` or one of its modules costs only what is used (see :mod:`rigidmotion._lazy`).
+_EXPORTS = {
+    ".bodies": ("BodyStep", "RigidBody", "RigidBody3DoF", "StatefulRigidBody"),
+    ".environment": ("CallableWind", "ConstantAtmosphere", "ConstantWind", "Environment", "J2Gravity",
+                     "LocalConditions", "PointMassGravity", "ProfileWind", "StandardAtmosphere1976",
+                     "TableAtmosphere", "UniformGravity"),
+    ".errors": ("CallbackError", "EventError", "IntegrationError", "InvalidTypeError", "InvalidValueError",
+                "MassPropertiesError", "NonFiniteError", "RigidMotionError", "ScenarioError", "StepSizeError",
+                "TableauError", "TableError", "UnknownNameError"),
+    ".forcemodels": ("BurningMassModel", "CompositeForces", "ConstantForce", "ConstantMoment",
+                     "DampingMoments", "Drag", "ForceModel", "InterpolatedMassModel", "MachCoefficient",
+                     "MassModel", "NormalForce", "Propellant", "Thrust", "ThrustCurve"),
+    ".forces": ("ForceMomentSystem",),
+    ".inertia": ("Inertia",),
+    ".inertia_rate": ("InertiaRate",),
+    ".integrate": ("ButcherTableau", "ConstantController", "IController", "Integrator", "MethodInfo",
+                   "PIController", "PIDController", "Solution", "StepResult", "get_tableau", "methods",
+                   "register_tableau", "solve"),
+    ".interpolation": ("LinearNDTable", "LinearTable", "cubic_hermite"),
+    ".quaternion": ("Quaternion",),
+    ".scenario": ("Scenario", "load_scenario", "scenario_from_dict"),
+    ".simulation": ("Trajectory",),
+    ".simulation.events": ("Apogee", "Condition", "Event", "GroundImpact"),
+    ".simulation.runner": ("Simulation",),
+    ".states": ("RigidBodyState", "RigidBodyState3DoF", "RigidBodyStateDerivative",
+                "RigidBodyStateDerivative3DoF", "StateList", "interpolate_states"),
+    ".vector": ("AngularVelocity", "Vector"),
+}  # fmt: skip
+#: The subpackages and modules, read as attributes (``rigidmotion.compiled``) on first access.
+_SUBMODULES = (
+    "aero", "bodies", "cli", "compiled", "daveml", "earth", "environment", "errors", "examples",
+    "forcemodels", "forces", "inertia", "inertia_rate", "integrate", "interpolation", "launch", "mapleaf",
+    "montecarlo", "motors", "parallel_axis", "quaternion", "rigid_states", "scenario", "simulation", "states",
+    "vector", "verify",
+)  # fmt: skip
 
-try:
-    __version__ = version("rigidmotion")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0+unknown"
 
-__all__ = [
-    "AngularVelocity",
-    "Apogee",
-    "BodyStep",
-    "BurningMassModel",
-    "ButcherTableau",
-    "CallableWind",
-    "CallbackError",
-    "CompositeForces",
-    "Condition",
-    "ConstantAtmosphere",
-    "ConstantController",
-    "ConstantForce",
-    "ConstantMoment",
-    "ConstantWind",
-    "DampingMoments",
-    "Drag",
-    "Environment",
-    "Event",
-    "EventError",
-    "ForceModel",
-    "ForceMomentSystem",
-    "GroundImpact",
-    "IController",
-    "Inertia",
-    "InertiaRate",
-    "IntegrationError",
-    "Integrator",
-    "InterpolatedMassModel",
-    "InvalidTypeError",
-    "InvalidValueError",
-    "J2Gravity",
-    "LinearNDTable",
-    "LinearTable",
-    "LocalConditions",
-    "MachCoefficient",
-    "MassModel",
-    "MassPropertiesError",
-    "MethodInfo",
-    "NonFiniteError",
-    "NormalForce",
-    "PIController",
-    "PIDController",
-    "PointMassGravity",
-    "ProfileWind",
-    "Propellant",
-    "Quaternion",
-    "RigidBody",
-    "RigidBody3DoF",
-    "RigidBodyState",
-    "RigidBodyState3DoF",
-    "RigidBodyStateDerivative",
-    "RigidBodyStateDerivative3DoF",
-    "RigidMotionError",
-    "Scenario",
-    "ScenarioError",
-    "Simulation",
-    "Solution",
-    "StandardAtmosphere1976",
-    "StateList",
-    "StatefulRigidBody",
-    "StepResult",
-    "StepSizeError",
-    "TableAtmosphere",
-    "TableError",
-    "TableauError",
-    "Thrust",
-    "ThrustCurve",
-    "Trajectory",
-    "UniformGravity",
-    "UnknownNameError",
-    "Vector",
-    "__version__",
-    "cubic_hermite",
-    "get_tableau",
-    "interpolate_states",
-    "load_scenario",
-    "methods",
-    "register_tableau",
-    "scenario_from_dict",
-    "solve",
-]
+def _version() -> str:
+    """The installed distribution's version (``importlib.metadata`` costs ~0.1 s: read on first use)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("rigidmotion")
+    except PackageNotFoundError:  # pragma: no cover - running from a source tree
+        return "0+unknown"
+
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, _SUBMODULES, {"__version__": _version})
+__all__ = sorted([name for names in _EXPORTS.values() for name in names] + ["__version__"])

@@ -20,68 +20,44 @@ See ``docs/earth.md``.
 (0.5, 1.0, 250.0)
 """
 
-from .constants import (
-    DEG,
-    FT,
-    LBF,
-    NESC_J2,
-    NESC_SPHERE_RADIUS,
-    SLUG,
-    SLUG_FT2,
-    WGS84_AUTHALIC_RADIUS,
-    WGS84_ECCENTRICITY_SQUARED,
-    WGS84_FLATTENING,
-    WGS84_INVERSE_FLATTENING,
-    WGS84_ROTATION_RATE,
-    WGS84_SEMI_MINOR_AXIS,
-)
-from .frames import (
-    earth_relative_velocity,
-    earth_relative_velocity_array,
-    ecef_to_eci,
-    ecef_to_eci_array,
-    ecef_to_eci_quaternion,
-    eci_to_ecef,
-    eci_to_ecef_array,
-    inertial_velocity,
-    ned_to_ecef_matrix,
-    ned_to_ecef_quaternion,
-)
-from .geodetic import WGS84_ELLIPSOID, Ellipsoid, Geodetic, ecef_to_geodetic, geodetic_to_ecef
-from .models import (
-    FLAT_EARTH,
-    NESC_ROTATING_SPHERICAL_EARTH,
-    NESC_SPHERICAL_EARTH,
-    NESC_WGS84_EARTH,
-    ROTATING_SPHERICAL_EARTH,
-    SPHERICAL_EARTH,
-    WGS84_EARTH,
-    EarthModel,
-    EllipsoidalEarth,
-    FlatEarth,
-    SphericalEarth,
-)
-from .navigation import (
-    body_to_ned_quaternion,
-    earth_relative_body_rates,
-    eci_state_from_geodetic,
-    euler_angles_ned,
-    inertial_body_rates,
-    ned_to_eci_quaternion,
-    orientation_from_euler_ned,
-    velocity_ned,
-    velocity_ned_array,
-)
-from .nesc_reference import (
-    NescReferenceTable,
-    ReferenceValue,
-    has_nesc_reference,
-    load_nesc_reference,
-    nesc_case_label,
-    nesc_file_label,
-    nesc_reference_cases,
-)
+from __future__ import annotations
 
+from .._lazy import lazy_exports
+
+#: Where each public name lives, imported on first access (see :mod:`rigidmotion._lazy`).
+_EXPORTS = {
+    ".constants": (
+        "DEG", "FT", "LBF", "NESC_J2", "NESC_SPHERE_RADIUS", "SLUG", "SLUG_FT2", "WGS84_AUTHALIC_RADIUS",
+        "WGS84_ECCENTRICITY_SQUARED", "WGS84_FLATTENING", "WGS84_INVERSE_FLATTENING", "WGS84_ROTATION_RATE",
+        "WGS84_SEMI_MINOR_AXIS",
+    ),
+    ".frames": (
+        "earth_relative_velocity", "earth_relative_velocity_array", "ecef_to_eci", "ecef_to_eci_array",
+        "ecef_to_eci_quaternion", "eci_to_ecef", "eci_to_ecef_array", "inertial_velocity",
+        "ned_to_ecef_matrix", "ned_to_ecef_quaternion",
+    ),
+    ".geodetic": ("WGS84_ELLIPSOID", "Ellipsoid", "Geodetic", "ecef_to_geodetic", "geodetic_to_ecef"),
+    ".models": (
+        "FLAT_EARTH", "NESC_ROTATING_SPHERICAL_EARTH", "NESC_SPHERICAL_EARTH", "NESC_WGS84_EARTH",
+        "ROTATING_SPHERICAL_EARTH", "SPHERICAL_EARTH", "WGS84_EARTH", "EarthModel", "EllipsoidalEarth",
+        "FlatEarth", "SphericalEarth",
+    ),
+    ".navigation": (
+        "body_to_ned_quaternion", "earth_relative_body_rates", "eci_state_from_geodetic", "euler_angles_ned",
+        "inertial_body_rates", "ned_to_eci_quaternion", "orientation_from_euler_ned", "velocity_ned",
+        "velocity_ned_array",
+    ),
+    ".nesc_reference": (
+        "NescReferenceTable", "ReferenceValue", "has_nesc_reference", "load_nesc_reference",
+        "nesc_case_label", "nesc_file_label", "nesc_reference_cases",
+    ),
+}  # fmt: skip
+#: Its modules, read as attributes on first access.
+_SUBMODULES = (
+    "constants", "frames", "geodetic", "models", "navigation", "nesc_reference",
+)  # fmt: skip
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, _SUBMODULES)
 __all__ = [
     "DEG",
     "FLAT_EARTH",

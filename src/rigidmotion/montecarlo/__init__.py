@@ -6,26 +6,32 @@ executors need ``dask[distributed]``; plots need matplotlib.
 
 from __future__ import annotations
 
-from ._lock import EnsembleLockedError
-from ._storage import read_results
-from .chunks import ChunkTask, run_chunk, run_scenarios, validated_scenario
-from .cli import add_parser, run_from_args
-from .dispersions import (
-    Dispersion,
-    Normal,
-    TruncatedNormal,
-    Uniform,
-    UserSampler,
-    apply_dispersions,
-    dispersion_from_dict,
-)
-from .ensemble import COLUMNS, run_ensemble, run_one
-from .executors import DaskExecutor, Executor, InProcessExecutor, ProcessExecutor, get_executor
-from .fingerprint import describe_changes, ensemble_fingerprint
-from .plan import DispersionPlan, dispersion_plan
-from .progress import EnsembleProgress
-from .statistics import dispersion_ellipse, plot_ensemble, summarize
+from .._lazy import lazy_exports
 
+#: Where each public name lives, imported on first access (see :mod:`rigidmotion._lazy`).
+_EXPORTS = {
+    "._lock": ("EnsembleLockedError",),
+    "._storage": ("read_results",),
+    ".chunks": ("ChunkTask", "run_chunk", "run_scenarios", "validated_scenario"),
+    ".cli": ("add_parser", "run_from_args"),
+    ".dispersions": (
+        "Dispersion", "Normal", "TruncatedNormal", "Uniform", "UserSampler", "apply_dispersions",
+        "dispersion_from_dict",
+    ),
+    ".ensemble": ("COLUMNS", "run_ensemble", "run_one"),
+    ".executors": ("DaskExecutor", "Executor", "InProcessExecutor", "ProcessExecutor", "get_executor"),
+    ".fingerprint": ("describe_changes", "ensemble_fingerprint"),
+    ".plan": ("DispersionPlan", "dispersion_plan"),
+    ".progress": ("EnsembleProgress",),
+    ".statistics": ("dispersion_ellipse", "plot_ensemble", "summarize"),
+}  # fmt: skip
+#: Its modules, read as attributes on first access.
+_SUBMODULES = (
+    "_lock", "_storage", "batching", "chunks", "cli", "dispersions", "ensemble", "executors", "fingerprint",
+    "plan", "planned", "progress", "statistics",
+)  # fmt: skip
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, _SUBMODULES)
 __all__ = [
     "COLUMNS",
     "ChunkTask",

@@ -10,10 +10,23 @@ plotting functions live in :mod:`rigidmotion.simulation.plots` (matplotlib, the
 [100.0]
 """
 
-from ._files import MissingDependencyError, TrajectoryFileError, atomic_write
-from .plots import plot_trajectory
-from .trajectory import PROBE_KINDS, VARIABLE_KINDS, Trajectory
+from __future__ import annotations
 
+from .._lazy import lazy_exports
+
+#: Where each public name lives, imported on first access (see :mod:`rigidmotion._lazy`).
+_EXPORTS = {
+    "._files": ("MissingDependencyError", "TrajectoryFileError", "atomic_write"),
+    ".plots": ("plot_trajectory",),
+    ".trajectory": ("PROBE_KINDS", "VARIABLE_KINDS", "Trajectory"),
+}  # fmt: skip
+#: Its modules, read as attributes on first access.
+_SUBMODULES = (
+    "_files", "_formats", "_interpolate", "_validate", "engines", "events", "flight", "flightpath", "plots",
+    "probes", "runner", "summary", "trajectory",
+)  # fmt: skip
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, _SUBMODULES)
 __all__ = [
     "PROBE_KINDS",
     "VARIABLE_KINDS",

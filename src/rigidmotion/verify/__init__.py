@@ -21,57 +21,44 @@
 
 See ``docs/verification.md``.
 
+>>> from rigidmotion.verify import run_check_case
 >>> run = run_check_case(2)
 >>> run.comparison.passed
 True
 """
 
-from .cases import (
-    BRICK,
-    CASE_DURATION,
-    DAMPED_BRICK,
-    DRAG_SPHERE,
-    SPHERE,
-    CheckCase,
-    check_case,
-    check_case_numbers,
-)
-from .columns import STUDY_COLUMNS, read_study_csv, study_columns, write_study_csv
-from .command import (
-    DEFAULT_F16_CASES,
-    SAMPLE_INTERVAL,
-    CaseRun,
-    add_parser,
-    configure_parser,
-    default_cases,
-    main,
-    output_file_name,
-    run_check_case,
-    run_from_args,
-)
-from .compare import (
-    ATTITUDE,
-    COMPARED_QUANTITIES,
-    FLOORS,
-    GAS_CONSTANT_SPREAD,
-    RELATIVE_FLOORS,
-    VECTOR_QUANTITIES,
-    CaseComparison,
-    Deviation,
-    QuantityComparison,
-    compare_with_reference,
-)
-from .flight import (
-    DAMPING_RATES,
-    AirMassVelocity,
-    EciAerodynamics,
-    EciFlight,
-    EciVehicle,
-    GeodeticInitialState,
-    sample_times,
-)
-from .report import format_comparison, format_final_states, format_summary
+from __future__ import annotations
 
+from .._lazy import lazy_exports
+
+#: Where each public name lives, imported on first access (see :mod:`rigidmotion._lazy`).
+_EXPORTS = {
+    ".cases": (
+        "BRICK", "CASE_DURATION", "DAMPED_BRICK", "DRAG_SPHERE", "SPHERE", "CheckCase", "check_case",
+        "check_case_numbers",
+    ),
+    ".columns": ("STUDY_COLUMNS", "read_study_csv", "study_columns", "write_study_csv"),
+    ".command": (
+        "DEFAULT_F16_CASES", "SAMPLE_INTERVAL", "CaseRun", "add_parser", "configure_parser", "default_cases",
+        "main", "output_file_name", "run_check_case", "run_from_args",
+    ),
+    ".compare": (
+        "ATTITUDE", "COMPARED_QUANTITIES", "FLOORS", "GAS_CONSTANT_SPREAD", "RELATIVE_FLOORS",
+        "VECTOR_QUANTITIES", "CaseComparison", "Deviation", "QuantityComparison", "compare_with_reference",
+    ),
+    ".flight": (
+        "DAMPING_RATES", "AirMassVelocity", "EciAerodynamics", "EciFlight", "EciVehicle",
+        "GeodeticInitialState", "sample_times",
+    ),
+    ".report": ("format_comparison", "format_final_states", "format_summary"),
+}  # fmt: skip
+#: Its modules, read as attributes on first access.
+_SUBMODULES = (
+    "aircraft", "autopilot", "cases", "columns", "command", "compare", "compiled_f16", "f16cases", "flight",
+    "report", "trim",
+)  # fmt: skip
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, _SUBMODULES)
 __all__ = [
     "ATTITUDE",
     "BRICK",
