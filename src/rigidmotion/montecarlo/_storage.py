@@ -32,7 +32,7 @@ from ..simulation import atomic_write
 from ._lock import EnsembleLock
 from .fingerprint import FORMAT, describe_changes
 
-__all__ = ["EnsembleStore", "read_results", "row_schema", "store_paths"]
+__all__ = ["EnsembleStore", "read_results", "read_table", "row_schema", "rows_table", "store_paths"]
 
 _INT = ("run", "seed", "steps")
 _TEXT = ("status", "error", "reason")
@@ -92,12 +92,63 @@ def _table_bytes(rows_or_table: Any, schema: Any) -> bytes:
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    table = (
-        rows_or_table if isinstance(rows_or_table, pa.Table) else pa.Table.from_pylist(rows_or_table, schema)
-    )
+    table = rows_or_table if isinstance(rows_or_table, pa.Table) else rows_table(rows_or_table, schema)
     sink = pa.BufferOutputStream()
     pq.write_table(table.cast(schema).combine_chunks(), sink)
     return sink.getvalue().to_pybytes()
+
+
+def rows_table(rows: list[dict[str, Any]], schema: Any) -> Any:
+    """The Arrow table of ``rows`` (dicts with every field of ``schema``): ``Table.from_pylist``'s.
+
+    ``pyarrow.array`` and ``Table.from_pylist`` import pandas on their first call (to test
+    for pandas objects), about 0.5 s of CPU that a command writing an ensemble's rows does
+    not need otherwise; so the columns of the row types an ensemble records (ints, floats,
+    strings and missing values) are built from their buffers, which gives the very arrays
+    ``from_pylist`` builds. Any other value (a user sampler's ``Fraction``, a ``bool``) takes
+    ``from_pylist``, with its conversions and errors.
+    """
+    import pyarrow as pa
+
+    columns = []
+    for field in schema:
+        column = _column(pa, [row[field.name] for row in rows], field.type)
+        if column is None:
+            return pa.Table.from_pylist(rows, schema)
+        columns.append(column)
+    return pa.Table.from_arrays(columns, schema=schema)
+
+
+def _column(pa: Any, values: list[Any], kind: Any) -> Any:
+    """The Arrow array of ``values`` (of ``kind``: int64, float64 or string, None missing), or None
+    if a value is not exactly an int, a float or a str (see :func:`rows_table`)."""
+    import numpy as np
+
+    valid = np.array([v is not None for v in values], dtype=bool)
+    present = [v for v in values if v is not None]
+    if kind == pa.string():
+        if not all(type(v) is str for v in present):
+            return None
+        try:
+            encoded = [v.encode("utf-8") if v is not None else b"" for v in values]
+        except UnicodeEncodeError:  # a lone surrogate: from_pylist reports it
+            return None
+        offsets = np.zeros(len(values) + 1, dtype=np.int32)
+        np.cumsum([len(b) for b in encoded], out=offsets[1:])
+        data = [pa.py_buffer(offsets), pa.py_buffer(b"".join(encoded))]
+    elif kind == pa.int64():
+        if not all(type(v) is int and -(2**63) <= v < 2**63 for v in present):
+            return None
+        data = [pa.py_buffer(np.array([0 if v is None else v for v in values], dtype=np.int64))]
+    elif kind == pa.float64():
+        if not all(isinstance(v, float) for v in present):  # float, np.float64
+            return None
+        data = [pa.py_buffer(np.array([0.0 if v is None else v for v in values], dtype=np.float64))]
+    else:
+        return None
+    nulls = len(values) - len(present)
+    bitmap = pa.py_buffer(np.packbits(valid, bitorder="little")) if nulls else None
+    return pa.Array.from_buffers(kind, len(values), [bitmap, *data], null_count=nulls)
 
 
 def _verified_table(path: Path, sha256: str, manifest: Path, schema: Any = None) -> Any:
@@ -112,8 +163,8 @@ def _verified_table(path: Path, sha256: str, manifest: Path, schema: Any = None)
             f"{path} is corrupted or was edited: its SHA-256 is {actual[:16]}..., {manifest} records "
             f"{str(sha256)[:16]}...; delete it (and {manifest}) to start over"
         )
-    try:
-        table = pq.read_table(pa.BufferReader(data))
+    try:  # ParquetFile.read, unlike read_table, does not import pandas
+        table = pq.ParquetFile(pa.BufferReader(data)).read()
     except (pa.ArrowException, OSError, ValueError) as exc:  # pragma: no cover - the checksum matched
         raise InvalidValueError(f"{path} is not a readable ensemble Parquet file: {exc}") from None
     if schema is not None and not table.schema.equals(schema):
@@ -266,6 +317,12 @@ def read_results(path: str | os.PathLike[str]) -> Any:
     read; a corrupted or edited file raises :class:`~rigidmotion.errors.InvalidValueError`
     naming it.
     """
+    return read_table(path).to_pandas()
+
+
+def read_table(path: str | os.PathLike[str]) -> Any:
+    """The rows of an ensemble file (or of the parts of an unfinished one) as a pyarrow Table,
+    sorted by run (what :func:`read_results` converts; reading it does not import pandas)."""
     import pyarrow as pa
 
     output, parts, sidecar = store_paths(path)
@@ -274,7 +331,7 @@ def read_results(path: str | os.PathLike[str]) -> Any:
         if not sidecar.exists():
             raise InvalidValueError(f"cannot verify {output}: its manifest {sidecar} is missing")
         manifest = _read_json(sidecar, "ensemble manifest", f"delete {output} and {sidecar}")
-        return _verified_table(output, manifest.get("sha256", ""), sidecar).to_pandas()
+        return _verified_table(output, manifest.get("sha256", ""), sidecar)
     listing = parts / "manifest.json"
     if not listing.exists():
         raise InvalidValueError(f"no ensemble results at {output} (nor unfinished parts in {parts})")
@@ -282,4 +339,4 @@ def read_results(path: str | os.PathLike[str]) -> Any:
     tables = [_verified_table(parts / p["file"], p["sha256"], listing) for p in manifest.get("parts", [])]
     if not tables:
         raise InvalidValueError(f"the unfinished ensemble in {parts} has no finished runs yet")
-    return pa.concat_tables(tables).sort_by("run").to_pandas()
+    return pa.concat_tables(tables).sort_by("run")

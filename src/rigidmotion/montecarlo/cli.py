@@ -175,12 +175,12 @@ def _run(args: argparse.Namespace) -> Path:
 
 def run_from_args(args: argparse.Namespace) -> int:
     """Run the sub-command for parsed ``args``; prints a JSON summary; returns the exit code."""
-    from ._storage import read_results, saved_runs
+    from ._storage import read_results, read_table, saved_runs
     from .statistics import plot_ensemble, summarize
 
     try:
         output = _run(args)
-        results = read_results(output)
+        results = read_table(output)  # a pyarrow Table: pandas only for a plot
     except KeyboardInterrupt:
         saved = saved_runs(args.output)
         print(f"\nrigidmotion montecarlo: interrupted; {saved} of {args.runs} runs are saved "
@@ -194,5 +194,5 @@ def run_from_args(args: argparse.Namespace) -> int:
     summary = summarize(results)
     print(json.dumps({"output": str(output), **summary}, indent=2))
     if args.plot:
-        plot_ensemble(results, path=args.plot)
+        plot_ensemble(read_results(output), path=args.plot)
     return EXIT_OK

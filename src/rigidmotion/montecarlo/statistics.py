@@ -63,13 +63,18 @@ def _stats(values: np.ndarray) -> dict[str, float]:
     }
 
 
+def _column(results: Any, name: str) -> list[Any]:
+    """Column ``name`` of a DataFrame or a pyarrow Table, as a list (missing values None or NaN)."""
+    column = results[name]
+    return column.to_pylist() if hasattr(column, "to_pylist") else column.tolist()
+
+
 def summarize(results: Any, probability: float = 0.95) -> dict[str, Any]:
-    """Counts, apogee and impact statistics, and the impact dispersion ellipse of a results DataFrame.
+    """Counts, apogee and impact statistics, and the impact dispersion ellipse of ensemble results.
 
-    Runs whose status is not ``"ok"`` (``"invalid"`` draws, ``"failed"`` runs) are
-    counted, not included in the statistics.
-
-    >>> import pandas as pd
+    ``results`` is a pandas DataFrame (:func:`~rigidmotion.montecarlo.read_results`) or a
+    pyarrow Table of the same columns. Runs whose status is not ``"ok"`` (``"invalid"``
+    draws, ``"failed"`` runs) are counted, not included in the statistics.
 
     >>> import pandas as pd
     >>> df = pd.DataFrame({"status": ["ok", "failed", "invalid"], "apogee_altitude_asl_m": [10.0, None, None],
@@ -78,12 +83,19 @@ def summarize(results: Any, probability: float = 0.95) -> dict[str, Any]:
     >>> s = summarize(df); s["runs"], s["failed"], s["invalid"], s["apogee_altitude_asl_m"]["mean"]
     (3, 1, 1, 10.0)
     """
-    ok = results[results["status"] == "ok"]
-    out: dict[str, Any] = {"runs": len(results), "failed": int((results["status"] == "failed").sum()),
-                           "invalid": int((results["status"] == "invalid").sum())}  # fmt: skip
+    status = np.array(_column(results, "status"), dtype=object)
+    ok = status == "ok"
+    out: dict[str, Any] = {"runs": len(status), "failed": int((status == "failed").sum()),
+                           "invalid": int((status == "invalid").sum())}  # fmt: skip
+
+    def values(name: str) -> np.ndarray:  # None and NaN alike: missing
+        return np.array(_column(results, name), dtype=np.float64)[ok]
+
     for column in ("apogee_altitude_asl_m", "apogee_altitude_agl_m", "apogee_time_s"):
-        out[column] = _stats(ok[column].dropna().to_numpy(dtype=np.float64))
-    impacts = ok[["impact_x_m", "impact_y_m"]].dropna().to_numpy(dtype=np.float64)
+        found = values(column)
+        out[column] = _stats(found[~np.isnan(found)])
+    impacts = np.column_stack([values("impact_x_m"), values("impact_y_m")])
+    impacts = impacts[~np.isnan(impacts).any(axis=1)]
     out["impact_x_m"] = _stats(impacts[:, 0]) if impacts.size else {}
     out["impact_y_m"] = _stats(impacts[:, 1]) if impacts.size else {}
     out["impact_ellipse"] = dispersion_ellipse(impacts, probability) if len(impacts) >= 3 else None
