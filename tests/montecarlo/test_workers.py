@@ -57,6 +57,38 @@ def test_the_ensemble_prepares_its_workers_once_before_the_first_chunk_only_if_t
     assert list(rows["status"]) == ["ok"] * 10
 
 
+def test_the_engine_loaded_before_the_fork_is_the_first_chunks_batch_engine(tmp_path, monkeypatch) -> None:
+    # A batch's model is specialised to the kinds its bodies share: the engine loaded before
+    # the fork must be that of the first chunk's batch call (its bodies' states and parameters),
+    # not that of the nominal run alone.
+    import numpy as np
+
+    import rigidmotion.compiled
+    import rigidmotion.compiled.batch as batch_module
+
+    loaded, batches = [], []
+    load, run = batch_module.engine_of_batch, rigidmotion.compiled.simulate_batch
+
+    def load_spy(model, states, params, t_end, **options):
+        loaded.append((model, np.array(states), np.array(params), t_end, options))
+        return load(model, states, params, t_end, **options)
+
+    def run_spy(model, states, params, t_end, **options):
+        batches.append((model, np.array(states), np.array(params), t_end, options))
+        return run(model, states, params, t_end, **options)
+
+    monkeypatch.setattr(batch_module, "engine_of_batch", load_spy)
+    monkeypatch.setattr(rigidmotion.compiled, "simulate_batch", run_spy)
+    run_ensemble(load_example("sounding-rocket"), DISPERSIONS, 6, 3, tmp_path / "mc.parquet",
+                 executor=Recording(True), chunk_size=4, progress=False)  # fmt: skip
+    [(model, states, params, t_end, options)] = loaded
+    first = batches[0]
+    assert model is first[0] and t_end == first[3]
+    assert states.shape == (4, first[1].shape[1]) and np.array_equal(states, first[1])
+    assert np.array_equal(params, first[2])  # the drawn runs' parameters, not the nominal's
+    assert options.pop("start_threads") is False and options == first[4]
+
+
 def test_prepared_and_unprepared_ensembles_give_the_same_file(tmp_path) -> None:
     files = []
     for inherits in (True, False):

@@ -68,19 +68,48 @@ def _nominal(task: Any) -> _Nominal:
 
 
 def prepare_workers(task: Any) -> None:
-    """Build the nominal run of ``task``'s ensemble and load its batch engine in this process,
-    for the chunks it runs and for the workers it forks afterwards (which inherit both).
+    """Build the nominal run of ``task``'s ensemble and load the batch engine of ``task``'s chunk in
+    this process, for the chunks it runs and for the workers it forks afterwards (which inherit both).
 
-    Starts no thread (see :func:`~rigidmotion.compiled.batch.engine_of_batch`), so the
-    workers can still be forked. On the first run ever the entry point is not compiled
-    here: a worker compiles it, on its first batch.
+    The engine is the one the chunk's batch call runs on: a batch's model is specialised to
+    the kinds its bodies share (:func:`~rigidmotion.compiled.kinds.specialised`), so the
+    chunk's runs are drawn and mapped here as :func:`run_planned` maps them (about 0.5 ms
+    each), and the engine is loaded for their parameters, not the nominal's. A later chunk
+    whose runs have other kinds loads its engine in the worker that runs it. Starts no
+    thread (see :func:`~rigidmotion.compiled.batch.engine_of_batch`), so the workers can
+    still be forked. On the first run ever the entry point is not compiled here: a worker
+    compiles it, on its first batch.
     """
     from ..compiled.batch import engine_of_batch
 
     nominal = _nominal(task)
-    plan = nominal.plan
-    engine_of_batch(plan.model, [plan.state], plan.params, nominal.t_end, start_threads=False,
+    mapped, _ = _mapped(task, task.indices)
+    states = np.array([run.state for _, _, run in mapped]) if mapped else np.array([nominal.plan.state])
+    params = np.array([run.params for _, _, run in mapped]) if mapped else nominal.plan.params
+    engine_of_batch(nominal.plan.model, states, params, nominal.t_end, start_threads=False,
                     **nominal.arguments)  # fmt: skip
+
+
+def _mapped(task: Any, indices: Any) -> tuple[list[tuple[int, dict[str, float], Any]], list[int]]:
+    """``(mapped, full)``: ``(index, drawn values, MappedRun)`` of each run of ``indices`` that the plan
+    maps, in order, and the indices of the others (an invalid or out-of-bounds draw, a sampler that
+    raised), for the full path, which draws them again and records why."""
+    from .chunks import run_generator
+
+    plan = task.plan
+    mapped, full = [], []
+    for index in indices:
+        try:
+            values = plan.draw(task.dispersions, run_generator(task, index))
+        except Exception:
+            full.append(index)
+            continue
+        run = plan.map(task.data, task.source, values)
+        if run is None:
+            full.append(index)
+        else:
+            mapped.append((index, values, run))
+    return mapped, full
 
 
 def run_planned(task: Any, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -90,21 +119,16 @@ def run_planned(task: Any, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     from ..compiled.api import raise_failure
     from ..scenario.build import build_environment
     from ..simulation.engines import compiled_events
-    from .chunks import error_message, event_columns, run_generator
+    from .chunks import error_message, event_columns
 
     plan = task.plan
     nominal = _nominal(task)
-    mapped, full = [], []
-    for row in rows:
-        try:
-            values = plan.draw(task.dispersions, run_generator(task, row["run"]))
-        except Exception:  # the full path draws again and records why
-            full.append(row)
-            continue
-        run = plan.map(task.data, task.source, values)
-        if run is None:
-            full.append(row)
-            continue
+    by_index = {row["run"]: row for row in rows}
+    runs, skipped = _mapped(task, [row["run"] for row in rows])
+    full = [by_index[index] for index in skipped]
+    mapped = []
+    for index, values, run in runs:
+        row = by_index[index]
         row.update({f"value:{path}": value for path, value in values.items()})
         mapped.append((row, run))
     if not mapped:
