@@ -1,12 +1,34 @@
-"""``python -m rigidmotion``: the command line (see :mod:`rigidmotion.cli`)."""
+"""``python -m rigidmotion`` and the ``rigidmotion`` script: the command line (see :mod:`rigidmotion.cli`)."""
 
 from __future__ import annotations
 
+import os
 import sys
+from collections.abc import Sequence
 
-from .cli import main
+from . import cli
 
 __all__ = ["main"]
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line (:func:`rigidmotion.cli.main`) and end the process with its exit code.
+
+    The process ends without the interpreter's finalization: once numba's compiler is
+    loaded, tearing down its objects takes about 0.6 s, after the command has finished,
+    written and closed every file (each written atomically, and closed before it is moved
+    into place) and shut its worker pools down. Standard output and error are flushed
+    first. An exception propagates as usual (with the normal interpreter exit).
+    ``rigidmotion.cli.main`` returns instead, for callers in a Python process.
+    """
+    code = cli.main(argv)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe: nothing more can be written anyway
+            pass
+    os._exit(code)
+
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -208,8 +208,14 @@ def _example(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the command line."""
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser of the command line.
+
+    ``command`` names the sub-command about to run: of the sub-commands defined in other
+    packages (``verify``, ``montecarlo``), only that one is then added, so that running one
+    does not import the other's modules (``montecarlo`` does not import the NASA
+    check-cases). None (or a name that is not a sub-command) adds every sub-command.
+    """
     from . import __version__
 
     parser = argparse.ArgumentParser(
@@ -241,27 +247,30 @@ def build_parser() -> argparse.ArgumentParser:
     example.add_argument("--force", action="store_true", help="overwrite existing files")
     example.add_argument("--print", action="store_true", help="print the scenario instead of writing it")
     example.set_defaults(handler=_example)
-    _add_verify(commands)
-    _add_montecarlo(commands)
+    packaged = {"verify": _add_verify, "montecarlo": _add_montecarlo}
+    for name, add in packaged.items():
+        if command not in packaged or command == name:
+            add(commands)
     return parser
 
 
 def _add_montecarlo(commands: Any) -> None:
     """The ``montecarlo`` sub-command (dispersed ensembles), from :mod:`rigidmotion.montecarlo`."""
-    from . import montecarlo
+    from .montecarlo.cli import add_parser, run_from_args
 
-    montecarlo.add_parser(commands).set_defaults(handler=montecarlo.run_from_args)
+    add_parser(commands).set_defaults(handler=run_from_args)
 
 
 def _add_verify(commands: Any) -> None:
     """The ``verify`` sub-command (NASA check-cases), from :mod:`rigidmotion.verify`."""
-    from . import verify
+    from .verify.command import add_parser, run_from_args
 
-    verify.add_parser(commands).set_defaults(handler=verify.run_from_args)
+    add_parser(commands).set_defaults(handler=run_from_args)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line with ``argv`` (default: ``sys.argv[1:]``); returns the exit code."""
-    parser = build_parser()
-    args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+    words = list(sys.argv[1:] if argv is None else argv)
+    command = next((word for word in words if not word.startswith("-")), None)
+    args = build_parser(command).parse_args(words)
     return args.handler(args)
