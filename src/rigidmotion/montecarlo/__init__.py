@@ -28,7 +28,7 @@ _EXPORTS = {
 #: Its modules, read as attributes on first access.
 _SUBMODULES = (
     "_lock", "_storage", "batching", "chunks", "cli", "dispersions", "ensemble", "executors", "fingerprint",
-    "plan", "planned", "progress", "statistics",
+    "frozen", "plan", "planned", "progress", "statistics",
 )  # fmt: skip
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, _SUBMODULES)

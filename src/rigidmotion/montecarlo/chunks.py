@@ -73,7 +73,11 @@ def run_scenarios(scenarios: Sequence[Scenario]) -> list[Any]:
 
 @dataclass(frozen=True, kw_only=True)
 class ChunkTask:
-    """A chunk of runs of one ensemble (picklable: sent to workers)."""
+    """A chunk of runs of one ensemble (picklable: sent to workers).
+
+    ``data`` is the nominal scenario data, shared by every task of an ensemble and
+    read-only (:func:`~rigidmotion.montecarlo.frozen.frozen`): a run changes a copy.
+    """
 
     data: dict[str, Any]
     source: Any

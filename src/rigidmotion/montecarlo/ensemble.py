@@ -47,6 +47,7 @@ from .chunks import COLUMNS, ChunkTask, run_chunk, run_scenarios, validated_scen
 from .dispersions import Dispersion
 from .executors import Executor, InProcessExecutor, get_executor
 from .fingerprint import ensemble_fingerprint, scenario_files
+from .frozen import frozen
 from .plan import dispersion_plan
 from .progress import EnsembleProgress
 
@@ -236,7 +237,7 @@ def run_ensemble(scenario: Scenario, dispersions: Mapping[str, Dispersion], runs
             chunks = _chunks(todo, size)
         else:
             chunks = _guided_chunks(todo, _DEFAULT_MAX_PLANNED_CHUNK, _width(runner_obj))
-        data = scenario.data  # one copy for every task: no task changes it
+        data = frozen(scenario.data)  # one copy for every task, read-only: no task can change it
         tasks = (_task(scenario, dispersions, seed, chunk, runner, plan, data) for chunk in chunks)
         if plan is not None and chunks and runner_obj.inherits():
             from .planned import prepare_workers
