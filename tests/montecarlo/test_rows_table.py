@@ -54,6 +54,23 @@ def test_the_rows_table_is_from_pylists_and_writes_the_same_bytes(n: int) -> Non
     assert _table_bytes(rows, schema) == _table_bytes(expected, schema)
 
 
+def test_the_merged_file_is_the_sorted_concatenation_of_the_parts(tmp_path) -> None:
+    # what Table.sort_by gave before the merge sorted the rows in Python
+    from rigidmotion.montecarlo._storage import EnsembleStore
+
+    rows = _rows(40, 3)
+    fingerprint = {"sha256": "f" * 64, "runs": 40, "dispersions": [{"path": p} for p in PATHS], "files": {}}
+    store = EnsembleStore(tmp_path / "mc.parquet", fingerprint)
+    store.open()
+    order = np.random.default_rng(1).permutation(40)
+    parts = [[rows[i] for i in order[k : k + 7]] for k in range(0, 40, 7)]
+    for part in parts:
+        store.write(part)
+    expected = pa.concat_tables(store.tables()).sort_by("run")
+    output = store.merge()
+    assert output.read_bytes() == _table_bytes(expected, store.schema)
+
+
 @pytest.mark.parametrize("value", [Fraction(1, 3), True, 2**70])
 def test_a_value_of_another_type_takes_from_pylist(value) -> None:
     # from_pylist's own conversion, or its own error, whatever it is

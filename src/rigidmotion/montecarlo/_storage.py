@@ -277,18 +277,16 @@ class EnsembleStore:
 
     def merge(self) -> Path:
         """Merge the parts, sorted by run, into the output (with its manifest) and remove them."""
-        import pyarrow as pa
-
-        tables = self.tables()
-        table = pa.concat_tables(tables) if tables else self.schema.empty_table()
-        table = table.sort_by("run")
-        runs = table.column("run").to_pylist()
+        # Sorted in Python: Table.sort_by imports pyarrow.compute (about 0.07 s of CPU).
+        rows = [row for table in self.tables() for row in table.to_pylist()]
+        rows.sort(key=lambda row: row["run"])
+        runs = [row["run"] for row in rows]
         expected = list(range(self.fingerprint["runs"]))
         if runs != expected:
             missing = sorted(set(expected) - set(runs))
             raise InvalidValueError(f"the ensemble in {self.parts} is incomplete or has duplicate runs "
                                     f"(missing {missing[:10]}); delete it to start over")  # fmt: skip
-        data = _table_bytes(table, self.schema)
+        data = _table_bytes(rows, self.schema)
         _refuse_symlinks(self.output, self.sidecar)
         atomic_write(self.output, data)
         _write_json(self.sidecar, {"format": FORMAT, "file": self.output.name, "sha256": _sha256(data),
