@@ -93,8 +93,10 @@ def _table_bytes(rows_or_table: Any, schema: Any) -> bytes:
     import pyarrow.parquet as pq
 
     table = rows_or_table if isinstance(rows_or_table, pa.Table) else rows_table(rows_or_table, schema)
+    if not table.schema.equals(schema, check_metadata=True):  # cast imports pyarrow.compute (~0.07 s)
+        table = table.cast(schema)
     sink = pa.BufferOutputStream()
-    pq.write_table(table.cast(schema).combine_chunks(), sink)
+    pq.write_table(table.combine_chunks(), sink)
     return sink.getvalue().to_pybytes()
 
 
