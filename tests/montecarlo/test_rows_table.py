@@ -107,7 +107,8 @@ def test_the_command_imports_neither_pandas_nor_the_check_cases(tmp_path) -> Non
         from rigidmotion.cli import main
         code = main(["montecarlo", "ballistic.toml", "--runs", "4", "--dispersions", "d.toml",
                      "-o", "mc.parquet", "--quiet", "--executor", "inprocess"])
-        print(code, sorted(m for m in ("pandas", "matplotlib", "rigidmotion.verify") if m in sys.modules))
+        unneeded = ("pandas", "pyarrow.compute", "matplotlib", "rigidmotion.verify")
+        print(code, sorted(m for m in unneeded if m in sys.modules))
     """
     done = subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True,
                           cwd=tmp_path, check=True)  # fmt: skip
