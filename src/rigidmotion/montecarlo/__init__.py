@@ -11,7 +11,7 @@ from .._lazy import lazy_exports
 #: Where each public name lives, imported on first access (see :mod:`rigidmotion._lazy`).
 _EXPORTS = {
     "._lock": ("EnsembleLockedError",),
-    "._storage": ("read_results",),
+    "._storage": ("read_results", "read_table"),
     ".chunks": ("ChunkTask", "run_chunk", "run_scenarios", "validated_scenario"),
     ".cli": ("add_parser", "run_from_args"),
     ".dispersions": (
@@ -57,6 +57,7 @@ __all__ = [
     "get_executor",
     "plot_ensemble",
     "read_results",
+    "read_table",
     "run_chunk",
     "run_ensemble",
     "run_from_args",
