@@ -212,9 +212,10 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The argument parser of the command line.
 
     ``command`` names the sub-command about to run: of the sub-commands defined in other
-    packages (``verify``, ``montecarlo``), only that one is then added, so that running one
-    does not import the other's modules (``montecarlo`` does not import the NASA
-    check-cases). None (or a name that is not a sub-command) adds every sub-command.
+    packages (``verify``, ``montecarlo``), only that one is then added (none for ``run``
+    and the others of this module), so that a command does not import another's modules
+    (``montecarlo`` does not import the NASA check-cases). None (the top-level help), or a
+    name that is not a sub-command (whose error lists them), adds every sub-command.
     """
     from . import __version__
 
@@ -248,8 +249,9 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     example.add_argument("--print", action="store_true", help="print the scenario instead of writing it")
     example.set_defaults(handler=_example)
     packaged = {"verify": _add_verify, "montecarlo": _add_montecarlo}
+    every = command not in (*commands.choices, *packaged)  # None, or not a command: argparse lists all
     for name, add in packaged.items():
-        if command not in packaged or command == name:
+        if every or command == name:
             add(commands)
     return parser
 

@@ -56,3 +56,29 @@ def test_an_output_folder_that_cannot_be_made_is_bad_input(tmp_path, capsys):
     path.write_text(example_text("ballistic"))
     assert main(["run", str(path), "--output", str(blocker / "out")]) == EXIT_BAD_INPUT
     assert "cannot create the output folder" in capsys.readouterr().err
+
+
+def test_a_command_adds_only_its_own_packaged_sub_command():
+    # build_parser(command): verify and montecarlo come from their packages, added when they run
+    # (so that one does not import the other's modules) or when no command is named (the help)
+    from rigidmotion.cli import build_parser
+
+    def commands(parser):
+        [action] = [a for a in parser._actions if a.dest == "command"]
+        return set(action.choices)
+
+    core = {"run", "validate", "methods", "example"}
+    assert commands(build_parser()) == core | {"verify", "montecarlo"}
+    assert commands(build_parser("fly")) == core | {"verify", "montecarlo"}  # argparse's error lists all
+    assert commands(build_parser("run")) == core
+    assert commands(build_parser("montecarlo")) == core | {"montecarlo"}
+    assert commands(build_parser("verify")) == core | {"verify"}
+    assert build_parser("verify").parse_args(["verify", "2", "--no-output"]).cases == [2]
+
+
+def test_the_top_level_help_lists_every_command(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["--help"])
+    assert info.value.code == 0
+    out = capsys.readouterr().out
+    assert all(name in out for name in ("run", "validate", "methods", "example", "verify", "montecarlo"))
