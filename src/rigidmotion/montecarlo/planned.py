@@ -11,7 +11,8 @@ on the Python path as a single run does.
 
 :func:`prepare_workers` does the per-process part once, in the process that is about
 to fork its workers (or runs the chunks itself): the nominal run, and the batch
-engine as far as it loads without starting numba's threads
+engine of the first chunk's runs (the model specialised to their kinds) as far as it
+loads without starting numba's threads
 (:func:`~rigidmotion.compiled.batch.engine_of_batch` with ``start_threads=False``),
 which every forked worker then inherits instead of loading it again.
 """
