@@ -358,3 +358,20 @@ def test_a_folder_with_other_files_is_refused_unless_overwrite(tmp_path, capsys)
     assert (out / "notes.txt").read_text() == "precious"
     assert main(["run", str(tmp_path / "b.toml"), "-o", str(out), "--overwrite"]) == 0
     assert not (out / "notes.txt").exists() and Trajectory.load(out).metadata["scenario"] == "B"
+
+
+def test_the_script_runs_atexit_handlers_and_keeps_the_exit_code(tmp_path):
+    # rigidmotion.__main__.main ends with os._exit (no module teardown); the atexit handlers a
+    # normal exit runs (coverage's data file, logging's flush) must still run, and the command's
+    # own exit code (2 here: a missing scenario file is bad input) must be the process's.
+    flag = tmp_path / "flag"
+    code = ("import atexit, sys\n"
+            f"atexit.register(lambda: open({str(flag)!r}, 'w').write('ran'))\n"
+            "from rigidmotion.__main__ import main\n"
+            f"main(['validate', {str(tmp_path / 'missing.toml')!r}])\n"
+            "print('not reached')\n")  # fmt: skip
+    result = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True,
+                            env=child_environment(), timeout=COMMAND_TIMEOUT_S)  # fmt: skip
+    assert result.returncode == EXIT_BAD_INPUT, result.stderr
+    assert "not reached" not in result.stdout
+    assert flag.read_text() == "ran"
