@@ -375,3 +375,18 @@ def test_the_script_runs_atexit_handlers_and_keeps_the_exit_code(tmp_path):
     assert result.returncode == EXIT_BAD_INPUT, result.stderr
     assert "not reached" not in result.stdout
     assert flag.read_text() == "ran"
+
+
+def test_output_into_a_closed_pipe_ends_quietly(tmp_path):
+    # `rigidmotion methods | head -0`: the reader is gone before the command writes, so its first
+    # write fails with a broken pipe; the command ends with exit code 1 and no traceback.
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        result = subprocess.run([sys.executable, "-m", "rigidmotion", "methods"], cwd=tmp_path,
+                                stdout=write_end, stderr=subprocess.PIPE, text=True, env=child_environment(),
+                                timeout=COMMAND_TIMEOUT_S)  # fmt: skip
+    finally:
+        os.close(write_end)
+    assert result.returncode == 1
+    assert result.stderr == ""
