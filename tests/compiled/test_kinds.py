@@ -229,3 +229,85 @@ def test_a_reloaded_model_is_specialised_from_its_new_code_and_an_unreloaded_edi
         assert specialised(module.model, p, False) is module.model  # the generic model, as it runs
     finally:
         sys.modules.pop("rm_user_kinds", None)
+
+
+UNROLLED_MODEL = '''
+from rigidmotion.compiled import njit
+
+
+@njit
+def model(t, s, p, out):
+    total = 0.0
+    for b in range(int(p[0])):  # @unroll
+        k = p[1 + b]  # @kind
+{body}
+    out[0] = total
+'''
+# A loop inside the unrolled body may break ("break" in a string or a comment is no statement).
+NESTED_BREAK = '''\
+        label = "break"  # continue
+        for j in range(10):
+            if j > k:
+                break
+            total += j
+'''
+LEAVES_THE_LOOP = {
+    "break": "        if k == 2.0:\n            break\n        total += k\n",
+    "continue": "        try:\n            total += k\n        except Exception:\n            continue\n",
+}
+
+
+def _user_module(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, name: str, text: str):
+    import importlib
+
+    (tmp_path / f"{name}.py").write_text(text)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, name, raising=False)
+    return importlib.import_module(name)
+
+
+def test_an_unrolled_loop_may_hold_a_loop_that_breaks(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    module = _user_module(tmp_path, monkeypatch, "rm_unroll_nested",
+                          UNROLLED_MODEL.format(body=NESTED_BREAK))  # fmt: skip
+    p = np.array([2.0, 3.0, 1.0])
+    fixed = specialised(module.model, p, False)
+    assert fixed is not module.model
+    generic, out = np.zeros(1), np.zeros(1)
+    module.model(0.0, np.zeros(6), p, generic)
+    fixed(0.0, np.zeros(6), p, out)
+    # Block 0 (k = 3) adds 0 + 1 + 2 + 3, block 1 (k = 1) adds 0 + 1: the inner loop's break
+    # works in each copy as in the loop.
+    assert out[0] == generic[0] == 7.0
+
+
+@pytest.mark.parametrize("word", list(LEAVES_THE_LOOP))
+def test_an_unrolled_loop_that_breaks_or_continues_is_rejected(
+    word: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Its copies would not run as the loop: a break in a copy leaves an enclosing loop (or the
+    # generated module does not compile). Before, the regex-based unrolling copied it silently.
+    from rigidmotion.errors import InvalidValueError
+
+    name = f"rm_unroll_{word}"
+    module = _user_module(tmp_path, monkeypatch, name, UNROLLED_MODEL.format(body=LEAVES_THE_LOOP[word]))
+    text = UNROLLED_MODEL.format(body=LEAVES_THE_LOOP[word]).splitlines()
+    loop_line = 1 + next(i for i, line in enumerate(text) if "@unroll" in line)
+    word_line = 1 + next(i for i, line in enumerate(text) if line.strip() == word)
+    message = rf"{name}, line {loop_line}: the loop marked '# @unroll' .* has a '{word}' of its own"
+    message += rf" on line {word_line}"
+    with pytest.raises(InvalidValueError, match=message):
+        specialised(module.model, np.array([2.0, 3.0, 1.0]), False)
+
+
+def test_an_unrolled_loop_with_an_else_clause_is_rejected(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from rigidmotion.errors import InvalidValueError
+
+    text = UNROLLED_MODEL.format(body="        total += k\n    else:\n        total = -1.0\n")
+    module = _user_module(tmp_path, monkeypatch, "rm_unroll_else", text)
+    else_line = 1 + text.splitlines().index("    else:")
+    with pytest.raises(InvalidValueError, match=rf"has an 'else' clause on line {else_line}"):
+        kinds_of(module.model, np.array([1.0, 3.0]), False)

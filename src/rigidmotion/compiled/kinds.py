@@ -36,6 +36,7 @@ without ``# @kind`` lines, run the generic model; so does
 
 from __future__ import annotations
 
+import ast
 import hashlib
 import importlib.util
 import inspect
@@ -47,7 +48,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import RigidMotionError
+from ..errors import InvalidValueError, RigidMotionError
 from .engine import cache_folder, write_checked
 
 __all__ = ["kind_lines", "kinds_of", "specialised", "specialised_source"]
@@ -76,9 +77,10 @@ def _indent(line: str) -> int:
     return len(line) - len(line.lstrip())
 
 
-def _plan(lines: list[str]) -> tuple[Any, ...]:
+def _plan(lines: list[str], where: str = "<model>", first: int = 1) -> tuple[Any, ...]:
     """The module's text as segments: ``("text", line)``, ``("kind", indent, name, expr, code)``
-    and ``("unroll", indent, var, expr, code, body indent, body plan)``."""
+    and ``("unroll", indent, var, expr, code, body indent, body plan)``. ``where`` names the
+    module and ``first`` is the line number of ``lines[0]`` in it, for errors."""
     plan: list[Any] = []
     i = 0
     while i < len(lines):
@@ -94,11 +96,54 @@ def _plan(lines: list[str]) -> tuple[Any, ...]:
                 i += 1
             body = lines[start:i]
             inner = min(_indent(b) for b in body if b.strip()) - len(indent)
+            _check_unrolled(lines, start - 1, i, len(indent) + inner, where, first)
             code = compile(unroll["expr"], "<kind>", "eval")
-            plan.append(("unroll", indent, unroll["var"], unroll["expr"], code, inner, _plan(body)))
+            plan.append(("unroll", indent, unroll["var"], unroll["expr"], code, inner,
+                         _plan(body, where, first + start)))  # fmt: skip
         else:
             plan.append(("text", line))
     return tuple(plan)
+
+
+def _check_unrolled(lines: list[str], head: int, end: int, body_indent: int, where: str, first: int) -> None:
+    """Reject a loop marked ``# @unroll`` (``lines[head]``, its body ``lines[head + 1:end]``, indented
+    by ``body_indent``) that its copies would not run as the loop runs: a ``break`` or ``continue``
+    of the loop itself (in a copy of its body it would break or continue an enclosing loop, or
+    not compile), or an ``else`` clause (the unrolled copies have none). The body is parsed
+    (:mod:`ast`), so a ``break`` of a loop inside the body, or the word in a string or a
+    comment, is allowed."""
+    loop = f"{where}, line {first + head}: the loop marked '# @unroll' ({lines[head].strip()!r})"
+    tail = "is copied once per block, so it cannot be left early: test a flag in the body instead"
+    body = "\n".join(b[min(body_indent, _indent(b)) :] for b in lines[head + 1 : end])
+    try:
+        tree = ast.parse(body)
+    except SyntaxError as error:
+        raise InvalidValueError(f"{loop} has a body that does not parse on its own: {error}") from None
+    found = _loop_exit(tree)
+    if found is not None:
+        word = "break" if isinstance(found, ast.Break) else "continue"
+        raise InvalidValueError(f"{loop} has a '{word}' of its own on line {first + head + found.lineno}; "
+                                f"its body {tail}")  # fmt: skip
+    after = lines[end] if end < len(lines) else ""
+    if _indent(after) == _indent(lines[head]) and re.match(r"else\s*:", after.strip()):
+        raise InvalidValueError(f"{loop} has an 'else' clause on line {first + end}; its body {tail}")
+
+
+def _loop_exit(node: ast.AST) -> ast.AST | None:
+    """The first ``break`` or ``continue`` under ``node`` that is not inside a loop, function or
+    class under it (a loop's ``else`` clause is outside that loop)."""
+    for child in ast.iter_child_nodes(node):
+        if isinstance(child, (ast.Break, ast.Continue)):
+            return child
+        if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda)):
+            continue
+        if isinstance(child, (ast.For, ast.AsyncFor, ast.While)):
+            found = _loop_exit(ast.Module(body=child.orelse, type_ignores=[]))
+        else:
+            found = _loop_exit(child)
+        if found is not None:
+            return found
+    return None
 
 
 def _module_plan(model: Any) -> tuple[Any, ...]:
@@ -113,7 +158,7 @@ def _module_plan(model: Any) -> tuple[Any, ...]:
             text = inspect.getsource(module)
         except (OSError, TypeError):
             text = ""
-        plan = _plan(text.splitlines()) if _is_running(module, text) else ()
+        plan = _plan(text.splitlines(), module.__name__) if _is_running(module, text) else ()
         if not any(segment[0] != "text" for segment in plan):
             plan = ()
         _PLANS[memo] = plan
