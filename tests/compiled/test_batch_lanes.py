@@ -187,3 +187,28 @@ def test_adaptive_runs_keep_one_body_per_thread() -> None:
                  events=[GROUND_IMPACT], output_times=[0.5])  # fmt: skip
     assert len({r.n_accepted for r in batch.results}) > 1
     _assert_same_as_alone(batch, standard_model, params)
+
+
+@pytest.mark.parametrize("width", [6, 21 * 6])
+def test_stage_sum_adds_the_terms_left_to_right_as_one_term_per_pass(width: int) -> None:
+    # combine_rows adds up to four terms per pass over the row; every entry must still be
+    # ((start + w0 k0) + w1 k1) + ..., each product and sum rounded, which NumPy's elementwise
+    # operations compute one term at a time (the reference). Bit for bit: the single-body engine
+    # and the lanes both sum this way, so any difference changes every trajectory. Values of
+    # mixed magnitudes (1e-8 to 1e8) make a reordered or contracted sum round differently.
+    from rigidmotion.compiled._jit import njit
+
+    engine = make_engine(standard_model, False, progress=False, entry="integrate",
+                         needs=Features(False, False, False))  # fmt: skip
+    combine_rows = njit(cache=False)(engine.combine_rows.py_func)  # the engine's code, with a Python entry
+    rng = np.random.default_rng(3)
+    for m in range(10):  # no term, 1 to 4 in the first pass, then the continuation passes
+        start = rng.normal(size=width) * 10.0 ** rng.integers(-8, 9, width)
+        k = rng.normal(size=(max(m, 1), width)) * 10.0 ** rng.integers(-8, 9, (max(m, 1), width))
+        weights, h = rng.normal(size=max(m, 1)), 0.0123
+        out = np.empty(width)
+        combine_rows(start, h, weights, k, m, out, width)
+        expected = start.copy()
+        for col in range(m):
+            expected += (h * weights[col]) * k[col]
+        np.testing.assert_array_equal(out, expected)

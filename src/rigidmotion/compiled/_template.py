@@ -128,13 +128,46 @@ def combine(start, h, weights, k, m, out):
 def combine_rows(start, h, weights, k, m, out, width):
     """:func:`combine` over rows of ``width`` entries: each entry gets the same operations in the
     same order whatever the width, so a row that holds several bodies' states side by side
-    (the lanes of :func:`lane_block`) gives each body what :func:`combine` gives it alone."""
-    for j in range(width):
-        out[j] = start[j]
-    for col in range(m):
-        w = h * weights[col]
+    (the lanes of :func:`lane_block`) gives each body what :func:`combine` gives it alone.
+
+    Each entry is ``(((start + w_0 k_0) + w_1 k_1) + ...)`` with ``w_l = h weights[l]``, rounded
+    after every product and every sum, left to right (numba contracts no multiply-add without
+    fastmath). The terms are added up to four per pass over the row (:func:`add_terms`), so that
+    an entry is loaded and stored once per four terms instead of once per term; the operations
+    and their order are those of adding one term per pass (measured on the lanes of a batch, RK4:
+    half the time of the stage sums).
+    """
+    if m == 0:
         for j in range(width):
-            out[j] += w * k[col, j]
+            out[j] = start[j]
+        return
+    add_terms(start, h, weights, k, 0, min(m, 4), out, width)
+    for col in range(4, m, 4):
+        add_terms(out, h, weights, k, col, min(m - col, 4), out, width)
+
+
+@njit(inline="always")
+def add_terms(src, h, weights, k, col, count, out, width):
+    """``out = src + (h weights[col]) k[col] + ...``: the ``count`` (1 to 4) terms from ``col``, added
+    left to right in one pass over the row (``out`` may be ``src``; see :func:`combine_rows`)."""
+    w0 = h * weights[col]
+    if count == 1:
+        for j in range(width):
+            out[j] = src[j] + w0 * k[col, j]
+        return
+    w1 = h * weights[col + 1]
+    if count == 2:
+        for j in range(width):
+            out[j] = (src[j] + w0 * k[col, j]) + w1 * k[col + 1, j]
+        return
+    w2 = h * weights[col + 2]
+    if count == 3:
+        for j in range(width):
+            out[j] = ((src[j] + w0 * k[col, j]) + w1 * k[col + 1, j]) + w2 * k[col + 2, j]
+        return
+    w3 = h * weights[col + 3]
+    for j in range(width):
+        out[j] = (((src[j] + w0 * k[col, j]) + w1 * k[col + 1, j]) + w2 * k[col + 2, j]) + w3 * k[col + 3, j]
 
 
 @njit(inline="always")

@@ -212,12 +212,16 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
             stop_lanes(lanes, times, status, t)
             break
         for i in range(tab.stages):  # each stage for every lane before the next
-            combine_rows(yf, h_try, tab.a[i], kr, i, ytf, w)  # the block's stage sums: one vector loop
+            # The block's stage sums: one vector loop. Stage 0's state is y itself (a sum of no
+            # terms, a copy), so it is evaluated at yb: the same values.
+            if i > 0:
+                combine_rows(yf, h_try, tab.a[i], kr, i, ytf, w)
+            at = ytb if i > 0 else yb
             t_stage = t + tab.c[i] * h_try
             for lane in range(m):
                 if lanes[lane, 0] != 0 or i < lanes[lane, 2]:
                     continue
-                fault = rhs(t_stage, ytb[:, lane], q0[lane], params[lo + lane], kb[:, :, lane], i)
+                fault = rhs(t_stage, at[:, lane], q0[lane], params[lo + lane], kb[:, :, lane], i)
                 if fault != 0.0:
                     lanes[lane, 0], times[lane] = int(Status.MODEL_FAULT.value), t_stage
                     counts[lane, 2] = fault
@@ -254,8 +258,9 @@ def lane_block(states, params, lo, hi, spec, config, tab, rows, events, info):
                     kb[0, j, lane] = kb[last, j, lane]
             times[lane] = t_stop
             lanes[lane, 1] += 1
-        for j in range(w):  # the stopped lanes' entries are not used again
-            yf[j] = ynf[j]
+        # The new states become the states of the next step: the two buffers swap roles (no copy;
+        # the stopped lanes' entries are not used again).
+        yb, ynb, yf, ynf = ynb, yb, ynf, yf
         t = t_new
         n_acc += 1
         running = 0

@@ -41,9 +41,11 @@ from .kinds import specialised
 __all__ = ["LANES", "BatchResult", "engine_of_batch", "pad_parameters", "simulate_batch"]
 
 #: Bodies a thread advances in lockstep in a fixed-step batch. The speed-up over one body at
-#: a time comes from the core overlapping the bodies' independent chains;
-#: ``benchmarks/bench_batch.py --lanes`` measures the choices.
-LANES = 8
+#: a time comes from the core overlapping the bodies' independent chains, and from the stage
+#: sums running over the whole block's row (longer rows, fewer passes per body);
+#: ``benchmarks/bench_batch.py --lanes`` measures the choices (RK4 point masses, 1 thread, CPU
+#: time per body-step: 16 lanes 39-41 ns, 8 lanes 44-47 ns, 32 lanes 40-43 ns, 4 lanes 54-58 ns).
+LANES = 16
 
 
 @dataclass(frozen=True)
