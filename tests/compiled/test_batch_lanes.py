@@ -133,8 +133,9 @@ def test_a_body_that_faults_leaves_the_block_and_the_others_go_on() -> None:
     # faulty reports code p[0] once t > p[1]: bodies fault at different stages and steps
     # (0.1 is inside a step of 0.04, 0.12 on a step boundary), some at their first
     # evaluation (t > -1), some never (code 0).
-    codes = [3.0, 0.0, 7.0, 3.0, 0.0, 5.0, 2.0, 0.0, 4.0, 9.0, 0.0, 6.0, 1.0][:n]
-    times = [0.1, 0.0, 0.12, -1.0, 0.0, 0.5, 0.33, 0.0, 0.13, 0.02, 0.0, 0.9, 0.41][:n]
+    # (The 13 cases repeated to fill the bodies: a full block and a partial one.)
+    codes = np.resize([3.0, 0.0, 7.0, 3.0, 0.0, 5.0, 2.0, 0.0, 4.0, 9.0, 0.0, 6.0, 1.0], n).tolist()
+    times = np.resize([0.1, 0.0, 0.12, -1.0, 0.0, 0.5, 0.33, 0.0, 0.13, 0.02, 0.0, 0.9, 0.41], n).tolist()
     params = np.array([codes, times]).T.copy()
     batch = _run(faulty, states, params, 1.0, method="RK4", dt=0.04, record_steps=True)
     expected = ["model_fault" if c else "t_end" for c in codes]
