@@ -138,3 +138,56 @@ def test_locals_type_the_local_variables_and_are_not_target_options() -> None:
     assert single(0.1) == float(np.float32(0.1)) != 0.1  # y held as float32
     assert "locals" not in single.targetoptions
     assert single.locals == {"y": numba.float32}
+
+
+def _doubled(x):
+    return 2.0 * x
+
+
+_SHARED_CALLEE = """
+from rigidmotion.compiled._jit import njit
+
+
+@njit(cache=False)
+def helper(x):
+    return _doubled(x) + 1.0
+
+
+@njit(cache=False)
+def entry(x):
+    return _doubled(x) + helper(x)
+"""
+
+
+def test_a_plain_function_called_by_an_entry_point_and_an_internal_function_compiles_once() -> None:
+    # The two callers' flags differ in the wrapper flags only; numba alone compiled _doubled for each.
+    from numba.core import event
+
+    from rigidmotion.compiled._jit import register_jitable
+
+    register_jitable(_doubled)
+    compiled = []
+
+    class Count(event.Listener):
+        def on_start(self, ev):
+            if getattr((ev.data or {}).get("dispatcher"), "py_func", None) is _doubled:
+                compiled.append(str(ev.data.get("args")))
+
+        def on_end(self, ev):
+            pass
+
+    name = "rm_test_shared_callee"
+    module = types.ModuleType(name)
+    sys.modules[name] = module
+    module._doubled = _doubled
+    listener = Count()
+    event.register("numba:compile", listener)
+    try:
+        with engine_module(name, ("entry",)):
+            exec(compile(_SHARED_CALLEE, name, "exec"), module.__dict__)
+        assert module.entry(1.5) == 3.0 + 4.0
+        assert module.helper.targetoptions["no_cpython_wrapper"] is True  # the two callers' flags differ
+        assert len(compiled) == 1, compiled
+    finally:
+        event.unregister("numba:compile", listener)
+        del sys.modules[name]

@@ -38,7 +38,8 @@ try:
     from numba.core.caching import FunctionCache
     from numba.core.errors import ForceLiteralArg, TypingError
     from numba.core.registry import CPUDispatcher
-    from numba.extending import overload, register_jitable
+    from numba.core.targetconfig import ConfigStack
+    from numba.core.typing.templates import infer, infer_global, make_overload_template
 except ImportError:  # pragma: no cover - exercised only without numba
     numba = None
 
@@ -208,6 +209,69 @@ _PLAIN = (
 def plain_modules() -> tuple[str, ...]:
     """The modules whose plain-float functions compiled code inlines (for cache keys)."""
     return tuple(module for module, _ in _PLAIN)
+
+
+# Options of the compiled copies of the plain functions: compiled code alone calls them, so they
+# have neither a Python nor a C entry wrapper (numba's overloads skip only the Python one).
+_PLAIN_OPTIONS = {"no_cpython_wrapper": True, "no_cfunc_wrapper": True, "nopython": True}
+_WRAPPERS = ("no_cpython_wrapper", "no_cfunc_wrapper")
+
+
+if HAVE_NUMBA:
+
+    def _callee_flags(flags: Any) -> Any:
+        """The caller's compile flags as far as they can change a callee's code: without the
+        wrapper flags, which only say whether the caller gets entry wrappers of its own."""
+        if flags is None:
+            return None
+        flags = flags.copy()
+        for name in _WRAPPERS:
+            flags.discard(name)
+        return flags
+
+    def _shared_get_impl(self: Any, args: Any, kws: Any) -> Any:
+        """numba's ``_OverloadFunctionTemplate._get_impl``, with the caller's flags in the key reduced
+        to :func:`_callee_flags`.
+
+        numba keys the compiled copy of an overload on the caller's full compile flags, since a
+        callee inherits some of them (``error_model``, ``fastmath``, ``nrt``, ``forceinline``: the
+        ``inherit_if_not_set`` options of numba's CPU target). An engine's entry points and its
+        internal functions differ only in the wrapper flags (see :func:`engine_module`), which no
+        callee inherits, so numba compiled every plain function that both call twice (measured
+        on the first ``rigidmotion run``: 19 functions, about 4 of its 47 CPU seconds).
+        """
+        key = self.context, tuple(args), tuple(kws.items()), _callee_flags(ConfigStack.top_or_none())
+        try:
+            return self._impl_cache[key]
+        except KeyError:
+            pass
+        return self._build_impl(key, args, kws)
+
+
+def _overload(func: Any, overload_func: Any, jit_options: dict[str, Any]) -> None:
+    """numba's ``overload(func, jit_options=...)(overload_func)``, keyed as :func:`_shared_get_impl` says."""
+    base = make_overload_template(func, overload_func, {**_PLAIN_OPTIONS, **jit_options}, False, "never")
+    template = type(base.__name__, (base,), {"_get_impl": _shared_get_impl})
+    infer(template)
+    infer_global(func, types.Function(template))
+
+
+def register_jitable(func: Any) -> Any:
+    """numba's ``register_jitable(func)``: compiled code calls the Python function ``func`` compiled
+    (once per argument types and inherited flags, see :func:`_shared_get_impl`, without entry
+    wrappers); Python calls ``func`` itself, which is returned."""
+    _overload(func, lambda *args, **kwargs: func, {})
+    return func
+
+
+def overload(func: Any, jit_options: dict[str, Any] | None = None) -> Any:
+    """numba's ``overload`` decorator, keyed as :func:`_shared_get_impl` says."""
+
+    def decorate(overload_func: Any) -> Any:
+        _overload(func, overload_func, jit_options or {})
+        return overload_func
+
+    return decorate
 
 
 def _register() -> None:
