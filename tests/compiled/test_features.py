@@ -206,3 +206,21 @@ def test_needs_that_is_not_three_bools_is_a_library_error(needs) -> None:
 
     with pytest.raises(InvalidTypeError, match="needs must be a Features record or 3 bools"):
         make_engine(standard_model, True, progress=False, needs=needs)
+
+
+def test_an_event_that_does_not_fire_costs_an_fsal_method_no_dense_output() -> None:
+    # DOP853 (FSAL, 3 extra dense stages): the dense output is built where an event crosses or an
+    # output time falls, as the Python path's lazy dense output, not at every step of a run with
+    # events; the extra stages are not carried, so the states are the same array either way.
+    from rigidmotion.compiled import simulate_compiled
+
+    from .user_models import spring
+
+    state, p = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0], [1.0, 0.5]
+    options = {"six_dof": False, "method": "DOP853", "rtol": 1e-8, "atol": 1e-10, "progress": False}
+    never = [[1.0, 0.0, 1e9, 0.0, 1.0]]  # x reaches 1e9: never (an undamped oscillation of amplitude 1)
+    quiet = simulate_compiled(spring, state, p, 20.0, **options)
+    watched = simulate_compiled(spring, state, p, 20.0, events=never, **options)
+    assert len(watched.events) == 0 and quiet.n_accepted > 20
+    assert np.array_equal(watched.t, quiet.t) and np.array_equal(watched.states, quiet.states)
+    assert watched.nfev == quiet.nfev  # before: 3 more per step

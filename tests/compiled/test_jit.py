@@ -191,3 +191,35 @@ def test_a_plain_function_called_by_an_entry_point_and_an_internal_function_comp
     finally:
         event.unregister("numba:compile", listener)
         del sys.modules[name]
+
+
+_CACHED = """
+from rigidmotion.compiled._jit import njit
+
+
+@njit
+def half(x):
+    return x / 2.0
+"""
+
+
+def test_an_announced_line_is_said_by_the_next_compile_only_and_only_if_it_compiles(tmp_path, capsys) -> None:
+    import importlib
+
+    said = "compiling the test function once"
+    (tmp_path / "rm_test_cached.py").write_text(_CACHED)
+    sys.path.insert(0, str(tmp_path))
+    try:
+        module = importlib.import_module("rm_test_cached")
+        module.half.announce(said)
+        assert module.half(3.0) == 1.5  # compiled, and written to numba's disk cache beside the file
+        assert capsys.readouterr().err.count(said) == 1
+        module = importlib.reload(module)  # a new dispatcher, as in a new process
+        module.half.announce(said)
+        assert module.half(5.0) == 2.5  # loaded from the disk cache: nothing to say, and the line is dropped
+        assert module.half(5) == 2.5  # a new signature compiles later: the line was for the call above
+        assert len(module.half.overloads) == 2
+        assert said not in capsys.readouterr().err
+    finally:
+        sys.path.remove(str(tmp_path))
+        sys.modules.pop("rm_test_cached", None)

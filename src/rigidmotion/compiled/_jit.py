@@ -34,7 +34,7 @@ from ..errors import InvalidTypeError, RigidMotionError
 try:
     import numba
     import numpy as np
-    from numba.core import sigutils, types
+    from numba.core import event, sigutils, types
     from numba.core.caching import FunctionCache
     from numba.core.errors import ForceLiteralArg, TypingError
     from numba.core.registry import CPUDispatcher
@@ -84,6 +84,46 @@ if HAVE_NUMBA:
         def enable_caching(self) -> None:
             """numba's disk cache, keyed also on the sources the function can run (:class:`_SourceCache`)."""
             self._cache = _SourceCache(self.py_func)
+
+        def announce(self, line: str) -> None:
+            """Say ``line`` on standard error when the next :meth:`compile` compiles; that compile drops it
+            either way (found compiled in this process or in the disk cache, the line is not said, and
+            not by a later compile either).
+
+            numba signals a compile (``numba:compile``, :mod:`numba.core.event`) only once its disk
+            cache has missed, whatever the reason (no entry yet, an entry under another key, a stale
+            index, a new signature), so the line is said exactly when the minutes of compiling begin.
+            """
+            self._notice = line
+
+        def compile(self, sig: Any) -> Any:
+            """numba's ``compile``; says the line of :meth:`announce` if it compiles."""
+            notice, self._notice = getattr(self, "_notice", None), None
+            if notice is None:
+                return super().compile(sig)
+            token = _ANNOUNCED.set([self, notice])
+            try:
+                return super().compile(sig)
+            finally:
+                _ANNOUNCED.reset(token)
+
+    class _CompileNotice(event.Listener):
+        """The listener of numba's compile events that says :meth:`_Dispatcher.announce`'s line."""
+
+        def on_start(self, ev: Any) -> None:
+            announced = _ANNOUNCED.get()
+            if announced and announced[1] is not None and (ev.data or {}).get("dispatcher") is announced[0]:
+                print(announced[1], file=sys.stderr)
+                announced[1] = None
+
+        def on_end(self, ev: Any) -> None:
+            pass
+
+    # [dispatcher, line] while that dispatcher's compile() runs with a line to say (see announce).
+    _ANNOUNCED: contextvars.ContextVar[list[Any] | None] = contextvars.ContextVar(
+        "rigidmotion_compile_notice", default=None
+    )
+    event.register("numba:compile", _CompileNotice())
 
     class _InternalDispatcher(_Dispatcher):
         """A dispatcher compiled without entry wrappers: compiled code calls it, Python cannot."""

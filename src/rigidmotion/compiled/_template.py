@@ -439,10 +439,22 @@ def record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows, n_
 
 
 @njit(inline="always")
-def needs_dense(t_old, t_new, spec, pending):
-    """Whether the step needs its dense output (events to check, or an output time inside)."""
-    if EVENTS and spec.events.shape[0]:
+def needs_dense(t_old, t_new, spec, pending, tab):
+    """Whether the step needs its dense output whatever its events do: an output time inside, or
+    events with a method whose dense output's end stage becomes the next step's first (not FSAL,
+    see :func:`carried_stage`): that stage costs no evaluation more, and carrying it at every step
+    of a run with events keeps the results of such runs as they were, bit for bit. Otherwise a
+    step with events needs it only where an event crosses (:func:`after_step`), as the Python
+    path's lazy dense output: an FSAL method's run with events that do not fire evaluates no
+    extra stage (DOP853: 3 per step) and gives the same states."""
+    if output_inside(t_old, t_new, spec, pending):
         return True
+    return EVENTS and spec.events.shape[0] > 0 and not tab.fsal and tab.end_stage >= 0
+
+
+@njit(inline="always")
+def output_inside(t_old, t_new, spec, pending):
+    """Whether the next output time (index ``pending``) lies in the step ``(t_old, t_new]``."""
     if OUTPUT_TIMES and pending < spec.output_times.shape[0]:
         t = spec.output_times[pending]
         return (t_old < t <= t_new) if t_new > t_old else (t_new <= t < t_old)
@@ -461,7 +473,7 @@ def after_step(t_old, t_new, h, y, ynew, q0, p, s, vals, k, tab, spec, g, hits, 
         crossed = spec.events.shape[0] > 0 and any_crossing(t_new, ynew, q0, p, s, vals, spec, g)
     t_stop, status = t_new, 0
     cnt[3] = 0
-    if DENSE and (crossed or needs_dense(t_old, t_new, spec, cnt[2])):
+    if DENSE and (crossed or needs_dense(t_old, t_new, spec, cnt[2], tab)):
         coef = dense_stages(t_old, h, y, q0, p, k, tab, counts)
         if counts[2] != 0.0:
             return rows, ev, t_old, int(Status.MODEL_FAULT.value)
@@ -542,11 +554,9 @@ def work_arrays(store, n_stages, n_probes, n_events):
 def quiet_step(t_old, t_new, spec, pending):
     """Whether an accepted step needs nothing of :func:`after_step` (no events, no output time
     inside, no record): the common step of a run that records only its end."""
-    if spec.record_steps or t_new == spec.t_end:
+    if spec.record_steps or t_new == spec.t_end or (EVENTS and spec.events.shape[0] > 0):
         return False
-    if DENSE:
-        return not needs_dense(t_old, t_new, spec, pending)  # True with any event
-    return True
+    return not output_inside(t_old, t_new, spec, pending)
 
 
 @njit

@@ -41,7 +41,6 @@ from typing import Any
 
 from ..errors import InvalidTypeError, InvalidValueError, RigidMotionError
 from ._jit import (
-    HAVE_NUMBA,
     compiled_dependencies,
     engine_module,
     installed_versions,
@@ -213,7 +212,7 @@ def make_engine(model: Any, six_dof: bool, probes: Any = None, *, progress: bool
         dispatcher = getattr(engine, entry)
         if progress and not dispatcher.overloads:
             label = getattr(model, "__name__", repr(model))
-            _announce(dispatcher, f"compiling the compiled engine for {label} once (numba: "
+            dispatcher.announce(f"compiling the compiled engine for {label} once (numba: "
                                   f"{_COMPILE_MEASURED}; several minutes of wall time when the cores are "
                                   f"shared; cached in {cache_folder()} for next time)")  # fmt: skip
         _CHOSEN[chosen] = engine
@@ -249,49 +248,6 @@ def _load(model: Any, six_dof: bool, probes: Any, features: Features) -> ModuleT
         raise
     return engine
 
-
-# id(dispatcher) -> (dispatcher, line): said on standard error when numba starts compiling it.
-_NOTICES: dict[int, tuple[Any, str]] = {}
-
-
-def _announce(dispatcher: Any, line: str) -> None:
-    """Say ``line`` on standard error when numba starts to compile ``dispatcher`` (not when it loads it
-    from its disk cache).
-
-    numba signals a compile (``numba:compile``, :mod:`numba.core.event`) only once its cache has
-    missed, whatever the reason: no entry yet, an entry under another key (a source of the
-    engine edited), a stale index (the engine file rewritten) or a new signature; so the line
-    is said exactly when the minutes of compiling begin. Looking for the cache's index file
-    instead, as before, missed every reason but the first.
-    """
-    with _LOCK:
-        _NOTICES[id(dispatcher)] = (dispatcher, line)
-
-
-def _compile_started(dispatcher: Any) -> None:
-    with _LOCK:
-        notice = _NOTICES.get(id(dispatcher))
-        if notice is None or notice[0] is not dispatcher:
-            return
-        del _NOTICES[id(dispatcher)]
-    print(notice[1], file=sys.stderr)
-
-
-if HAVE_NUMBA:
-    from numba.core import event as _event
-
-    class _CompileNotice(_event.Listener):
-        """The listener of numba's compile events that says :func:`_announce`'s lines."""
-
-        def on_start(self, ev: Any) -> None:
-            dispatcher = (ev.data or {}).get("dispatcher")
-            if dispatcher is not None and _NOTICES:
-                _compile_started(dispatcher)
-
-        def on_end(self, ev: Any) -> None:
-            pass
-
-    _event.register("numba:compile", _CompileNotice())
 
 def forget_engines() -> None:
     """Forget the engines loaded in this process (the next run looks in the cache folder again).
