@@ -223,3 +223,47 @@ def test_an_announced_line_is_said_by_the_next_compile_only_and_only_if_it_compi
     finally:
         sys.path.remove(str(tmp_path))
         sys.modules.pop("rm_test_cached", None)
+
+
+def test_an_entry_point_compiles_with_its_llvm_options_and_the_users_are_restored() -> None:
+    # The options hold for the entry's compile and the compiles it starts (its internal helper),
+    # not for a compile outside it, and numba.config is the user's again afterwards.
+    from numba.core import config, event
+
+    seen = {}
+
+    class Watch(event.Listener):
+        def on_start(self, ev):
+            func = getattr((ev.data or {}).get("dispatcher"), "py_func", None)
+            seen[getattr(func, "__name__", "?")] = (int(config.OPT), int(config.LOOP_VECTORIZE))
+
+        def on_end(self, ev):
+            pass
+
+    before = (int(config.OPT), int(config.LOOP_VECTORIZE))
+    assert before != (1, 0)  # else the check below could not fail
+    name = "rm_test_tuned_engine"
+    module = types.ModuleType(name)
+    sys.modules[name] = module
+    listener = Watch()
+    event.register("numba:compile", listener)
+    try:
+        with engine_module(name, ("entry",), llvm={"entry": {"OPT": 1, "LOOP_VECTORIZE": 0}}):
+            exec(compile(_FAKE_ENGINE, name, "exec"), module.__dict__)
+        assert module.entry(1.0) == 4.0
+        outside = njit(cache=False)(_half)
+        assert outside(1.0) == 0.5
+    finally:
+        event.unregister("numba:compile", listener)
+        del sys.modules[name]
+    assert seen["entry"] == seen["helper"] == (1, 0)
+    assert seen["_half"] == before == (int(config.OPT), int(config.LOOP_VECTORIZE))
+
+
+def test_llvm_options_are_numbas_documented_ones() -> None:
+    from rigidmotion.compiled._jit import llvm_options
+    from rigidmotion.errors import InvalidTypeError
+
+    unknown = llvm_options({"OPTIMIZE": 1})
+    with pytest.raises(InvalidTypeError, match="llvm options must be among OPT"), unknown:
+        pass

@@ -24,9 +24,9 @@ import math
 import os
 import sys
 import sysconfig
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
-from types import ModuleType
+from types import MappingProxyType, ModuleType
 from typing import Any
 
 from ..errors import InvalidTypeError, RigidMotionError
@@ -125,6 +125,16 @@ if HAVE_NUMBA:
     )
     event.register("numba:compile", _CompileNotice())
 
+    class _TunedDispatcher(_Dispatcher):
+        """A dispatcher whose compiles (and the compiles of every callee they start) run with its own
+        LLVM options (see :func:`llvm_options`)."""
+
+        llvm: Mapping[str, Any] = MappingProxyType({})
+
+        def compile(self, sig: Any) -> Any:
+            with llvm_options(self.llvm):
+                return super().compile(sig)
+
     class _InternalDispatcher(_Dispatcher):
         """A dispatcher compiled without entry wrappers: compiled code calls it, Python cannot."""
 
@@ -135,15 +145,18 @@ if HAVE_NUMBA:
             )
 
 
-# (module name, entry point names) of the engine module being imported (see engine_module).
-_ENGINE: contextvars.ContextVar[tuple[str, frozenset[str]] | None] = contextvars.ContextVar(
+# (module name, entry point names, LLVM options per entry point) of the engine module being
+# imported (see engine_module).
+_ENGINE: contextvars.ContextVar[tuple[str, frozenset[str], dict[str, Any]] | None] = contextvars.ContextVar(
     "rigidmotion_engine_module", default=None
 )
 
 
 @contextlib.contextmanager
-def engine_module(name: str, entry_points: Any) -> Iterator[None]:
-    """While importing the module ``name``, its functions other than ``entry_points`` get no entry wrappers.
+def engine_module(name: str, entry_points: Any,
+                  llvm: dict[str, dict[str, Any]] | None = None) -> Iterator[None]:  # fmt: skip
+    """While importing the module ``name``, its functions other than ``entry_points`` get no entry wrappers,
+    and the entry points named in ``llvm`` compile with those LLVM options (:func:`llvm_options`).
 
     numba builds a Python and a C entry wrapper for every function it compiles
     (boxing and unboxing each argument, records of arrays included), and then
@@ -152,11 +165,49 @@ def engine_module(name: str, entry_points: Any) -> Iterator[None]:
     compiled code, so :func:`njit` compiles them without (a call from Python raises
     instead of reaching the missing wrapper).
     """
-    token = _ENGINE.set((name, frozenset(entry_points)))
+    token = _ENGINE.set((name, frozenset(entry_points), dict(llvm or {})))
     try:
         yield
     finally:
         _ENGINE.reset(token)
+
+
+#: The LLVM options :func:`llvm_options` may set: numba's documented environment variables
+#: ``NUMBA_OPT``, ``NUMBA_LOOP_VECTORIZE`` and ``NUMBA_SLP_VECTORIZE``, as ``numba.config`` holds them.
+LLVM_OPTIONS = ("OPT", "LOOP_VECTORIZE", "SLP_VECTORIZE")
+
+
+@contextlib.contextmanager
+def llvm_options(options: dict[str, Any]) -> Iterator[None]:
+    """numba's LLVM options ``options`` (names of :data:`LLVM_OPTIONS`) while the block compiles, then
+    the user's again.
+
+    numba reads them from ``numba.config`` each time it builds an LLVM pass pipeline (every function's
+    passes and every library's module passes), so a compile in the block, with every callee it
+    compiles in turn, runs them; the block holds numba's compiler lock, so no other thread's compile
+    runs meanwhile, and the user's own code never compiles with them. (The target machine's
+    code generation level is fixed when numba starts: ``NUMBA_OPT`` set in the environment still
+    sets it.)
+    """
+    unknown = sorted(set(options) - set(LLVM_OPTIONS))
+    if unknown:
+        names = ", ".join(LLVM_OPTIONS)
+        raise InvalidTypeError(f"llvm options must be among {names}, got {', '.join(unknown)}")
+    if not options:
+        yield
+        return
+    from numba.core import config
+    from numba.core.compiler_lock import global_compiler_lock
+
+    with global_compiler_lock:
+        saved = {name: getattr(config, name) for name in options}
+        try:
+            for name, value in options.items():
+                setattr(config, name, type(saved[name])(value))  # OPT is numba's int subclass _OptLevel
+            yield
+        finally:
+            for name, value in saved.items():
+                setattr(config, name, value)
 
 
 def njit(signature_or_function: Any = None, **options: Any) -> Any:
@@ -196,10 +247,14 @@ def njit(signature_or_function: Any = None, **options: Any) -> Any:
         if not inspect.isfunction(func):
             raise InvalidTypeError(f"njit decorates a Python function (def), got {func!r}")
         engine = _ENGINE.get()
-        internal = engine is not None and func.__module__ == engine[0] and func.__name__ not in engine[1]
-        kind = _InternalDispatcher if internal else _Dispatcher
+        ours = engine is not None and func.__module__ == engine[0]
+        internal = ours and func.__name__ not in engine[1]
+        tuned = engine[2].get(func.__name__) if ours and not internal else None
+        kind = _InternalDispatcher if internal else (_TunedDispatcher if tuned else _Dispatcher)
         targetoptions = dict(options, no_cpython_wrapper=True, no_cfunc_wrapper=True) if internal else options
         dispatcher = kind(py_func=func, targetoptions=targetoptions, **dispatcher_args)
+        if tuned:
+            dispatcher.llvm = dict(tuned)
         if cache:
             dispatcher.enable_caching()
         if signatures is not None:
