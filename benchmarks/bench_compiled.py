@@ -32,7 +32,7 @@ Timings are medians of interleaved repeats (the machines are shared and loaded),
 time of this thread by default: time the process spent waiting for a core is not counted
 against whichever variant was running (``--clock wall`` measures wall time instead).
 Run: ``python benchmarks/bench_compiled.py [--steps N] [--repeats R] [--no-start | --start-only]
-[--cold-profile] [--clock cpu|wall]``.
+[--cold-profile] [--cold-rounds N] [--clock cpu|wall]``.
 """
 
 from __future__ import annotations
@@ -355,14 +355,25 @@ def _in_fresh_process(code: tuple, folder: str, profile: bool = False) -> dict:
     return json.loads(done.stdout.splitlines()[-1])
 
 
-def start_times(profile: bool = False) -> None:
-    """Cold compile of each engine and minimal loop in its own fresh cache; then a warm start."""
-    cold = {}
-    for name, code in _COMPILE.items():
-        with tempfile.TemporaryDirectory() as folder:
-            cold[name] = _in_fresh_process(code, folder, profile=profile)
+# The order of one round of cold compiles: each engine right after the minimal loop it is compared
+# with, so that the two see about the same load of the machine.
+_ROUND = ("minimal loop, 6-DoF", "engine, 6-DoF", "minimal loop, 3-DoF", "engine, 3-DoF",
+          "engine, 6-DoF, every feature", "rigidmotion run")  # fmt: skip
+
+
+def start_times(profile: bool = False, rounds: int = 1) -> None:
+    """Cold compile of each engine and minimal loop in its own fresh cache (``rounds`` interleaved
+    rounds, medians); then a warm start."""
+    runs: dict = {name: [] for name in _ROUND}
+    for _ in range(rounds):
+        for name in _ROUND:
+            with tempfile.TemporaryDirectory() as folder:
+                runs[name].append(_in_fresh_process(_COMPILE[name], folder, profile=profile))
+    cold = {name: {"wall": statistics.median(r["wall"] for r in results),
+                   "cpu": statistics.median(r["cpu"] for r in results), "profile": results[-1].get("profile")}
+            for name, results in runs.items()}  # fmt: skip
     print(f"cold compile, each in a fresh process with empty caches (first call after the imports; "
-          f"load {os.getloadavg()[0]:.1f}):")  # fmt: skip
+          f"medians of {rounds} interleaved round(s); load {os.getloadavg()[0]:.1f}):")  # fmt: skip
     for name, seconds in cold.items():
         print(f"  {name:29s} {seconds['wall']:7.2f} s wall {seconds['cpu']:7.2f} s CPU")
     pairs = {"engine, 6-DoF": "minimal loop, 6-DoF", "engine, 3-DoF": "minimal loop, 3-DoF",
@@ -420,6 +431,8 @@ def main() -> None:
     parser.add_argument("--cold-profile", action="store_true",
                         help="say where each cold compile's CPU time goes (numba's events)")  # fmt: skip
     parser.add_argument("--start-only", action="store_true", help="only the cold/warm start measurement")
+    parser.add_argument("--cold-rounds", type=int, default=1,
+                        help="interleaved rounds of cold compiles (medians; minutes each)")  # fmt: skip
     args = parser.parse_args()
     global _clock
     _clock = time.thread_time if args.clock == "cpu" else time.perf_counter
@@ -427,7 +440,7 @@ def main() -> None:
         single_body(args.steps, args.repeats)
         fixed_cost(args.repeats)
     if not args.no_start:
-        start_times(profile=args.cold_profile)
+        start_times(profile=args.cold_profile, rounds=max(args.cold_rounds, 1))
 
 
 if __name__ == "__main__":
