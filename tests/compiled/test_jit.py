@@ -225,7 +225,22 @@ def test_an_announced_line_is_said_by_the_next_compile_only_and_only_if_it_compi
         sys.modules.pop("rm_test_cached", None)
 
 
-def test_an_entry_point_compiles_with_its_llvm_options_and_the_users_are_restored() -> None:
+_TUNED_ENGINE = """
+from rigidmotion.compiled._jit import njit
+
+
+@njit(cache=False)
+def helper(x):
+    return x + 1.0
+
+
+@njit(cache=False, llvm={"OPT": 1, "LOOP_VECTORIZE": 0})
+def entry(x):
+    return 2.0 * helper(x)
+"""
+
+
+def test_a_function_compiles_with_its_llvm_options_and_the_users_are_restored() -> None:
     # The options hold for the entry's compile and the compiles it starts (its internal helper),
     # not for a compile outside it, and numba.config is the user's again afterwards.
     from numba.core import config, event
@@ -248,8 +263,8 @@ def test_an_entry_point_compiles_with_its_llvm_options_and_the_users_are_restore
     listener = Watch()
     event.register("numba:compile", listener)
     try:
-        with engine_module(name, ("entry",), llvm={"entry": {"OPT": 1, "LOOP_VECTORIZE": 0}}):
-            exec(compile(_FAKE_ENGINE, name, "exec"), module.__dict__)
+        with engine_module(name, ("entry",)):
+            exec(compile(_TUNED_ENGINE, name, "exec"), module.__dict__)
         assert module.entry(1.0) == 4.0
         outside = njit(cache=False)(_half)
         assert outside(1.0) == 0.5
@@ -265,5 +280,7 @@ def test_llvm_options_are_numbas_documented_ones() -> None:
     from rigidmotion.errors import InvalidTypeError
 
     unknown = llvm_options({"OPTIMIZE": 1})
-    with pytest.raises(InvalidTypeError, match="llvm options must be among OPT"), unknown:
+    with pytest.raises(InvalidTypeError, match="llvm options must be a mapping of OPT"), unknown:
         pass
+    with pytest.raises(InvalidTypeError, match="llvm options must be a mapping of OPT"):
+        njit(cache=False, llvm={"opt": 1})(_half)

@@ -96,16 +96,20 @@ if HAVE_NUMBA:
             """
             self._notice = line
 
+        #: numba's LLVM options for this function's compiles and those they start (``njit(llvm=...)``).
+        llvm: Mapping[str, Any] = MappingProxyType({})
+
         def compile(self, sig: Any) -> Any:
-            """numba's ``compile``; says the line of :meth:`announce` if it compiles."""
+            """numba's ``compile``, with the LLVM options :attr:`llvm` (:func:`llvm_options`); says the line
+            of :meth:`announce` if it compiles."""
             notice, self._notice = getattr(self, "_notice", None), None
-            if notice is None:
-                return super().compile(sig)
-            token = _ANNOUNCED.set([self, notice])
+            token = _ANNOUNCED.set([self, notice]) if notice is not None else None
             try:
-                return super().compile(sig)
+                with llvm_options(self.llvm):
+                    return super().compile(sig)
             finally:
-                _ANNOUNCED.reset(token)
+                if token is not None:
+                    _ANNOUNCED.reset(token)
 
     class _CompileNotice(event.Listener):
         """The listener of numba's compile events that says :meth:`_Dispatcher.announce`'s line."""
@@ -125,16 +129,6 @@ if HAVE_NUMBA:
     )
     event.register("numba:compile", _CompileNotice())
 
-    class _TunedDispatcher(_Dispatcher):
-        """A dispatcher whose compiles (and the compiles of every callee they start) run with its own
-        LLVM options (see :func:`llvm_options`)."""
-
-        llvm: Mapping[str, Any] = MappingProxyType({})
-
-        def compile(self, sig: Any) -> Any:
-            with llvm_options(self.llvm):
-                return super().compile(sig)
-
     class _InternalDispatcher(_Dispatcher):
         """A dispatcher compiled without entry wrappers: compiled code calls it, Python cannot."""
 
@@ -145,18 +139,15 @@ if HAVE_NUMBA:
             )
 
 
-# (module name, entry point names, LLVM options per entry point) of the engine module being
-# imported (see engine_module).
-_ENGINE: contextvars.ContextVar[tuple[str, frozenset[str], dict[str, Any]] | None] = contextvars.ContextVar(
+# (module name, entry point names) of the engine module being imported (see engine_module).
+_ENGINE: contextvars.ContextVar[tuple[str, frozenset[str]] | None] = contextvars.ContextVar(
     "rigidmotion_engine_module", default=None
 )
 
 
 @contextlib.contextmanager
-def engine_module(name: str, entry_points: Any,
-                  llvm: dict[str, dict[str, Any]] | None = None) -> Iterator[None]:  # fmt: skip
-    """While importing the module ``name``, its functions other than ``entry_points`` get no entry wrappers,
-    and the entry points named in ``llvm`` compile with those LLVM options (:func:`llvm_options`).
+def engine_module(name: str, entry_points: Any) -> Iterator[None]:
+    """While importing the module ``name``, its functions other than ``entry_points`` get no entry wrappers.
 
     numba builds a Python and a C entry wrapper for every function it compiles
     (boxing and unboxing each argument, records of arrays included), and then
@@ -165,7 +156,7 @@ def engine_module(name: str, entry_points: Any,
     compiled code, so :func:`njit` compiles them without (a call from Python raises
     instead of reaching the missing wrapper).
     """
-    token = _ENGINE.set((name, frozenset(entry_points), dict(llvm or {})))
+    token = _ENGINE.set((name, frozenset(entry_points)))
     try:
         yield
     finally:
@@ -177,8 +168,15 @@ def engine_module(name: str, entry_points: Any,
 LLVM_OPTIONS = ("OPT", "LOOP_VECTORIZE", "SLP_VECTORIZE")
 
 
+def _check_llvm(options: Any) -> None:
+    unknown = sorted(set(options) - set(LLVM_OPTIONS)) if isinstance(options, Mapping) else [repr(options)]
+    if unknown:
+        names = ", ".join(LLVM_OPTIONS)
+        raise InvalidTypeError(f"llvm options must be a mapping of {names}, got {', '.join(unknown)}")
+
+
 @contextlib.contextmanager
-def llvm_options(options: dict[str, Any]) -> Iterator[None]:
+def llvm_options(options: Mapping[str, Any]) -> Iterator[None]:
     """numba's LLVM options ``options`` (names of :data:`LLVM_OPTIONS`) while the block compiles, then
     the user's again.
 
@@ -189,10 +187,7 @@ def llvm_options(options: dict[str, Any]) -> Iterator[None]:
     code generation level is fixed when numba starts: ``NUMBA_OPT`` set in the environment still
     sets it.)
     """
-    unknown = sorted(set(options) - set(LLVM_OPTIONS))
-    if unknown:
-        names = ", ".join(LLVM_OPTIONS)
-        raise InvalidTypeError(f"llvm options must be among {names}, got {', '.join(unknown)}")
+    _check_llvm(options)
     if not options:
         yield
         return
@@ -216,7 +211,9 @@ def njit(signature_or_function: Any = None, **options: Any) -> Any:
     Called as numba's is: ``@njit``, ``@njit(**options)``, ``njit(function)``, or with a
     signature or a list of signatures (``@njit("f8(f8)")``), which compiles them at once
     and no others, as numba does. ``locals`` (the types of local variables) and
-    ``pipeline_class`` go to the dispatcher, the other options are numba's target options.
+    ``pipeline_class`` go to the dispatcher, ``llvm`` (numba's LLVM options for the
+    function's compiles and those they start, see :func:`llvm_options`) to its
+    :meth:`~_Dispatcher.compile`; the other options are numba's target options.
 
     The dispatcher compiles one copy of a callee per argument type, not per constant
     value (see :class:`_Dispatcher`); inside :func:`engine_module`, the module's
@@ -225,6 +222,8 @@ def njit(signature_or_function: Any = None, **options: Any) -> Any:
     """
     require_numba()
     cache = options.pop("cache", True)
+    llvm = options.pop("llvm", None) or {}
+    _check_llvm(llvm)
     dispatcher_args = {"locals": dict(options.pop("locals", {}))}
     if options.get("pipeline_class") is not None:
         dispatcher_args["pipeline_class"] = options.pop("pipeline_class")
@@ -247,14 +246,12 @@ def njit(signature_or_function: Any = None, **options: Any) -> Any:
         if not inspect.isfunction(func):
             raise InvalidTypeError(f"njit decorates a Python function (def), got {func!r}")
         engine = _ENGINE.get()
-        ours = engine is not None and func.__module__ == engine[0]
-        internal = ours and func.__name__ not in engine[1]
-        tuned = engine[2].get(func.__name__) if ours and not internal else None
-        kind = _InternalDispatcher if internal else (_TunedDispatcher if tuned else _Dispatcher)
+        internal = engine is not None and func.__module__ == engine[0] and func.__name__ not in engine[1]
+        kind = _InternalDispatcher if internal else _Dispatcher
         targetoptions = dict(options, no_cpython_wrapper=True, no_cfunc_wrapper=True) if internal else options
         dispatcher = kind(py_func=func, targetoptions=targetoptions, **dispatcher_args)
-        if tuned:
-            dispatcher.llvm = dict(tuned)
+        if llvm:
+            dispatcher.llvm = MappingProxyType(dict(llvm))
         if cache:
             dispatcher.enable_caching()
         if signatures is not None:

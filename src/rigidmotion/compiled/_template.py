@@ -559,7 +559,15 @@ def quiet_step(t_old, t_new, spec, pending):
     return not output_inside(t_old, t_new, spec, pending)
 
 
-@njit
+# LLVM's optimisation level 1 for the compile of integrate and of every function it compiles in turn
+# (numba's default is 3; see _jit.llvm_options: the user's own code keeps the user's setting). Measured
+# at load 3-7 (CPU s of a cold compile in a fresh process; warm time in the same process): the first
+# `rigidmotion run` 61.3 -> 48.2 s with its run 11.8 -> 14.6 ms (target <= 20 ms), the fixed-step 6-DoF
+# engine 14.9-15.5 -> 11.6-12.9 s at the same ns per step (1.70-1.91x the minimal loop at 3, 1.73-1.74x
+# at 1), the 3-DoF one 12.1 -> 11.6 s (1.34x both). Level 0 ran 35x slower; level 2 saved 4%; loop
+# vectorization off saved nothing. Level 1 changes no result: without fast-math flags LLVM keeps every
+# floating-point operation as written at any level.
+@njit(llvm={"OPT": 1})
 def integrate(state0, p, spec, config, tab):
     """One body from ``spec.t0`` to ``spec.t_end`` or a terminal event.
 
