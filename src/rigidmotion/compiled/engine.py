@@ -78,10 +78,10 @@ _ENGINES: dict[tuple[Any, Any, bool, Features], ModuleType] = {}
 _CHOSEN: dict[tuple[Any, Any, bool, Features, str], ModuleType] = {}
 _LOCK = threading.RLock()  # guards _ENGINES, _CHOSEN and the import of an engine module
 # What the first-compile message quotes: the CPU time of cold compiles that
-# benchmarks/bench_compiled.py --start-only measured (docs/compiled.md: 9.9-11.7 s for the standard
-# model's fixed-step engines, 28.9 s for its engine of every feature, 38.3 s for the built-in
-# scenario's; at load 12.5 on 2 cores, where the wall times were 26-223 s).
-_COMPILE_MEASURED = "10-40 s of CPU time measured, from a fixed-step run to the built-in scenario"
+# benchmarks/bench_compiled.py --start-only measured (docs/compiled.md, branch cold3: 12.8 and 12.0 s for
+# the standard model's fixed-step 6-DoF and 3-DoF engines, 28.9 s for its engine of every feature, 42.7 s
+# for the built-in scenario's; at load 9 on 2 cores, where the wall times were 108-386 s).
+_COMPILE_MEASURED = "12-43 s of CPU time measured, from a fixed-step run to the built-in scenario"
 
 
 def cache_folder() -> Path:
