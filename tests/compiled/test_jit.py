@@ -138,3 +138,149 @@ def test_locals_type_the_local_variables_and_are_not_target_options() -> None:
     assert single(0.1) == float(np.float32(0.1)) != 0.1  # y held as float32
     assert "locals" not in single.targetoptions
     assert single.locals == {"y": numba.float32}
+
+
+def _doubled(x):
+    return 2.0 * x
+
+
+_SHARED_CALLEE = """
+from rigidmotion.compiled._jit import njit
+
+
+@njit(cache=False)
+def helper(x):
+    return _doubled(x) + 1.0
+
+
+@njit(cache=False)
+def entry(x):
+    return _doubled(x) + helper(x)
+"""
+
+
+def test_a_plain_function_called_by_an_entry_point_and_an_internal_function_compiles_once() -> None:
+    # The two callers' flags differ in the wrapper flags only; numba alone compiled _doubled for each.
+    from numba.core import event
+
+    from rigidmotion.compiled._jit import register_jitable
+
+    register_jitable(_doubled)
+    compiled = []
+
+    class Count(event.Listener):
+        def on_start(self, ev):
+            if getattr((ev.data or {}).get("dispatcher"), "py_func", None) is _doubled:
+                compiled.append(str(ev.data.get("args")))
+
+        def on_end(self, ev):
+            pass
+
+    name = "rm_test_shared_callee"
+    module = types.ModuleType(name)
+    sys.modules[name] = module
+    module._doubled = _doubled
+    listener = Count()
+    event.register("numba:compile", listener)
+    try:
+        with engine_module(name, ("entry",)):
+            exec(compile(_SHARED_CALLEE, name, "exec"), module.__dict__)
+        assert module.entry(1.5) == 3.0 + 4.0
+        assert module.helper.targetoptions["no_cpython_wrapper"] is True  # the two callers' flags differ
+        assert len(compiled) == 1, compiled
+    finally:
+        event.unregister("numba:compile", listener)
+        del sys.modules[name]
+
+
+_CACHED = """
+from rigidmotion.compiled._jit import njit
+
+
+@njit
+def half(x):
+    return x / 2.0
+"""
+
+
+def test_an_announced_line_is_said_by_the_next_compile_only_and_only_if_it_compiles(tmp_path, capsys) -> None:
+    import importlib
+
+    said = "compiling the test function once"
+    (tmp_path / "rm_test_cached.py").write_text(_CACHED)
+    sys.path.insert(0, str(tmp_path))
+    try:
+        module = importlib.import_module("rm_test_cached")
+        module.half.announce(said)
+        assert module.half(3.0) == 1.5  # compiled, and written to numba's disk cache beside the file
+        assert capsys.readouterr().err.count(said) == 1
+        module = importlib.reload(module)  # a new dispatcher, as in a new process
+        module.half.announce(said)
+        assert module.half(5.0) == 2.5  # loaded from the disk cache: nothing to say, and the line is dropped
+        assert module.half(5) == 2.5  # a new signature compiles later: the line was for the call above
+        assert len(module.half.overloads) == 2
+        assert said not in capsys.readouterr().err
+    finally:
+        sys.path.remove(str(tmp_path))
+        sys.modules.pop("rm_test_cached", None)
+
+
+_TUNED_ENGINE = """
+from rigidmotion.compiled._jit import njit
+
+
+@njit(cache=False)
+def helper(x):
+    return x + 1.0
+
+
+@njit(cache=False, llvm={"OPT": 1, "LOOP_VECTORIZE": 0})
+def entry(x):
+    return 2.0 * helper(x)
+"""
+
+
+def test_a_function_compiles_with_its_llvm_options_and_the_users_are_restored() -> None:
+    # The options hold for the entry's compile and the compiles it starts (its internal helper),
+    # not for a compile outside it, and numba.config is the user's again afterwards.
+    from numba.core import config, event
+
+    seen = {}
+
+    class Watch(event.Listener):
+        def on_start(self, ev):
+            func = getattr((ev.data or {}).get("dispatcher"), "py_func", None)
+            seen[getattr(func, "__name__", "?")] = (int(config.OPT), int(config.LOOP_VECTORIZE))
+
+        def on_end(self, ev):
+            pass
+
+    before = (int(config.OPT), int(config.LOOP_VECTORIZE))
+    assert before != (1, 0)  # else the check below could not fail
+    name = "rm_test_tuned_engine"
+    module = types.ModuleType(name)
+    sys.modules[name] = module
+    listener = Watch()
+    event.register("numba:compile", listener)
+    try:
+        with engine_module(name, ("entry",)):
+            exec(compile(_TUNED_ENGINE, name, "exec"), module.__dict__)
+        assert module.entry(1.0) == 4.0
+        outside = njit(cache=False)(_half)
+        assert outside(1.0) == 0.5
+    finally:
+        event.unregister("numba:compile", listener)
+        del sys.modules[name]
+    assert seen["entry"] == seen["helper"] == (1, 0)
+    assert seen["_half"] == before == (int(config.OPT), int(config.LOOP_VECTORIZE))
+
+
+def test_llvm_options_are_numbas_documented_ones() -> None:
+    from rigidmotion.compiled._jit import llvm_options
+    from rigidmotion.errors import InvalidTypeError
+
+    unknown = llvm_options({"OPTIMIZE": 1})
+    with pytest.raises(InvalidTypeError, match="llvm options must be a mapping of OPT"), unknown:
+        pass
+    with pytest.raises(InvalidTypeError, match="llvm options must be a mapping of OPT"):
+        njit(cache=False, llvm={"opt": 1})(_half)
