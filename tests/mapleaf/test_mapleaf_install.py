@@ -15,7 +15,7 @@ import textwrap
 import pytest
 
 from rigidmotion.mapleaf import AngularVelocity, Vector
-from rigidmotion.mapleaf.install import LAYER_SUBMODULES, _CythonBoundary
+from rigidmotion.mapleaf.install import LAYER_SUBMODULES, VECTOR_ARGUMENTS, _CythonBoundary
 
 FAKE = {
     "MAPLEAF/__init__.py": '__version__ = "0.8.16"\n',
@@ -171,3 +171,50 @@ def test_the_cython_boundary_returns_numbers_and_float_tuples_as_they_are():
     assert boundary.wrap(lambda v, k: v.X * k)(AngularVelocity(2, 0, 0), 3.0) == 6.0
     mixed = boundary.wrap(lambda v, k: (k, _FakeCythonVector(v.X, 0.0, 0.0)))(Vector(1, 0, 0), 2.0)
     assert mixed[0] == 2.0 and type(mixed[1]) is Vector and mixed[1] == Vector(1, 0, 0)
+
+
+def _fin_like(name, positions):
+    """A function named like a MAPLEAF fin function that refuses layer vectors at ``positions``."""
+
+    def function(*args):
+        for i in positions:
+            if type(args[i]) is not _FakeCythonVector:
+                raise TypeError(f"Argument {i} has incorrect type")
+        return tuple(a.X + a.Y + a.Z if type(a) is _FakeCythonVector else a for a in args)
+
+    function.__name__ = name
+    return function
+
+
+@pytest.mark.parametrize("name", sorted(VECTOR_ARGUMENTS))
+def test_known_fin_functions_convert_exactly_their_vector_parameters(name):
+    positions = VECTOR_ARGUMENTS[name]
+    boundary = _CythonBoundary()
+    boundary._cython_vector = _FakeCythonVector
+    function = _fin_like(name, positions)
+    wrapped = boundary.wrap(function)
+    if not positions:  # numbers only: the function itself
+        assert wrapped is function
+        return
+    count = max(positions) + 3
+    args = [AngularVelocity(1, 2, 3) if i == positions[0] else Vector(i, 0.5, -0.0) for i in range(count)]
+    args = [a if i in positions else float(i) for i, a in enumerate(args)]
+    expected = tuple(a.X + a.Y + a.Z if i in positions else a for i, a in enumerate(args))
+    assert wrapped(*args) == expected
+    assert wrapped.__wrapped__ is function and wrapped.__name__ == name
+    assert boundary._wrap_general(function)(*args) == expected  # the general wrapper agrees
+    # Anything else at a vector position is passed on for the Cython type check to judge.
+    bad = list(args)
+    bad[positions[-1]] = (1.0, 2.0, 3.0)
+    with pytest.raises(TypeError, match=f"Argument {positions[-1]} has incorrect type"):
+        wrapped(*bad)
+    # Keyword arguments take the general wrapper (which converts them too).
+    seen = {}
+
+    def keywords(*args, **kwargs):
+        seen.update(kwargs)
+        return 0.0
+
+    keywords.__name__ = name
+    boundary.wrap(keywords)(*args, extra=Vector(1, 2, 3))
+    assert type(seen["extra"]) is _FakeCythonVector

@@ -35,7 +35,15 @@ from typing import Any
 from ..errors import RigidMotionError
 from .vectors import AngularVelocity, Vector
 
-__all__ = ["CYTHON_CLIENTS", "LAYER_SUBMODULES", "InstallError", "install", "installed", "uninstall"]
+__all__ = [
+    "CYTHON_CLIENTS",
+    "LAYER_SUBMODULES",
+    "VECTOR_ARGUMENTS",
+    "InstallError",
+    "install",
+    "installed",
+    "uninstall",
+]
 
 LAYER_SUBMODULES = (
     "AeroParameters",
@@ -50,6 +58,17 @@ LAYER_SUBMODULES = (
 
 CYTHON_CLIENTS = ("MAPLEAF.Rocket.CythonFinFunctions",)
 """MAPLEAF's compiled modules whose functions take MAPLEAF's Cython ``Vector``."""
+
+VECTOR_ARGUMENTS = {
+    "getFinSliceAngleOfAttack": (1, 2, 3, 4),
+    "getFinSliceForce_Supersonic": (),
+    "getSubsonicFinNormalForce": (0, 1, 2, 3),
+    "getSupersonicFinNormalForce": (0, 1, 2, 4),
+}
+"""The positions of the ``Vector`` parameters of MAPLEAF 0.8.16's Cython fin functions
+(``MAPLEAF/Rocket/CythonFinFunctions.pyx``, whose results are C doubles; a function of
+numbers only is not wrapped); every other function of :data:`CYTHON_CLIENTS` is wrapped
+generally."""
 
 _MOTION = "MAPLEAF.Motion"
 
@@ -111,6 +130,83 @@ class _CythonBoundary:
         return value
 
     def wrap(self, function: Any) -> Any:
+        """``function`` taking and returning this layer's vectors where it takes MAPLEAF's Cython ones.
+
+        MAPLEAF's fin functions (:data:`VECTOR_ARGUMENTS`) get a wrapper that converts
+        exactly their vector parameters and returns their float results as they are;
+        any other function the general one (every argument and result examined).
+        """
+        positions = VECTOR_ARGUMENTS.get(getattr(function, "__name__", None))
+        if positions == ():
+            return function  # numbers only: nothing to convert
+        if positions is not None:
+            return self._wrap_known(function, positions)
+        return self._wrap_general(function)
+
+    def _wrap_known(self, function: Any, positions: tuple[int, ...]) -> Any:
+        """The wrapper of a fin function whose parameters at ``positions`` are Cython vectors.
+
+        Called some 10^5 times per simulation with positional arguments: the vector
+        arguments are converted inline (a layer Vector or AngularVelocity, or a subclass,
+        becomes a Cython Vector; anything else is passed on for the Cython type check
+        to judge). Its results are C doubles (a float or a tuple of floats), returned
+        as they are. Keyword arguments take the general wrapper.
+        """
+        general = self._wrap_general(function)
+        boundary = self
+        layer_vector = Vector
+        if positions == (0, 1, 2, 3):
+
+            def converted(a: Any, b: Any, c: Any, d: Any, *rest: Any, **kwargs: Any) -> Any:
+                if kwargs:
+                    return general(a, b, c, d, *rest, **kwargs)
+                cv = boundary._cython_vector or boundary.cython_vector()
+                return function(
+                    cv(a.X, a.Y, a.Z) if isinstance(a, layer_vector) else a,
+                    cv(b.X, b.Y, b.Z) if isinstance(b, layer_vector) else b,
+                    cv(c.X, c.Y, c.Z) if isinstance(c, layer_vector) else c,
+                    cv(d.X, d.Y, d.Z) if isinstance(d, layer_vector) else d,
+                    *rest,
+                )
+
+        elif positions == (1, 2, 3, 4):
+
+            def converted(k: Any, a: Any, b: Any, c: Any, d: Any, *rest: Any, **kwargs: Any) -> Any:
+                if kwargs:
+                    return general(k, a, b, c, d, *rest, **kwargs)
+                cv = boundary._cython_vector or boundary.cython_vector()
+                return function(
+                    k,
+                    cv(a.X, a.Y, a.Z) if isinstance(a, layer_vector) else a,
+                    cv(b.X, b.Y, b.Z) if isinstance(b, layer_vector) else b,
+                    cv(c.X, c.Y, c.Z) if isinstance(c, layer_vector) else c,
+                    cv(d.X, d.Y, d.Z) if isinstance(d, layer_vector) else d,
+                    *rest,
+                )
+
+        else:
+
+            def converted(*args: Any, **kwargs: Any) -> Any:
+                if kwargs:
+                    return general(*args, **kwargs)
+                cv = boundary._cython_vector or boundary.cython_vector()
+                args = list(args)
+                for i in positions:
+                    if i < len(args) and isinstance(args[i], layer_vector):
+                        a = args[i]
+                        args[i] = cv(a.X, a.Y, a.Z)
+                return function(*args)
+
+        return self._named(converted, function)
+
+    @staticmethod
+    def _named(converted: Any, function: Any) -> Any:
+        converted.__name__ = getattr(function, "__name__", "function")
+        converted.__doc__ = getattr(function, "__doc__", None)
+        converted.__wrapped__ = function
+        return converted
+
+    def _wrap_general(self, function: Any) -> Any:
         boundary = self
 
         def converted(*args: Any, **kwargs: Any) -> Any:
@@ -134,10 +230,7 @@ class _CythonBoundary:
                 return result
             return boundary.from_cython(result)
 
-        converted.__name__ = getattr(function, "__name__", "function")
-        converted.__doc__ = getattr(function, "__doc__", None)
-        converted.__wrapped__ = function
-        return converted
+        return self._named(converted, function)
 
 
 class _CythonClientLoader:
