@@ -104,3 +104,15 @@ def test_state_equality_compares_every_field():
         setattr(changed, name, value)
         assert operator.ne(changed, state()) is True and operator.eq(changed, state()) is False, name
     assert operator.ne(state(), "a state") is True and operator.eq(state(), 3) is False
+
+
+def test_quaternion_components_keep_the_sign_of_zero():
+    # MAPLEAF's Cython Quaternion stores the given C doubles: Quaternion(-0.0, -0.0, 1.0, -0.0)
+    # keeps its negative zeros (checked on MAPLEAF 0.8.16); so do Vector's components here.
+    q = Quaternion(-0.0, -0.0, 1.0, -0.0)
+    assert [math.copysign(1.0, c) for c in (q.Q0, q.Q1, q.Q2, q.Q3)] == [-1.0, -1.0, 1.0, -1.0]
+    assert math.copysign(1.0, Vector(-0.0, 1.0, 2.0).X) == -1.0
+    ints = Quaternion(1, 0, 0, 0)  # ints become floats
+    assert [type(c) for c in (ints.Q0, ints.Q1, ints.Q2, ints.Q3)] == [float] * 4
+    with pytest.raises(NonFiniteError, match="Q0"):  # an int beyond the floats: named, not OverflowError
+        Quaternion(10**400, 0, 0, 0)

@@ -96,9 +96,9 @@ class Quaternion:
         self, axisOfRotation: Any = None, angle: Any = None, components: Any = None, Q3: Any = None
     ) -> None:
         if Q3 is not None:
-            try:  # the fast path: four numbers
-                w, x, y, z = axisOfRotation + 0.0, angle + 0.0, components + 0.0, Q3 + 0.0
-            except TypeError:
+            try:  # the fast path: four numbers (``* 1.0`` turns ints into floats and keeps -0.0)
+                w, x, y, z = axisOfRotation * 1.0, angle * 1.0, components * 1.0, Q3 * 1.0
+            except (TypeError, OverflowError):  # not numbers, or an int beyond the floats: checked below
                 w = None
             if type(w) is float and type(x) is float and type(y) is float and type(z) is float:
                 total = w + x + y + z
