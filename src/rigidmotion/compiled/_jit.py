@@ -24,9 +24,9 @@ import math
 import os
 import sys
 import sysconfig
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
-from types import ModuleType
+from types import MappingProxyType, ModuleType
 from typing import Any
 
 from ..errors import InvalidTypeError, RigidMotionError
@@ -34,11 +34,12 @@ from ..errors import InvalidTypeError, RigidMotionError
 try:
     import numba
     import numpy as np
-    from numba.core import sigutils, types
+    from numba.core import event, sigutils, types
     from numba.core.caching import FunctionCache
     from numba.core.errors import ForceLiteralArg, TypingError
     from numba.core.registry import CPUDispatcher
-    from numba.extending import overload, register_jitable
+    from numba.core.targetconfig import ConfigStack
+    from numba.core.typing.templates import infer, infer_global, make_overload_template
 except ImportError:  # pragma: no cover - exercised only without numba
     numba = None
 
@@ -84,6 +85,50 @@ if HAVE_NUMBA:
             """numba's disk cache, keyed also on the sources the function can run (:class:`_SourceCache`)."""
             self._cache = _SourceCache(self.py_func)
 
+        def announce(self, line: str) -> None:
+            """Say ``line`` on standard error when the next :meth:`compile` compiles; that compile drops it
+            either way (found compiled in this process or in the disk cache, the line is not said, and
+            not by a later compile either).
+
+            numba signals a compile (``numba:compile``, :mod:`numba.core.event`) only once its disk
+            cache has missed, whatever the reason (no entry yet, an entry under another key, a stale
+            index, a new signature), so the line is said exactly when the minutes of compiling begin.
+            """
+            self._notice = line
+
+        #: numba's LLVM options for this function's compiles and those they start (``njit(llvm=...)``).
+        llvm: Mapping[str, Any] = MappingProxyType({})
+
+        def compile(self, sig: Any) -> Any:
+            """numba's ``compile``, with the LLVM options :attr:`llvm` (:func:`llvm_options`); says the line
+            of :meth:`announce` if it compiles."""
+            notice, self._notice = getattr(self, "_notice", None), None
+            token = _ANNOUNCED.set([self, notice]) if notice is not None else None
+            try:
+                with llvm_options(self.llvm):
+                    return super().compile(sig)
+            finally:
+                if token is not None:
+                    _ANNOUNCED.reset(token)
+
+    class _CompileNotice(event.Listener):
+        """The listener of numba's compile events that says :meth:`_Dispatcher.announce`'s line."""
+
+        def on_start(self, ev: Any) -> None:
+            announced = _ANNOUNCED.get()
+            if announced and announced[1] is not None and (ev.data or {}).get("dispatcher") is announced[0]:
+                print(announced[1], file=sys.stderr)
+                announced[1] = None
+
+        def on_end(self, ev: Any) -> None:
+            pass
+
+    # [dispatcher, line] while that dispatcher's compile() runs with a line to say (see announce).
+    _ANNOUNCED: contextvars.ContextVar[list[Any] | None] = contextvars.ContextVar(
+        "rigidmotion_compile_notice", default=None
+    )
+    event.register("numba:compile", _CompileNotice())
+
     class _InternalDispatcher(_Dispatcher):
         """A dispatcher compiled without entry wrappers: compiled code calls it, Python cannot."""
 
@@ -118,13 +163,57 @@ def engine_module(name: str, entry_points: Any) -> Iterator[None]:
         _ENGINE.reset(token)
 
 
+#: The LLVM options :func:`llvm_options` may set: numba's documented environment variables
+#: ``NUMBA_OPT``, ``NUMBA_LOOP_VECTORIZE`` and ``NUMBA_SLP_VECTORIZE``, as ``numba.config`` holds them.
+LLVM_OPTIONS = ("OPT", "LOOP_VECTORIZE", "SLP_VECTORIZE")
+
+
+def _check_llvm(options: Any) -> None:
+    unknown = sorted(set(options) - set(LLVM_OPTIONS)) if isinstance(options, Mapping) else [repr(options)]
+    if unknown:
+        names = ", ".join(LLVM_OPTIONS)
+        raise InvalidTypeError(f"llvm options must be a mapping of {names}, got {', '.join(unknown)}")
+
+
+@contextlib.contextmanager
+def llvm_options(options: Mapping[str, Any]) -> Iterator[None]:
+    """numba's LLVM options ``options`` (names of :data:`LLVM_OPTIONS`) while the block compiles, then
+    the user's again.
+
+    numba reads them from ``numba.config`` each time it builds an LLVM pass pipeline (every function's
+    passes and every library's module passes), so a compile in the block, with every callee it
+    compiles in turn, runs them; the block holds numba's compiler lock, so no other thread's compile
+    runs meanwhile, and the user's own code never compiles with them. (The target machine's
+    code generation level is fixed when numba starts: ``NUMBA_OPT`` set in the environment still
+    sets it.)
+    """
+    _check_llvm(options)
+    if not options:
+        yield
+        return
+    from numba.core import config
+    from numba.core.compiler_lock import global_compiler_lock
+
+    with global_compiler_lock:
+        saved = {name: getattr(config, name) for name in options}
+        try:
+            for name, value in options.items():
+                setattr(config, name, type(saved[name])(value))  # OPT is numba's int subclass _OptLevel
+            yield
+        finally:
+            for name, value in saved.items():
+                setattr(config, name, value)
+
+
 def njit(signature_or_function: Any = None, **options: Any) -> Any:
     """``numba.njit`` with ``cache=True`` and ``error_model='numpy'`` (no ZeroDivision checks).
 
     Called as numba's is: ``@njit``, ``@njit(**options)``, ``njit(function)``, or with a
     signature or a list of signatures (``@njit("f8(f8)")``), which compiles them at once
     and no others, as numba does. ``locals`` (the types of local variables) and
-    ``pipeline_class`` go to the dispatcher, the other options are numba's target options.
+    ``pipeline_class`` go to the dispatcher, ``llvm`` (numba's LLVM options for the
+    function's compiles and those they start, see :func:`llvm_options`) to its
+    :meth:`~_Dispatcher.compile`; the other options are numba's target options.
 
     The dispatcher compiles one copy of a callee per argument type, not per constant
     value (see :class:`_Dispatcher`); inside :func:`engine_module`, the module's
@@ -133,6 +222,8 @@ def njit(signature_or_function: Any = None, **options: Any) -> Any:
     """
     require_numba()
     cache = options.pop("cache", True)
+    llvm = options.pop("llvm", None) or {}
+    _check_llvm(llvm)
     dispatcher_args = {"locals": dict(options.pop("locals", {}))}
     if options.get("pipeline_class") is not None:
         dispatcher_args["pipeline_class"] = options.pop("pipeline_class")
@@ -159,6 +250,8 @@ def njit(signature_or_function: Any = None, **options: Any) -> Any:
         kind = _InternalDispatcher if internal else _Dispatcher
         targetoptions = dict(options, no_cpython_wrapper=True, no_cfunc_wrapper=True) if internal else options
         dispatcher = kind(py_func=func, targetoptions=targetoptions, **dispatcher_args)
+        if llvm:
+            dispatcher.llvm = MappingProxyType(dict(llvm))
         if cache:
             dispatcher.enable_caching()
         if signatures is not None:
@@ -208,6 +301,69 @@ _PLAIN = (
 def plain_modules() -> tuple[str, ...]:
     """The modules whose plain-float functions compiled code inlines (for cache keys)."""
     return tuple(module for module, _ in _PLAIN)
+
+
+# Options of the compiled copies of the plain functions: compiled code alone calls them, so they
+# have neither a Python nor a C entry wrapper (numba's overloads skip only the Python one).
+_PLAIN_OPTIONS = {"no_cpython_wrapper": True, "no_cfunc_wrapper": True, "nopython": True}
+_WRAPPERS = ("no_cpython_wrapper", "no_cfunc_wrapper")
+
+
+if HAVE_NUMBA:
+
+    def _callee_flags(flags: Any) -> Any:
+        """The caller's compile flags as far as they can change a callee's code: without the
+        wrapper flags, which only say whether the caller gets entry wrappers of its own."""
+        if flags is None:
+            return None
+        flags = flags.copy()
+        for name in _WRAPPERS:
+            flags.discard(name)
+        return flags
+
+    def _shared_get_impl(self: Any, args: Any, kws: Any) -> Any:
+        """numba's ``_OverloadFunctionTemplate._get_impl``, with the caller's flags in the key reduced
+        to :func:`_callee_flags`.
+
+        numba keys the compiled copy of an overload on the caller's full compile flags, since a
+        callee inherits some of them (``error_model``, ``fastmath``, ``nrt``, ``forceinline``: the
+        ``inherit_if_not_set`` options of numba's CPU target). An engine's entry points and its
+        internal functions differ only in the wrapper flags (see :func:`engine_module`), which no
+        callee inherits, so numba compiled every plain function that both call twice (measured
+        on the first ``rigidmotion run``: 19 functions, about 4 of its 47 CPU seconds).
+        """
+        key = self.context, tuple(args), tuple(kws.items()), _callee_flags(ConfigStack.top_or_none())
+        try:
+            return self._impl_cache[key]
+        except KeyError:
+            pass
+        return self._build_impl(key, args, kws)
+
+
+def _overload(func: Any, overload_func: Any, jit_options: dict[str, Any]) -> None:
+    """numba's ``overload(func, jit_options=...)(overload_func)``, keyed as :func:`_shared_get_impl` says."""
+    base = make_overload_template(func, overload_func, {**_PLAIN_OPTIONS, **jit_options}, False, "never")
+    template = type(base.__name__, (base,), {"_get_impl": _shared_get_impl})
+    infer(template)
+    infer_global(func, types.Function(template))
+
+
+def register_jitable(func: Any) -> Any:
+    """numba's ``register_jitable(func)``: compiled code calls the Python function ``func`` compiled
+    (once per argument types and inherited flags, see :func:`_shared_get_impl`, without entry
+    wrappers); Python calls ``func`` itself, which is returned."""
+    _overload(func, lambda *args, **kwargs: func, {})
+    return func
+
+
+def overload(func: Any, jit_options: dict[str, Any] | None = None) -> Any:
+    """numba's ``overload`` decorator, keyed as :func:`_shared_get_impl` says."""
+
+    def decorate(overload_func: Any) -> Any:
+        _overload(func, overload_func, jit_options or {})
+        return overload_func
+
+    return decorate
 
 
 def _register() -> None:

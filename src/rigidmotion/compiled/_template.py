@@ -128,13 +128,46 @@ def combine(start, h, weights, k, m, out):
 def combine_rows(start, h, weights, k, m, out, width):
     """:func:`combine` over rows of ``width`` entries: each entry gets the same operations in the
     same order whatever the width, so a row that holds several bodies' states side by side
-    (the lanes of :func:`lane_block`) gives each body what :func:`combine` gives it alone."""
-    for j in range(width):
-        out[j] = start[j]
-    for col in range(m):
-        w = h * weights[col]
+    (the lanes of :func:`lane_block`) gives each body what :func:`combine` gives it alone.
+
+    Each entry is ``(((start + w_0 k_0) + w_1 k_1) + ...)`` with ``w_l = h weights[l]``, rounded
+    after every product and every sum, left to right (numba contracts no multiply-add without
+    fastmath). The terms are added up to four per pass over the row (:func:`add_terms`), so that
+    an entry is loaded and stored once per four terms instead of once per term; the operations
+    and their order are those of adding one term per pass (measured on the lanes of a batch, RK4:
+    half the time of the stage sums).
+    """
+    if m == 0:
         for j in range(width):
-            out[j] += w * k[col, j]
+            out[j] = start[j]
+        return
+    add_terms(start, h, weights, k, 0, min(m, 4), out, width)
+    for col in range(4, m, 4):
+        add_terms(out, h, weights, k, col, min(m - col, 4), out, width)
+
+
+@njit(inline="always")
+def add_terms(src, h, weights, k, col, count, out, width):
+    """``out = src + (h weights[col]) k[col] + ...``: the ``count`` (1 to 4) terms from ``col``, added
+    left to right in one pass over the row (``out`` may be ``src``; see :func:`combine_rows`)."""
+    w0 = h * weights[col]
+    if count == 1:
+        for j in range(width):
+            out[j] = src[j] + w0 * k[col, j]
+        return
+    w1 = h * weights[col + 1]
+    if count == 2:
+        for j in range(width):
+            out[j] = (src[j] + w0 * k[col, j]) + w1 * k[col + 1, j]
+        return
+    w2 = h * weights[col + 2]
+    if count == 3:
+        for j in range(width):
+            out[j] = ((src[j] + w0 * k[col, j]) + w1 * k[col + 1, j]) + w2 * k[col + 2, j]
+        return
+    w3 = h * weights[col + 3]
+    for j in range(width):
+        out[j] = (((src[j] + w0 * k[col, j]) + w1 * k[col + 1, j]) + w2 * k[col + 2, j]) + w3 * k[col + 3, j]
 
 
 @njit(inline="always")
@@ -439,10 +472,22 @@ def record_outputs(t_old, t_stop, t_new, y, coef, q0, p, s, vals, spec, rows, n_
 
 
 @njit(inline="always")
-def needs_dense(t_old, t_new, spec, pending):
-    """Whether the step needs its dense output (events to check, or an output time inside)."""
-    if EVENTS and spec.events.shape[0]:
+def needs_dense(t_old, t_new, spec, pending, tab):
+    """Whether the step needs its dense output whatever its events do: an output time inside, or
+    events with a method whose dense output's end stage becomes the next step's first (not FSAL,
+    see :func:`carried_stage`): that stage costs no evaluation more, and carrying it at every step
+    of a run with events keeps the results of such runs as they were, bit for bit. Otherwise a
+    step with events needs it only where an event crosses (:func:`after_step`), as the Python
+    path's lazy dense output: an FSAL method's run with events that do not fire evaluates no
+    extra stage (DOP853: 3 per step) and gives the same states."""
+    if output_inside(t_old, t_new, spec, pending):
         return True
+    return EVENTS and spec.events.shape[0] > 0 and not tab.fsal and tab.end_stage >= 0
+
+
+@njit(inline="always")
+def output_inside(t_old, t_new, spec, pending):
+    """Whether the next output time (index ``pending``) lies in the step ``(t_old, t_new]``."""
     if OUTPUT_TIMES and pending < spec.output_times.shape[0]:
         t = spec.output_times[pending]
         return (t_old < t <= t_new) if t_new > t_old else (t_new <= t < t_old)
@@ -461,7 +506,7 @@ def after_step(t_old, t_new, h, y, ynew, q0, p, s, vals, k, tab, spec, g, hits, 
         crossed = spec.events.shape[0] > 0 and any_crossing(t_new, ynew, q0, p, s, vals, spec, g)
     t_stop, status = t_new, 0
     cnt[3] = 0
-    if DENSE and (crossed or needs_dense(t_old, t_new, spec, cnt[2])):
+    if DENSE and (crossed or needs_dense(t_old, t_new, spec, cnt[2], tab)):
         coef = dense_stages(t_old, h, y, q0, p, k, tab, counts)
         if counts[2] != 0.0:
             return rows, ev, t_old, int(Status.MODEL_FAULT.value)
@@ -542,14 +587,20 @@ def work_arrays(store, n_stages, n_probes, n_events):
 def quiet_step(t_old, t_new, spec, pending):
     """Whether an accepted step needs nothing of :func:`after_step` (no events, no output time
     inside, no record): the common step of a run that records only its end."""
-    if spec.record_steps or t_new == spec.t_end:
+    if spec.record_steps or t_new == spec.t_end or (EVENTS and spec.events.shape[0] > 0):
         return False
-    if DENSE:
-        return not needs_dense(t_old, t_new, spec, pending)  # True with any event
-    return True
+    return not output_inside(t_old, t_new, spec, pending)
 
 
-@njit
+# LLVM's optimisation level 1 for the compile of integrate and of every function it compiles in turn
+# (numba's default is 3; see _jit.llvm_options: the user's own code keeps the user's setting). Measured
+# at load 3-7 (CPU s of a cold compile in a fresh process; warm time in the same process): the first
+# `rigidmotion run` 61.3 -> 48.2 s with its run 11.8 -> 14.6 ms (target <= 20 ms), the fixed-step 6-DoF
+# engine 14.9-15.5 -> 11.6-12.9 s at the same ns per step (1.70-1.91x the minimal loop at 3, 1.73-1.74x
+# at 1), the 3-DoF one 12.1 -> 11.6 s (1.34x both). Level 0 ran 35x slower; level 2 saved 4%; loop
+# vectorization off saved nothing. Level 1 changes no result: without fast-math flags LLVM keeps every
+# floating-point operation as written at any level.
+@njit(llvm={"OPT": 1})
 def integrate(state0, p, spec, config, tab):
     """One body from ``spec.t0`` to ``spec.t_end`` or a terminal event.
 
