@@ -102,3 +102,29 @@ def test_an_error_inside_a_module_is_raised_at_access_with_its_own_message(broke
 def test_a_name_exported_twice_is_refused() -> None:
     with pytest.raises(ValueError, match=r"'x' is exported by both '\.a' and '\.b'"):
         lazy_exports("somepackage", {".a": ("x",), ".b": ("x",)})
+
+
+def test_first_accesses_from_many_threads_at_once_all_succeed() -> None:
+    # Threads released together each read a different public name of a fresh `rigidmotion`, so that
+    # they enter the package's import cycles at different modules at the same moment. Without the
+    # lazy imports' lock Python hands some of them half-initialised modules (8-18 of the 85 names
+    # failed in each of 4 runs in review); every access must return the name's object.
+    out = _fresh("""
+        import threading, rigidmotion
+        names = sorted(rigidmotion.__all__)
+        barrier = threading.Barrier(len(names))
+        errors = []
+        def read(name):
+            barrier.wait()
+            try:
+                getattr(rigidmotion, name)
+            except Exception as exc:
+                errors.append(f"{name}: {type(exc).__name__}: {exc}")
+        threads = [threading.Thread(target=read, args=(n,)) for n in names]
+        for t in threads: t.start()
+        for t in threads: t.join()
+        print(len(names), len(errors), *errors[:3], sep="\\n")
+    """)
+    count, failed, *examples = out.splitlines()
+    assert int(count) > 50
+    assert failed == "0", examples

@@ -13,6 +13,12 @@ Python would otherwise turn into a misleading "cannot import name" (or which
 ``hasattr`` would swallow): it is raised as an ``ImportError`` carrying the original
 message, chained to it.
 
+First accesses are serialised by one lock. The package's modules import each other in
+cycles; two threads entering a cycle at different modules at once (one reads
+``rigidmotion.Integrator``, another ``rigidmotion.RigidBody``) would otherwise be handed
+each other's half-initialised modules by Python's import deadlock breaker ("cannot import
+name ... from partially initialized module"), which an eager ``__init__`` never did.
+
 >>> import rigidmotion
 >>> from rigidmotion.vector import Vector
 >>> rigidmotion.Vector is Vector, "Vector" in dir(rigidmotion)
@@ -23,6 +29,7 @@ from __future__ import annotations
 
 import importlib
 import sys
+import threading
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
@@ -78,11 +85,14 @@ def lazy_exports(package: str, exports: Mapping[str, Iterable[str]], submodules:
 
 
 _MISSING = object()
+#: Held while a first access imports its module (re-entrant: that import's own first accesses).
+_IMPORT_LOCK = threading.RLock()
 
 
 def _imported(module: str, package: str) -> Any:
     """``importlib.import_module(module, package)``, an AttributeError inside it raised as an ImportError."""
     try:
-        return importlib.import_module(module, package)
+        with _IMPORT_LOCK:
+            return importlib.import_module(module, package)
     except AttributeError as exc:
         raise ImportError(f"importing {module!r} of {package!r} failed: AttributeError: {exc}") from exc
