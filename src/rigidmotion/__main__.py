@@ -6,6 +6,7 @@ import atexit
 import contextlib
 import os
 import sys
+import threading
 from collections.abc import Sequence
 
 from . import cli
@@ -22,24 +23,48 @@ def main(argv: Sequence[str] | None = None) -> int:
     into place) and shut its worker pools down. What a normal exit does before the
     teardown still runs: the ``atexit`` handlers (logging's flush, ``weakref.finalize``
     clean-ups, coverage's data file; together well under 1 ms here), then standard output
-    and error are flushed. This is how :mod:`multiprocessing` ends its children. An
-    exception propagates as usual (with the normal interpreter exit).
+    and error are flushed, a failure reported as a normal exit does (exit code 120). This is
+    how :mod:`multiprocessing` ends its children. Where a thread that is not a daemon is
+    still running (a caller's), the function returns the code instead, for a normal exit
+    that waits for it. An exception propagates as usual (with the normal interpreter exit).
     ``rigidmotion.cli.main`` returns instead, for callers in a Python process.
+
+    Output into a pipe whose reader has left (``rigidmotion methods | head``) ends with
+    exit code 1 and no traceback (the Python documentation's "Note on SIGPIPE").
     """
     try:
         code = cli.main(argv)
     except BrokenPipeError:
         if not _stdout_is_closed():
             raise  # another pipe (a worker's, say): a real error
-        # The reader of our output left (``rigidmotion methods | head``): what is left of it
-        # goes nowhere, without a traceback (the Python documentation's recipe, "Note on SIGPIPE").
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        _discard_stdout()
         code = 1
+    if any(t.is_alive() and not t.daemon for t in threading.enumerate() if t is not threading.main_thread()):
+        return code
     atexit._run_exitfuncs()  # the handlers a normal exit runs; os._exit would skip them
-    for stream in (sys.stdout, sys.stderr):
-        with contextlib.suppress(OSError, ValueError):  # a closed pipe: nothing more can be written
-            stream.flush()
-    os._exit(code)
+    os._exit(_flushed(code))
+
+
+def _flushed(code: int) -> int:
+    """Flush standard output and error; the exit code, as a normal exit would make it."""
+    try:
+        if sys.stdout is not None:  # None: started with standard output closed
+            sys.stdout.flush()
+    except BrokenPipeError:  # the reader left after the last write
+        _discard_stdout()
+        code = code or 1
+    except OSError as exc:  # a full disk, say: reported, not a silent success
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            sys.stderr.write(f"rigidmotion: could not write the output: {exc}\n")
+        code = 120
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        sys.stderr.flush()
+    return code
+
+
+def _discard_stdout() -> None:
+    """Send what is left of standard output nowhere, so that no later flush fails."""
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
 
 def _stdout_is_closed() -> bool:
@@ -51,6 +76,8 @@ def _stdout_is_closed() -> bool:
     """
     import select
 
+    if sys.stdout is None:
+        return False
     if not hasattr(select, "poll"):
         return True
     poller = select.poll()

@@ -377,16 +377,62 @@ def test_the_script_runs_atexit_handlers_and_keeps_the_exit_code(tmp_path):
     assert flag.read_text() == "ran"
 
 
-def test_output_into_a_closed_pipe_ends_quietly(tmp_path):
-    # `rigidmotion methods | head -0`: the reader is gone before the command writes, so its first
-    # write fails with a broken pipe; the command ends with exit code 1 and no traceback.
+def _buffered_environment() -> dict[str, str]:
+    # Standard output buffered as in a terminal user's shell: with PYTHONUNBUFFERED a failed write
+    # surfaces inside the command, without it only at the final flush; both must be handled.
+    env = child_environment()
+    env.pop("PYTHONUNBUFFERED", None)
+    return env
+
+
+@pytest.mark.parametrize("buffered", [True, False], ids=["buffered", "unbuffered"])
+def test_output_into_a_closed_pipe_ends_quietly(tmp_path, buffered):
+    # `rigidmotion methods | head -0`: the reader is gone before the command writes, so its output
+    # fails with a broken pipe; the command ends with exit code 1 and no traceback.
     read_end, write_end = os.pipe()
     os.close(read_end)
+    env = _buffered_environment() if buffered else {**child_environment(), "PYTHONUNBUFFERED": "1"}
     try:
         result = subprocess.run([sys.executable, "-m", "rigidmotion", "methods"], cwd=tmp_path,
-                                stdout=write_end, stderr=subprocess.PIPE, text=True, env=child_environment(),
+                                stdout=write_end, stderr=subprocess.PIPE, text=True, env=env,
                                 timeout=COMMAND_TIMEOUT_S)  # fmt: skip
     finally:
         os.close(write_end)
     assert result.returncode == 1
     assert result.stderr == ""
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs /dev/full (its writes fail: disk full)")
+def test_output_that_cannot_be_written_is_an_error_not_a_success(tmp_path):
+    # A full disk (/dev/full fails every write with ENOSPC): exit code 120 and a message, as a normal
+    # Python exit reports a failed flush of standard output, never 0.
+    with open("/dev/full", "w") as full:
+        result = subprocess.run([sys.executable, "-m", "rigidmotion", "methods"], cwd=tmp_path, stdout=full,
+                                stderr=subprocess.PIPE, text=True, env=_buffered_environment(),
+                                timeout=COMMAND_TIMEOUT_S)  # fmt: skip
+    assert result.returncode == 120
+    assert "No space left on device" in result.stderr
+
+
+def test_a_closed_standard_output_is_not_a_traceback(tmp_path):
+    # `rigidmotion methods >&-`: Python starts with sys.stdout None; the command ends normally.
+    result = subprocess.run(["/bin/sh", "-c", f"{sys.executable} -m rigidmotion methods >&-"], cwd=tmp_path,
+                            stderr=subprocess.PIPE, text=True, env=_buffered_environment(),
+                            timeout=COMMAND_TIMEOUT_S)  # fmt: skip
+    assert result.returncode == 0
+    assert result.stderr == ""
+
+
+def test_a_running_thread_of_the_caller_is_waited_for(tmp_path):
+    # A caller's non-daemon thread still running when the command ends: main returns its code
+    # (no os._exit), so the normal exit waits for the thread, which finishes its file.
+    flag = tmp_path / "flag"
+    code = ("import threading, time, sys\n"
+            f"def late(): time.sleep(0.5); open({str(flag)!r}, 'w').write('done')\n"
+            "threading.Thread(target=late).start()\n"
+            "from rigidmotion.__main__ import main\n"
+            "sys.exit(main(['methods']))\n")  # fmt: skip
+    result = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True,
+                            env=child_environment(), timeout=COMMAND_TIMEOUT_S)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert flag.read_text() == "done"
