@@ -54,15 +54,20 @@ def test_the_rows_table_is_from_pylists_and_writes_the_same_bytes(n: int) -> Non
     assert _table_bytes(rows, schema) == _table_bytes(expected, schema)
 
 
-def test_the_merged_file_is_the_sorted_concatenation_of_the_parts(tmp_path) -> None:
-    # what Table.sort_by gave before the merge sorted the rows in Python
+@pytest.mark.parametrize("chunked", [False, True], ids=["runs-shuffled", "chunks-of-runs-in-reverse"])
+def test_the_merged_file_is_the_sorted_concatenation_of_the_parts(tmp_path, chunked) -> None:
+    # What Table.sort_by gives, whether the parts' rows need sorting (shuffled runs) or only the parts
+    # need ordering (an ensemble's chunks: consecutive runs, finished in any order).
     from rigidmotion.montecarlo._storage import EnsembleStore
 
     rows = _rows(40, 3)
     fingerprint = {"sha256": "f" * 64, "runs": 40, "dispersions": [{"path": p} for p in PATHS], "files": {}}
     store = EnsembleStore(tmp_path / "mc.parquet", fingerprint)
     store.open()
-    order = np.random.default_rng(1).permutation(40)
+    if chunked:  # chunks of 7 consecutive runs, the last chunk first
+        order = np.concatenate([np.arange(k, min(k + 7, 40)) for k in range(35, -1, -7)])
+    else:
+        order = np.random.default_rng(1).permutation(40)
     parts = [[rows[i] for i in order[k : k + 7]] for k in range(0, 40, 7)]
     for part in parts:
         store.write(part)

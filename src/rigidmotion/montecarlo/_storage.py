@@ -279,16 +279,24 @@ class EnsembleStore:
 
     def merge(self) -> Path:
         """Merge the parts, sorted by run, into the output (with its manifest) and remove them."""
-        # Sorted in Python: Table.sort_by imports pyarrow.compute (about 0.07 s of CPU).
-        rows = [row for table in self.tables() for row in table.to_pylist()]
-        rows.sort(key=lambda row: row["run"])
-        runs = [row["run"] for row in rows]
-        expected = list(range(self.fingerprint["runs"]))
-        if runs != expected:
-            missing = sorted(set(expected) - set(runs))
+        import numpy as np
+        import pyarrow as pa
+
+        # The parts in the order of their first run: an ensemble's chunks are runs in order, so
+        # their concatenation is usually sorted already; only otherwise is it sorted by Arrow
+        # (Table.sort_by imports pyarrow.compute and pandas, about 0.5 s of CPU).
+        parts = sorted(((_run_numbers(t), t) for t in self.tables()), key=lambda p: p[0][:1].tolist())
+        table = pa.concat_tables([t for _, t in parts]) if parts else self.schema.empty_table()
+        runs = np.concatenate([r for r, _ in parts]) if parts else np.zeros(0, np.int64)
+        if np.any(runs[1:] < runs[:-1]):
+            table = table.sort_by("run")
+            runs = np.sort(runs)
+        expected = np.arange(self.fingerprint["runs"])
+        if not np.array_equal(runs, expected):
+            missing = np.setdiff1d(expected, runs)[:10].tolist()
             raise InvalidValueError(f"the ensemble in {self.parts} is incomplete or has duplicate runs "
-                                    f"(missing {missing[:10]}); delete it to start over")  # fmt: skip
-        data = _table_bytes(rows, self.schema)
+                                    f"(missing {missing}); delete it to start over")  # fmt: skip
+        data = _table_bytes(table, self.schema)
         _refuse_symlinks(self.output, self.sidecar)
         atomic_write(self.output, data)
         _write_json(self.sidecar, {"format": FORMAT, "file": self.output.name, "sha256": _sha256(data),
@@ -296,6 +304,16 @@ class EnsembleStore:
         shutil.rmtree(self.parts)  # the lock goes with it: this writer is done
         self.lock.release()
         return self.output
+
+
+def _run_numbers(table: Any) -> Any:
+    """The ``run`` column of ``table`` (int64, never missing) as a NumPy array, read from its buffers
+    (``to_numpy`` imports pandas and pyarrow.compute)."""
+    import numpy as np
+
+    chunks = table.column("run").chunks
+    return np.concatenate([np.frombuffer(c.buffers()[1], np.int64, len(c), c.offset * 8) for c in chunks]
+                          or [np.zeros(0, np.int64)])  # fmt: skip
 
 
 def saved_runs(output: str | os.PathLike[str]) -> int:
