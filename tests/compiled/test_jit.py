@@ -240,11 +240,27 @@ def entry(x):
 """
 
 
-def test_a_function_compiles_with_its_llvm_options_and_the_users_are_restored() -> None:
+@pytest.mark.parametrize("environment_changed", [False, True], ids=["same-environment", "changed"])
+def test_a_function_compiles_with_its_llvm_options_and_the_users_are_restored(monkeypatch,
+                                                                              environment_changed) -> None:
     # The options hold for the entry's compile and the compiles it starts (its internal helper),
-    # not for a compile outside it, and numba.config is the user's again afterwards.
-    from numba.core import config, event
+    # not for a compile outside it, and numba.config is the user's again afterwards. They are read
+    # where LLVM reads them, when a pass pipeline is built, and hold also after a NUMBA_ variable
+    # changed since numba last read its environment (numba re-reads it at each compile's start,
+    # which put the user's values back inside the block in review).
+    from numba.core import codegen, config, event
 
+    if environment_changed:
+        flipped = "0" if config.DISABLE_PERFORMANCE_WARNINGS else "1"
+        monkeypatch.setenv("NUMBA_DISABLE_PERFORMANCE_WARNINGS", flipped)
+    built: list[int] = []
+    original = codegen.CPUCodegen._pass_builder
+
+    def spy(self, **kwargs):
+        built.append(int(config.OPT))
+        return original(self, **kwargs)
+
+    monkeypatch.setattr(codegen.CPUCodegen, "_pass_builder", spy)
     seen = {}
 
     class Watch(event.Listener):
@@ -266,6 +282,7 @@ def test_a_function_compiles_with_its_llvm_options_and_the_users_are_restored() 
         with engine_module(name, ("entry",)):
             exec(compile(_TUNED_ENGINE, name, "exec"), module.__dict__)
         assert module.entry(1.0) == 4.0
+        inside, built[:] = list(built), []
         outside = njit(cache=False)(_half)
         assert outside(1.0) == 0.5
     finally:
@@ -273,14 +290,44 @@ def test_a_function_compiles_with_its_llvm_options_and_the_users_are_restored() 
         del sys.modules[name]
     assert seen["entry"] == seen["helper"] == (1, 0)
     assert seen["_half"] == before == (int(config.OPT), int(config.LOOP_VECTORIZE))
+    assert inside and set(inside) == {1}
+    assert built and set(built) == {before[0]}
 
 
 def test_llvm_options_are_numbas_documented_ones() -> None:
     from rigidmotion.compiled._jit import llvm_options
-    from rigidmotion.errors import InvalidTypeError
+    from rigidmotion.errors import InvalidTypeError, InvalidValueError
 
     unknown = llvm_options({"OPTIMIZE": 1})
     with pytest.raises(InvalidTypeError, match="llvm options must be a mapping of OPT"), unknown:
         pass
     with pytest.raises(InvalidTypeError, match="llvm options must be a mapping of OPT"):
         njit(cache=False, llvm={"opt": 1})(_half)
+    for bad in ({"OPT": 4}, {"OPT": 1.0}, {"LOOP_VECTORIZE": 2}):
+        with pytest.raises(InvalidValueError, match=f"llvm option {next(iter(bad))} must be one of"):
+            njit(cache=False, llvm=bad)(_half)
+
+
+def test_a_function_cached_at_other_llvm_options_is_compiled_again_not_loaded(tmp_path) -> None:
+    # A callee compiled inside an entry point's llvm block is saved to the disk cache under those
+    # options; a compile at the user's options (a batch engine's) must not load that machine code.
+    import importlib
+
+    from rigidmotion.compiled._jit import llvm_options
+
+    (tmp_path / "rm_test_cached_llvm.py").write_text(_CACHED)
+    sys.path.insert(0, str(tmp_path))
+    try:
+        module = importlib.import_module("rm_test_cached_llvm")
+        with llvm_options({"OPT": 1}):
+            assert module.half(3.0) == 1.5  # compiled at level 1 and saved
+        module = importlib.reload(module)  # a new dispatcher, as in a new process
+        assert module.half(3.0) == 1.5
+        assert module.half.stats.cache_hits.get(module.half.signatures[0], 0) == 0  # compiled, not loaded
+        module = importlib.reload(module)
+        with llvm_options({"OPT": 1}):
+            assert module.half(3.0) == 1.5
+        assert sum(module.half.stats.cache_hits.values()) == 1  # level 1 again: loaded
+    finally:
+        sys.path.remove(str(tmp_path))
+        sys.modules.pop("rm_test_cached_llvm", None)

@@ -29,7 +29,7 @@ from pathlib import Path
 from types import MappingProxyType, ModuleType
 from typing import Any
 
-from ..errors import InvalidTypeError, RigidMotionError
+from ..errors import InvalidTypeError, InvalidValueError, RigidMotionError
 
 try:
     import numba
@@ -173,6 +173,10 @@ def _check_llvm(options: Any) -> None:
     if unknown:
         names = ", ".join(LLVM_OPTIONS)
         raise InvalidTypeError(f"llvm options must be a mapping of {names}, got {', '.join(unknown)}")
+    for name, value in options.items():
+        allowed = (0, 1, 2, 3) if name == "OPT" else (False, True)
+        if type(value) not in (int, bool) or value not in allowed:
+            raise InvalidValueError(f"llvm option {name} must be one of {allowed}, got {value!r}")
 
 
 @contextlib.contextmanager
@@ -195,6 +199,10 @@ def llvm_options(options: Mapping[str, Any]) -> Iterator[None]:
     from numba.core.compiler_lock import global_compiler_lock
 
     with global_compiler_lock:
+        # numba re-reads its configuration from the environment at the start of each compile
+        # (CompilerBase.__init__ -> reload_config) if the environment changed since it last did,
+        # which would put back the user's values; reading it now makes that a no-op in the block.
+        config.reload_config()
         saved = {name: getattr(config, name) for name in options}
         try:
             for name, value in options.items():
@@ -709,4 +717,9 @@ if HAVE_NUMBA:
         the function's file and byte code, does not see) makes the cached code a miss."""
 
         def _index_key(self, sig: Any, codegen: Any) -> Any:
-            return (*super()._index_key(sig, codegen), _module_key(self._py_func.__module__))
+            # numba's LLVM options of the compile (llvm_options): a callee compiled inside an entry
+            # point's block is saved under them, and a compile at other options does not load it.
+            from numba.core import config
+
+            llvm = tuple(int(getattr(config, name)) for name in LLVM_OPTIONS)
+            return (*super()._index_key(sig, codegen), _module_key(self._py_func.__module__), llvm)
