@@ -351,7 +351,10 @@ if HAVE_NUMBA:
 def _overload(func: Any, overload_func: Any, jit_options: dict[str, Any]) -> None:
     """numba's ``overload(func, jit_options=...)(overload_func)``, keyed as :func:`_shared_get_impl` says."""
     base = make_overload_template(func, overload_func, {**_PLAIN_OPTIONS, **jit_options}, False, "never")
-    template = type(base.__name__, (base,), {"_get_impl": _shared_get_impl})
+    # The re-keying uses numba's internals (numba 0.59-0.68); a numba without them keeps its own
+    # keying, which compiles some plain functions twice (slower first compile, same code).
+    shared = all(hasattr(base, name) for name in ("_get_impl", "_build_impl", "_impl_cache"))
+    template = type(base.__name__, (base,), {"_get_impl": _shared_get_impl}) if shared else base
     infer(template)
     infer_global(func, types.Function(template))
 
