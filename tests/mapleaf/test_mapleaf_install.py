@@ -183,11 +183,18 @@ def _fin_like(name, positions):
         return tuple(a.X + a.Y + a.Z if type(a) is _FakeCythonVector else a for a in args)
 
     function.__name__ = name
+    function.__module__ = "MAPLEAF.Rocket.CythonFinFunctions"
     return function
 
 
+@pytest.fixture
+def mapleaf_0_8_16(monkeypatch):
+    """The installed MAPLEAF is 0.8.16, whose fin functions' signatures VECTOR_ARGUMENTS lists."""
+    monkeypatch.setattr(sys.modules["rigidmotion.mapleaf.install"], "_mapleaf_version", lambda: "0.8.16")
+
+
 @pytest.mark.parametrize("name", sorted(VECTOR_ARGUMENTS))
-def test_known_fin_functions_convert_exactly_their_vector_parameters(name):
+def test_known_fin_functions_convert_exactly_their_vector_parameters(name, mapleaf_0_8_16):
     positions = VECTOR_ARGUMENTS[name]
     boundary = _CythonBoundary()
     boundary._cython_vector = _FakeCythonVector
@@ -218,3 +225,20 @@ def test_known_fin_functions_convert_exactly_their_vector_parameters(name):
     keywords.__name__ = name
     boundary.wrap(keywords)(*args, extra=Vector(1, 2, 3))
     assert type(seen["extra"]) is _FakeCythonVector
+
+
+FINS = "MAPLEAF.Rocket.CythonFinFunctions"
+
+
+@pytest.mark.parametrize("version, module", [("0.8.17", FINS), (None, FINS), ("0.8.16", "elsewhere")])
+def test_a_fin_function_of_another_version_or_module_takes_the_general_wrapper(monkeypatch, version, module):
+    # Its signature may differ from 0.8.16's: converting by VECTOR_ARGUMENTS' positions could pass a
+    # vector unconverted (or a number converted); the general wrapper examines every argument.
+    monkeypatch.setattr(sys.modules["rigidmotion.mapleaf.install"], "_mapleaf_version", lambda: version)
+    boundary = _CythonBoundary()
+    boundary._cython_vector = _FakeCythonVector
+    function = _fin_like("getFinSliceForce_Supersonic", (0,))  # numbers only in 0.8.16, a vector here
+    function.__module__ = module
+    wrapped = boundary.wrap(function)
+    assert wrapped is not function
+    assert wrapped(Vector(1, 2, 3), 4.0) == (6.0, 4.0)

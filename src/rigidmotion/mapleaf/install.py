@@ -73,6 +73,16 @@ generally."""
 _MOTION = "MAPLEAF.Motion"
 
 
+def _mapleaf_version() -> str | None:
+    """The installed MAPLEAF distribution's version, None if it is not installed as one."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("MAPLEAF")
+    except PackageNotFoundError:
+        return None
+
+
 class InstallError(RigidMotionError, RuntimeError):
     """:func:`install` was called too late, or MAPLEAF is not importable."""
 
@@ -132,11 +142,14 @@ class _CythonBoundary:
     def wrap(self, function: Any) -> Any:
         """``function`` taking and returning this layer's vectors where it takes MAPLEAF's Cython ones.
 
-        MAPLEAF's fin functions (:data:`VECTOR_ARGUMENTS`) get a wrapper that converts
-        exactly their vector parameters and returns their float results as they are;
-        any other function the general one (every argument and result examined).
+        MAPLEAF 0.8.16's fin functions (:data:`VECTOR_ARGUMENTS`, in a module of
+        :data:`CYTHON_CLIENTS`) get a wrapper that converts exactly their vector parameters
+        and returns their float results as they are; any other function, or a function of
+        another MAPLEAF version (whose signatures may differ), the general one (every
+        argument and result examined).
         """
-        positions = VECTOR_ARGUMENTS.get(getattr(function, "__name__", None))
+        known = getattr(function, "__module__", None) in CYTHON_CLIENTS and _mapleaf_version() == "0.8.16"
+        positions = VECTOR_ARGUMENTS.get(getattr(function, "__name__", None)) if known else None
         if positions == ():
             return function  # numbers only: nothing to convert
         if positions is not None:
