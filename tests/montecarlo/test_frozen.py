@@ -69,3 +69,20 @@ def test_the_frozen_data_pickles_and_copies_as_what_it_is() -> None:
     assert again == nominal and isinstance(again, FrozenDict) and isinstance(again["forces"], FrozenList)
     assert type(copy.copy(data)) is dict and type(copy.deepcopy(data)["forces"]) is list
     assert type(dict(data)) is dict and type(list(data["forces"])) is list
+
+
+def test_arrays_and_lists_inside_tuples_are_frozen_too() -> None:
+    # Data built in Python (not read from TOML) can hold NumPy arrays and tuples of lists: a task
+    # must not be able to change those in place either; a deep copy is writable again.
+    source = {"table": np.array([1.0, 2.0]), "pair": ([1.0], 2.0)}
+    data = frozen(source)
+    with pytest.raises(ValueError, match="read-only"):
+        data["table"][0] = 5.0
+    with pytest.raises(InvalidValueError, match="read-only"):
+        data["pair"][0].append(3.0)
+    source["table"][0] = 7.0  # the frozen copy is its own
+    assert data["table"][0] == 1.0
+    changed = copy.deepcopy(data)
+    changed["table"][0] = 5.0
+    changed["pair"][0].append(3.0)
+    assert changed["table"][0] == 5.0 and changed["pair"][0] == [1.0, 3.0]

@@ -6,8 +6,9 @@ down, so that a task which changed it (and with it every later run of the proces
 fails at once instead: :class:`FrozenDict` and :class:`FrozenList` are a ``dict`` and
 a ``list`` (every reader, ``isinstance`` test and ``json.dumps`` takes them as such)
 whose every mutating method raises :class:`~rigidmotion.errors.InvalidValueError`.
-A copy (``dict(d)``, ``list(l)``, ``copy.copy``, ``copy.deepcopy``) is an ordinary
-mutable one, as :func:`~rigidmotion.montecarlo.dispersions.apply_dispersions` and
+NumPy arrays in it become read-only copies. A copy (``dict(d)``, ``list(l)``, ``copy.copy``,
+``copy.deepcopy``) is an ordinary mutable one (``dict(d)`` and ``copy.copy`` are shallow: their
+items are still the frozen ones), as :func:`~rigidmotion.montecarlo.dispersions.apply_dispersions` and
 :func:`~rigidmotion.montecarlo.plan.with_values` make to change a run's values; they
 pickle (to worker processes) as what they are.
 
@@ -86,11 +87,22 @@ del _kind, _methods, _method
 
 
 def frozen(value: Any) -> Any:
-    """``value`` with every dict and list in it (at any depth) made read-only (new containers)."""
+    """``value`` with every dict and list in it (at any depth) made read-only (new containers).
+
+    The data is a tree, as a scenario file gives (no container holds itself). Inside tuples too;
+    a NumPy array (data built in Python) becomes a read-only copy. Any other object is shared as
+    it is: the values a scenario file can hold (numbers, strings, booleans, dates) are immutable.
+    """
     if isinstance(value, dict):
         return FrozenDict({key: frozen(item) for key, item in value.items()})
     if isinstance(value, list):
         return FrozenList(frozen(item) for item in value)
+    if type(value) is tuple:
+        return tuple(frozen(item) for item in value)
+    if type(value).__module__ == "numpy" and type(value).__name__ == "ndarray":
+        array = value.copy()
+        array.flags.writeable = False
+        return array
     return value
 
 
