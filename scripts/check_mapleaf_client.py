@@ -180,12 +180,17 @@ state = RigidBodyState(Vector(0, 0, 0), Vector(0, 0, 1), Quaternion(1, 0, 0, 0),
 sim_def = SimDefinition(dictionary={"SimControl.TimeStepAdaptation.controller": "PID"}, silent=True)
 body = RigidBody(state, lambda t, s: force, lambda t, s: inertia, method, simDefinition=sim_def)
 dt = 0.01
+# The first step apart: it holds each side's one-time costs (the layer generates its fused
+# rates on first use), which are reported on their own, not spread over the steps timed.
+first = time.perf_counter()
+result = body.timeStep(dt)
+dt = result.dt * result.timeStepAdaptationFactor
 start, cpu_start = time.perf_counter(), time.process_time()
 for _ in range(steps):
     result = body.timeStep(dt)
     dt = result.dt * result.timeStepAdaptationFactor
 wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
-record = {"per_step_us": wall / steps * 1e6, "cpu_us": cpu / steps * 1e6}
+record = {"per_step_us": wall / steps * 1e6, "cpu_us": cpu / steps * 1e6, "first_ms": (start - first) * 1e3}
 sys.__stdout__.write("RESULT " + json.dumps(record) + "\n")
 """
 
@@ -197,12 +202,13 @@ def timestep_ratios(python: Path, repeats: int, layer_src: Path | None = None) -
         env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(layer_src), env.get("PYTHONPATH")]))
     rows = [
         "| RigidBody.timeStep | MAPLEAF us/step | layer us/step | ratio | CPU us/step (MAPLEAF / layer) "
-        "| CPU ratio |",
-        "|---|---|---|---|---|---|",
+        "| CPU ratio | first step ms (MAPLEAF / layer) |",
+        "|---|---|---|---|---|---|---|",
     ]
     for method in ("RK4", "RK45Adaptive"):
         costs: dict[str, list[float]] = {"mapleaf": [], "layer": []}
         cpu: dict[str, list[float]] = {"mapleaf": [], "layer": []}
+        first: dict[str, list[float]] = {"mapleaf": [], "layer": []}
         for _ in range(repeats):
             for mode in costs:
                 done = subprocess.run(
@@ -216,13 +222,16 @@ def timestep_ratios(python: Path, repeats: int, layer_src: Path | None = None) -
                 record = json.loads(line[len("RESULT ") :])
                 costs[mode].append(record["per_step_us"])
                 cpu[mode].append(record["cpu_us"])
+                first[mode].append(record["first_ms"])
         if all(costs.values()):
             m, layer = statistics.median(costs["mapleaf"]), statistics.median(costs["layer"])
             cm, cl = statistics.median(cpu["mapleaf"]), statistics.median(cpu["layer"])
-            cells = f"{m:.1f} | {layer:.1f} | {layer / m:.2f}x | {cm:.1f} / {cl:.1f} | {cl / cm:.2f}x"
+            fm, fl = statistics.median(first["mapleaf"]), statistics.median(first["layer"])
+            cells = (f"{m:.1f} | {layer:.1f} | {layer / m:.2f}x | {cm:.1f} / {cl:.1f} | {cl / cm:.2f}x "
+                     f"| {fm:.1f} / {fl:.1f}")  # fmt: skip
             rows.append(f"| {method} | {cells} |")
         else:
-            rows.append(f"| {method} | failed | failed | n/a | failed | n/a |")
+            rows.append(f"| {method} | failed | failed | n/a | failed | n/a | n/a |")
         print(rows[-1], flush=True)
     return rows
 
