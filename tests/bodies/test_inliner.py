@@ -17,6 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rigidmotion import ForceMomentSystem, Inertia, InertiaRate, InvalidValueError, RigidBodyState, Vector
+from rigidmotion.bodies import equations as equations_module
 from rigidmotion.bodies import kernels
 from rigidmotion.bodies.constraints import LaunchRail
 from rigidmotion.bodies.equations import FusedRates, SixDoFEquations
@@ -258,11 +259,65 @@ def test_generated_fused_rates_equal_the_original_to_the_bit(case):
     equations = SixDoFEquations(forces, inertia, gravity, rail)
     fused = FusedRates(equations, centre)
     original = FusedRates.rates.__wrapped__
-    assert same_bits(fused.rates(t, y), original(fused, t, y))  # the chart array (12)
-    assert same_bits(tuple(seen[0]), tuple(seen[1]))
+    expected = original(fused, t, y)
+    assert same_bits(fused.rates(t, y), expected)  # the chart array (12)
+    assert same_bits(fused.specialized(t, y), expected)  # the variant of this case's options
+    assert all(same_bits(tuple(seen[0]), tuple(other)) for other in seen[1:])
     s = (*y[0:6], *centre, *y[9:12])
     state = tuple.__new__(RigidBodyState, s)  # as the bodies build the callbacks' states
-    assert same_bits(fused.rates(t, s, state), original(fused, t, s, state))  # the physical state (13)
+    expected = original(fused, t, s, state)
+    assert same_bits(fused.rates(t, s, state), expected)  # the physical state (13)
+    assert same_bits(fused.specialized(t, s, state), expected)
+    OPTIONS_SEEN.add((fused.constant, fused.short, fused.gravity_model, fused.rail))
+
+
+OPTIONS_SEEN: set = set()  # the options of the variants the test above compared
+
+
+def test_every_variant_is_compared_and_leaves_out_the_tests_of_its_options():
+    # every combination (short needs constant mass properties and no rail): 4 x 2 x 2 - 4 x 1 = 12
+    combinations = {(c, s, g, r) for c in (False, True) for s in (False, True) for g in (False, True)
+                    for r in (False, True) if not (s and (not c or r))}  # fmt: skip
+    # 300 drawn cases; the rarest combination (constant, principal, no rail, a gravity model) is drawn
+    # with probability 1/2 * 1/2 * 1/2 * 1/3 = 1/24 a case: missed by all 300 with probability 3e-6
+    test_generated_fused_rates_equal_the_original_to_the_bit()
+    assert OPTIONS_SEEN == combinations
+    for options in combinations:
+        source = inlined_source(equations_module._rates_for(options))
+        for name in ("self.constant", "self.short", "self.gravity_model", "self.rail"):
+            assert name not in source
+        assert calls_of(source, RATE_KERNELS) == []
+        assert ("angular_acceleration_" in source.replace("principal_angular_acceleration_", "")) != options[1]
+        assert ("self.mass_properties(" in source) != options[0]
+        assert ("self.gravity_at(" in source) == options[2]
+        assert ("self.constraint.acceleration(" in source) == options[3]
+
+
+def folded(flag, other):
+    if flag.on:
+        x = 1.0 if other.mode == "a" else 2.0
+        return x + (3.0 if other.mode is None else 4.0)
+    y = flag.value  # not known: left as it is
+    if not flag.on:
+        return y
+    return -y  # dead after the if above
+
+
+def test_known_attributes_fold_the_tests_they_decide():
+    class Flags:
+        def __init__(self, on, mode, value=5.0):
+            self.on, self.mode, self.value = on, mode, value
+
+    on = inline_calls(folded, [], {"flag.on": True, "other.mode": "a"})
+    assert "flag.on" not in inlined_source(on) and "other.mode" not in inlined_source(on)
+    assert on(Flags(True, "a"), Flags(True, "a")) == folded(Flags(True, "a"), Flags(True, "a")) == 5.0
+    off = inline_calls(folded, [], {"flag.on": False})
+    assert "-y" not in inlined_source(off) and "flag.value" in inlined_source(off)
+    assert off(Flags(False, None), None) == 5.0
+    with pytest.raises(InvalidValueError, match="parameter's attribute"):
+        inline_calls(folded, [], {"nobody.on": True})
+    with pytest.raises(InvalidValueError, match="parameter's attribute"):
+        inline_calls(folded, [], {"flag.on": 1.5})
 
 
 def spin_and_drag(t, state):
@@ -286,7 +341,9 @@ def test_a_body_steps_to_the_bit_as_with_the_original_functions(method, monkeypa
         return [tuple(body.state) for _ in range(40) if body.step(0.01)]
 
     inlined_run = run()
-    monkeypatch.setattr(FusedRates, "rates", FusedRates.rates.__wrapped__)
+    original = FusedRates.rates.__wrapped__
+    monkeypatch.setattr(FusedRates, "rates", original)
+    monkeypatch.setattr(equations_module, "_rates_for", lambda options: original)  # every variant: the original
     monkeypatch.setattr(_ChartBody, "_recentre", _ChartBody._recentre.__wrapped__)
     assert same_bits(inlined_run, run())
 

@@ -21,6 +21,7 @@ global.
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 from .._validation import check_signature, positive_float
@@ -32,7 +33,7 @@ from ..states import RigidBodyState
 from ..vector import Vector, as_vector
 from ._base import callback_name, check_callback_result_finite
 from .constraints import LaunchRail
-from .inliner import inlined
+from .inliner import inline_calls, inlined
 from .kernels import (
     angular_acceleration,
     chart_attitude,
@@ -193,9 +194,10 @@ class SixDoFEquations:
     def rates(self, t: float, s: tuple[float, ...], state: Any) -> tuple[float, ...]:
         """The 12 physical rates at flat state ``s`` (13 values); ``state`` goes to callbacks.
 
-        Order: dr/dt (3), dv/dt (3), body rates w (3), dw/dt (3) (:meth:`FusedRates.rates`).
+        Order: dr/dt (3), dv/dt (3), body rates w (3), dw/dt (3) (:meth:`FusedRates.rates`,
+        as :attr:`FusedRates.specialized`).
         """
-        return self._fused.rates(t, s, state)
+        return self._fused.specialized(t, s, state)
 
     @property
     def accelerations(self) -> Any:
@@ -212,7 +214,7 @@ class SixDoFEquations:
         place); see :meth:`FusedRates.rates` without a state. A bound method (copies and
         pickles of its owner rebuild it).
         """
-        return FusedRates(self, centre).rates
+        return FusedRates(self, centre).specialized
 
 
 class ThreeDoFEquations:
@@ -297,6 +299,24 @@ class ThreeDoFEquations:
         return (s[3], s[4], s[5], ax, ay, az)
 
 
+_RATE_KERNELS = (chart_attitude, chart_rate, rotate, principal_angular_acceleration, holding_moment,
+                 angular_acceleration)  # fmt: skip
+
+#: The options :meth:`FusedRates.rates` tests, whose values :attr:`FusedRates.specialized` is generated for.
+_OPTIONS = ("constant", "short", "gravity_model", "rail")
+
+
+@functools.lru_cache(maxsize=None)  # at most 2 x 2 x 2 x 2 functions (fewer: short implies constant, no rail)
+def _rates_for(options: tuple[bool, ...]) -> Any:
+    rates = FusedRates.rates  # (the general function, generated at its first look-up)
+    original = getattr(rates, "__wrapped__", rates)
+    known = {f"self.{name}": value for name, value in zip(_OPTIONS, options, strict=True)}
+    function = inline_calls(original, _RATE_KERNELS, known)
+    if function is not original:  # (else no source: the original, which calls the kernels)
+        function.__name__, function.__qualname__ = "specialized", "FusedRates.specialized"  # (pickled by name)
+    return function
+
+
 class FusedRates:
     """The rates of a 6-DoF body in one function, :meth:`rates`, built once for its equations' options.
 
@@ -313,6 +333,14 @@ class FusedRates:
     are inlined into :meth:`rates` from their own source (:mod:`~.inliner`): no call
     of them is made, and the results are those of the calls to the bit.
 
+    The bodies call :attr:`specialized`: :meth:`rates` generated for this object's
+    options (``constant`` mass properties, the ``short`` form, a ``gravity_model``, a
+    ``rail``; ``inline_calls``'s ``known``), so that the tests of them, and the branches
+    they leave out (for the short form, the general angular acceleration and its locals),
+    are not in the function that runs. The same source, so the same operations and
+    results; one function per combination of options in a process, generated (10-30 ms)
+    when the first object with them is made.
+
     Parameters
     ----------
     equations : SixDoFEquations
@@ -327,8 +355,8 @@ class FusedRates:
 
     __slots__ = (
         "_equations", "centre", "cg", "constant", "constraint", "forces", "g_constant", "gravity_at",
-        "inv_m", "j", "j_diagonal", "j_dot", "j_inv", "j_inv_diagonal", "mass_properties", "not_a_system",
-        "short",
+        "gravity_model", "inv_m", "j", "j_diagonal", "j_dot", "j_inv", "j_inv_diagonal", "mass_properties",
+        "not_a_system", "rail", "short", "specialized",
     )  # fmt: skip
 
     def __init__(self, equations: SixDoFEquations, centre: Any = None) -> None:
@@ -338,8 +366,10 @@ class FusedRates:
         self.mass_properties = equations.mass_properties
         self.not_a_system = equations._not_a_system
         self.constraint = equations._constraint
+        self.rail = self.constraint is not None
         gravity = equations._gravity
-        self.gravity_at = gravity.at if gravity.model is not None else None
+        self.gravity_model = gravity.model is not None
+        self.gravity_at = gravity.at if self.gravity_model else None
         self.g_constant = gravity.constant
         constant = equations._constant
         self.constant = constant is not None
@@ -348,9 +378,10 @@ class FusedRates:
         if constant is not None:
             _, self.cg, self.j, self.j_inv, self.j_dot = constant
             self.inv_m = 1.0 / constant[0]
-            self.short = principal_axes(self.j, self.j_dot) and self.constraint is None
+            self.short = bool(principal_axes(self.j, self.j_dot)) and not self.rail
             self.j_diagonal = (self.j[0], self.j[3], self.j[5])
             self.j_inv_diagonal = (self.j_inv[0], self.j_inv[3], self.j_inv[5])
+        self.specialized = _rates_for(tuple(getattr(self, name) for name in _OPTIONS)).__get__(self)
 
     def __getstate__(self) -> tuple[Any, Any]:
         return self._equations, self.centre
@@ -358,8 +389,7 @@ class FusedRates:
     def __setstate__(self, state: tuple[Any, Any]) -> None:
         self.__init__(*state)
 
-    @inlined(chart_attitude, chart_rate, rotate, principal_angular_acceleration, holding_moment,
-             angular_acceleration)  # fmt: skip
+    @inlined(*_RATE_KERNELS)
     def rates(self, t: float, y: Any, state: Any = None) -> tuple[float, ...]:
         """The 12 rates of a 6-DoF body: dr/dt (3), dv/dt (3), the attitude's rate (3), dw/dt (3).
 
@@ -367,7 +397,7 @@ class FusedRates:
         r, v, q, w) and the attitude's rate is the body rate ``w``
         (:meth:`SixDoFEquations.rates`). Without, ``y`` is the integration array on the
         attitude chart (12 floats: r, v, theta, w; :mod:`~rigidmotion.bodies.layout`)
-        centred at :attr:`centre`: the attitude is ``q0 exp(theta)`` (``chart_attitude``),
+        centred at ``centre``: the attitude is ``q0 exp(theta)`` (``chart_attitude``),
         the callbacks get that ``RigidBodyState``, and the attitude's rate is the chart rate
         ``Jr(theta)^-1 w`` (``chart_rate``). At ``theta = 0`` (every step's first stage) the
         attitude is ``q0`` and the chart rate ``w`` itself, exactly (``chart_rate``'s parallel
@@ -386,9 +416,8 @@ class FusedRates:
         else:
             rx, ry, rz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz = y  # one unpack: cheaper than subscripts
             dtx, dty, dtz = wx, wy, wz
-        cg = self.cg  # a tuple of 3 floats, None unless the mass properties are constant
-        if cg is not None:
-            inv_m = self.inv_m
+        if self.constant:
+            cg, inv_m = self.cg, self.inv_m  # cg: a tuple of 3 floats
         else:
             mass, cg, j, j_inv, j_dot = self.mass_properties(t, state)
             inv_m = 1.0 / mass
@@ -407,8 +436,7 @@ class FusedRates:
             mz += ax * fy - ay * fx
         if total - total != 0.0:  # inf or nan (nothing computed above is used before this check)
             check_callback_result_finite((*fms[0], *fms[1], *fms[2]), self.forces, t, "force-moment system")
-        gravity_at = self.gravity_at
-        gx, gy, gz = self.g_constant if gravity_at is None else gravity_at(t, rx, ry, rz)
+        gx, gy, gz = self.gravity_at(t, rx, ry, rz) if self.gravity_model else self.g_constant
         ax, ay, az = rotate(qw, qx, qy, qz, fx, fy, fz)
         ax, ay, az = ax * inv_m + gx, ay * inv_m + gy, az * inv_m + gz
         if self.short:
@@ -418,17 +446,16 @@ class FusedRates:
             return vx, vy, vz, ax, ay, az, dtx, dty, dtz, dwx, dwy, dwz
         if self.constant:
             j, j_inv, j_dot = self.j, self.j_inv, self.j_dot
-        constraint = self.constraint
-        if constraint is not None:  # the rail's reaction moment holds the rates (zero on a rail)
+        if self.rail:  # the rail's reaction moment holds the rates (zero on a rail)
             mx, my, mz = holding_moment(j, j_dot, wx, wy, wz)
         dwx, dwy, dwz = angular_acceleration(j, j_inv, j_dot, wx, wy, wz, mx, my, mz)
-        if constraint is not None:
-            ax, ay, az = constraint.acceleration(ax, ay, az, y)
+        if self.rail:
+            ax, ay, az = self.constraint.acceleration(ax, ay, az, y)
         return vx, vy, vz, ax, ay, az, dtx, dty, dtz, dwx, dwy, dwz
 
     def accelerations(self, t: float, s: Any, state: Any) -> tuple[float, float, float, float, float, float]:
         """``(dv/dt, dw/dt)`` (6 floats) at the physical state ``s`` (13 floats) (see :meth:`rates`)."""
-        r = self.rates(t, s, state)
+        r = self.specialized(t, s, state)
         return r[3], r[4], r[5], r[9], r[10], r[11]
 
 

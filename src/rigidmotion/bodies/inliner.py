@@ -50,7 +50,7 @@ import inspect
 import itertools
 import linecache
 import textwrap
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 from ..errors import InvalidValueError
@@ -92,17 +92,30 @@ class _LazyInlined:
         return generated.__get__(obj, objtype)
 
 
-def inline_calls(function: Callable[..., Any], kernels: Iterable[Callable[..., Any]]) -> Callable[..., Any]:
+def inline_calls(
+    function: Callable[..., Any], kernels: Iterable[Callable[..., Any]], known: Mapping[str, Any] | None = None
+) -> Callable[..., Any]:
     """``function`` with every statement-level call of one of ``kernels`` replaced by its body.
+
+    ``known`` specializes it: each key is an attribute of a parameter as written in the
+    source (``"self.short"``), each value (None, a bool, an int or a str) the value that
+    attribute has whenever the generated function is called, which the caller guarantees
+    (the generated function does not check it). Every load of such an attribute is
+    written as its value and the tests it decides are folded before the kernels are
+    inlined: ``not``, ``is``/``is not``/``==``/``!=`` between two constants, ``if`` and
+    ``a if c else b`` on a constant (the branch taken written in place), and the
+    statements after a ``return`` dropped. A branch not taken is one that would not
+    have run: the operations that run, and so the results, are those of the original.
 
     Raises InvalidValueError if ``function`` or a kernel is of a form the inliner does not
     take (a closure, a kernel with ``*args``, a ``return`` inside a loop, a path without
-    ``return``): a mistake in the library's source.
+    ``return``), or for a ``known`` key that is not a parameter's attribute or is assigned
+    in ``function``: a mistake in the library's source.
     """
     source = source_of(function)
     if source is None:
         return function  # no source to work from: the original, with the same results
-    inliner = _Inliner(function, tuple(kernels))
+    inliner = _Inliner(function, tuple(kernels), dict(known or {}))
     try:
         text = inliner.generate(source)
     except _StaleSourceError:
@@ -213,7 +226,8 @@ def _function_node(function: Callable[..., Any], source: str) -> ast.FunctionDef
 class _Inliner:
     """One generation: the caller, the kernels by identity and the closure variables bound."""
 
-    def __init__(self, function: Callable[..., Any], kernels: tuple[Callable[..., Any], ...]) -> None:
+    def __init__(self, function: Callable[..., Any], kernels: tuple[Callable[..., Any], ...],
+                 known: dict[str, Any]) -> None:  # fmt: skip
         if function.__code__.co_freevars:
             raise InvalidValueError(
                 f"cannot inline into {function.__qualname__}: it has free variables "
@@ -221,6 +235,7 @@ class _Inliner:
             )
         self.function = function
         self.kernels = {id(kernel): kernel for kernel in kernels}
+        self.known = known
         self.free: dict[str, Any] = {}  # closure variable name -> object
         self.uses = itertools.count(1)
         self.parsed: dict[int, str] = {}  # kernel -> its source
@@ -239,6 +254,8 @@ class _Inliner:
                 arg.annotation = None
         params = {arg.arg for arg in ast.walk(node.args) if isinstance(arg, ast.arg)}
         self.taken = params | {name.id for name in ast.walk(node) if isinstance(name, ast.Name)}
+        if self.known:
+            node.body = _Fold(self.function, self.known, params).block(node.body)
         caller_locals = params | _stored_names(node.body)
         globals_ = self.function.__globals__
 
@@ -437,3 +454,85 @@ def _tail(body: list[ast.stmt], kernel: Any) -> list[ast.stmt]:
             )
         out.append(stmt)
     raise InvalidValueError(f"cannot inline {kernel.__qualname__}: a path of it ends without return")
+
+
+_KNOWN_TYPES = (type(None), bool, int, str)
+_BLOCKS = ("body", "orelse", "finalbody", "handlers")
+
+
+class _Fold(ast.NodeTransformer):
+    """The caller's known attributes written as their values and the tests they decide folded
+    (see :func:`inline_calls`)."""
+
+    def __init__(self, function: Any, known: dict[str, Any], params: set[str]) -> None:
+        self.function = function
+        self.known: dict[tuple[str, str], Any] = {}
+        for key, value in known.items():
+            base, _, attribute = key.partition(".")
+            if base not in params or not attribute.isidentifier() or type(value) not in _KNOWN_TYPES:
+                raise InvalidValueError(
+                    f"cannot specialize {function.__qualname__}: known {key!r}: {value!r} must be a "
+                    f"parameter's attribute ('self.name') with a value None, a bool, an int or a str"
+                )
+            self.known[base, attribute] = value
+
+    def block(self, body: list[ast.stmt]) -> list[ast.stmt]:
+        """A statement list folded: a decided ``if`` replaced by its branch, nothing after a ``return``."""
+        out: list[ast.stmt] = []
+        for stmt in body:
+            for field, value in ast.iter_fields(stmt):  # its expressions (its blocks below)
+                if field in _BLOCKS:
+                    continue
+                if isinstance(value, ast.AST):
+                    setattr(stmt, field, self.visit(value))
+                elif isinstance(value, list):
+                    setattr(stmt, field, [self.visit(v) if isinstance(v, ast.AST) else v for v in value])
+            if isinstance(stmt, ast.If) and isinstance(stmt.test, ast.Constant):
+                out.extend(self.block(stmt.body if stmt.test.value else stmt.orelse))
+            else:
+                for field in ("body", "orelse", "finalbody"):
+                    inner = getattr(stmt, field, None)
+                    if isinstance(inner, list) and inner and isinstance(inner[0], ast.stmt):
+                        folded = self.block(inner)
+                        setattr(stmt, field, folded or ([] if field != "body" else [ast.Pass()]))
+                for handler in getattr(stmt, "handlers", ()):
+                    if handler.type is not None:
+                        handler.type = self.visit(handler.type)
+                    handler.body = self.block(handler.body) or [ast.Pass()]
+                out.append(stmt)
+            if out and isinstance(out[-1], ast.Return):
+                break  # (the rest of the block is dead)
+        return out
+
+    def visit_Attribute(self, node: ast.Attribute) -> ast.expr:
+        if isinstance(node.value, ast.Name) and (node.value.id, node.attr) in self.known:
+            if not isinstance(node.ctx, ast.Load):
+                raise InvalidValueError(
+                    f"cannot specialize {self.function.__qualname__}: it assigns the known "
+                    f"{node.value.id}.{node.attr}"
+                )
+            return ast.Constant(value=self.known[node.value.id, node.attr])
+        return self.generic_visit(node)
+
+    def visit_UnaryOp(self, node: ast.UnaryOp) -> ast.expr:
+        node = self.generic_visit(node)
+        if isinstance(node.op, ast.Not) and isinstance(node.operand, ast.Constant):
+            return ast.Constant(value=not node.operand.value)
+        return node
+
+    def visit_Compare(self, node: ast.Compare) -> ast.expr:
+        node = self.generic_visit(node)
+        if len(node.ops) == 1 and isinstance(node.left, ast.Constant) and isinstance(node.comparators[0], ast.Constant):
+            a, b, op = node.left.value, node.comparators[0].value, node.ops[0]
+            decide = {ast.Is: lambda: a is b, ast.IsNot: lambda: a is not b, ast.Eq: lambda: a == b,
+                      ast.NotEq: lambda: a != b}.get(type(op))  # fmt: skip
+            if decide is not None:
+                return ast.Constant(value=decide())
+        return node
+
+    def visit_IfExp(self, node: ast.IfExp) -> ast.expr:
+        node.test = self.visit(node.test)
+        if isinstance(node.test, ast.Constant):
+            return self.visit(node.body if node.test.value else node.orelse)
+        node.body, node.orelse = self.visit(node.body), self.visit(node.orelse)
+        return node
