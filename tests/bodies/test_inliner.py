@@ -281,13 +281,14 @@ def test_every_variant_is_compared_and_leaves_out_the_tests_of_its_options():
     # 300 drawn cases; the rarest combination (constant, principal, no rail, a gravity model) is drawn
     # with probability 1/2 * 1/2 * 1/2 * 1/3 = 1/24 a case: missed by all 300 with probability 3e-6
     test_generated_fused_rates_equal_the_original_to_the_bit()
-    assert OPTIONS_SEEN == combinations
+    assert combinations == OPTIONS_SEEN
     for options in combinations:
         source = inlined_source(equations_module._rates_for(options))
         for name in ("self.constant", "self.short", "self.gravity_model", "self.rail"):
             assert name not in source
         assert calls_of(source, RATE_KERNELS) == []
-        assert ("angular_acceleration_" in source.replace("principal_angular_acceleration_", "")) != options[1]
+        general = "angular_acceleration_" in source.replace("principal_angular_acceleration_", "")
+        assert general != options[1]  # the short form leaves out the general angular acceleration
         assert ("self.mass_properties(" in source) != options[0]
         assert ("self.gravity_at(" in source) == options[2]
         assert ("self.constraint.acceleration(" in source) == options[3]
@@ -343,7 +344,7 @@ def test_a_body_steps_to_the_bit_as_with_the_original_functions(method, monkeypa
     inlined_run = run()
     original = FusedRates.rates.__wrapped__
     monkeypatch.setattr(FusedRates, "rates", original)
-    monkeypatch.setattr(equations_module, "_rates_for", lambda options: original)  # every variant: the original
+    monkeypatch.setattr(equations_module, "_rates_for", lambda options: original)  # every variant
     monkeypatch.setattr(_ChartBody, "_recentre", _ChartBody._recentre.__wrapped__)
     assert same_bits(inlined_run, run())
 

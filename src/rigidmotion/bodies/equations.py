@@ -306,14 +306,15 @@ _RATE_KERNELS = (chart_attitude, chart_rate, rotate, principal_angular_accelerat
 _OPTIONS = ("constant", "short", "gravity_model", "rail")
 
 
-@functools.lru_cache(maxsize=None)  # at most 2 x 2 x 2 x 2 functions (fewer: short implies constant, no rail)
+@functools.cache  # at most 2 x 2 x 2 x 2 functions (fewer: short implies constant, no rail)
 def _rates_for(options: tuple[bool, ...]) -> Any:
     rates = FusedRates.rates  # (the general function, generated at its first look-up)
     original = getattr(rates, "__wrapped__", rates)
     known = {f"self.{name}": value for name, value in zip(_OPTIONS, options, strict=True)}
     function = inline_calls(original, _RATE_KERNELS, known)
     if function is not original:  # (else no source: the original, which calls the kernels)
-        function.__name__, function.__qualname__ = "specialized", "FusedRates.specialized"  # (pickled by name)
+        # (a bound method pickles as its object and its function's name)
+        function.__name__, function.__qualname__ = "specialized", "FusedRates.specialized"
     return function
 
 

@@ -92,9 +92,8 @@ class _LazyInlined:
         return generated.__get__(obj, objtype)
 
 
-def inline_calls(
-    function: Callable[..., Any], kernels: Iterable[Callable[..., Any]], known: Mapping[str, Any] | None = None
-) -> Callable[..., Any]:
+def inline_calls(function: Callable[..., Any], kernels: Iterable[Callable[..., Any]],
+                 known: Mapping[str, Any] | None = None) -> Callable[..., Any]:  # fmt: skip
     """``function`` with every statement-level call of one of ``kernels`` replaced by its body.
 
     ``known`` specializes it: each key is an attribute of a parameter as written in the
@@ -522,8 +521,9 @@ class _Fold(ast.NodeTransformer):
 
     def visit_Compare(self, node: ast.Compare) -> ast.expr:
         node = self.generic_visit(node)
-        if len(node.ops) == 1 and isinstance(node.left, ast.Constant) and isinstance(node.comparators[0], ast.Constant):
-            a, b, op = node.left.value, node.comparators[0].value, node.ops[0]
+        right = node.comparators[0]
+        if len(node.ops) == 1 and isinstance(node.left, ast.Constant) and isinstance(right, ast.Constant):
+            a, b, op = node.left.value, right.value, node.ops[0]
             decide = {ast.Is: lambda: a is b, ast.IsNot: lambda: a is not b, ast.Eq: lambda: a == b,
                       ast.NotEq: lambda: a != b}.get(type(op))  # fmt: skip
             if decide is not None:
