@@ -22,6 +22,7 @@ global.
 from __future__ import annotations
 
 import functools
+import inspect
 from typing import Any
 
 from .._validation import check_signature, positive_float
@@ -308,8 +309,7 @@ _OPTIONS = ("constant", "short", "gravity_model", "rail")
 
 @functools.cache  # at most 2 x 2 x 2 x 2 functions (fewer: short implies constant, no rail)
 def _rates_for(options: tuple[bool, ...]) -> Any:
-    rates = FusedRates.rates  # (the general function, generated at its first look-up)
-    original = getattr(rates, "__wrapped__", rates)
+    original = inspect.unwrap(vars(FusedRates)["rates"])  # (not generating the general function)
     known = {f"self.{name}": value for name, value in zip(_OPTIONS, options, strict=True)}
     function = inline_calls(original, _RATE_KERNELS, known)
     if function is not original:  # (else no source: the original, which calls the kernels)

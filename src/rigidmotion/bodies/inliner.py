@@ -79,6 +79,7 @@ class _LazyInlined:
 
     def __init__(self, function: Callable[..., Any], kernels: tuple[Callable[..., Any], ...]) -> None:
         self.function, self.kernels = function, kernels
+        self.__wrapped__ = function  # (inspect.unwrap of the class's attribute: the original, ungenerated)
         self.owner: Any = None
         self.name = function.__name__
 
