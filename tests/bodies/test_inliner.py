@@ -66,6 +66,19 @@ def caller(x, y, items):
     return a, b, c, d, e
 
 
+NEGATIVE = -1.0
+
+
+def signed_square(x):
+    """A negative module-level number under a power: -1.0 ** 2 would be -(1.0 ** 2)."""
+    return NEGATIVE**2 + x
+
+
+def uses_signed_square(x):
+    y = signed_square(x)
+    return y
+
+
 def looping(n):
     for i in range(n):
         if i > 2:
@@ -364,3 +377,41 @@ def test_a_source_file_edited_since_import_is_not_used(tmp_path):
     assert inline_calls(module.caller, [module.twice]) is module.caller  # the caller's file changed
     path.write_text(text.replace("2.0 * x", "30.0 * x"))  # the same bytecode, another constant
     assert inline_calls(module.caller, [module.twice]) is module.caller  # the kernel's file changed
+
+
+def test_a_negative_module_number_keeps_its_sign_under_a_power():
+    # Written as a value, -1.0 would unparse as `-1.0 ** 2` (= -1.0); it must stay what it is.
+    fast = inline_calls(uses_signed_square, [signed_square])
+    assert calls_of(inlined_source(fast), {"signed_square"}) == []
+    assert fast(0.5) == uses_signed_square(0.5) == 1.5
+
+
+def test_a_decorated_method_is_generated_once_for_threads_looking_it_up_together():
+    # 16 threads released together read the attribute of a class whose method is generated on first
+    # look-up: one generation, and every thread gets that one function.
+    import threading
+
+    from rigidmotion.bodies.inliner import inlined
+
+    class Toy:
+        @inlined(clamp_sign, square_plus, nested, uses_kernel_in_test)
+        def run(self, x, y, items):
+            a, b = clamp_sign(x, y)
+            c = square_plus(next(items), next(items))
+            return a, b, c
+
+    barrier = threading.Barrier(16)
+    seen = []
+
+    def look_up():
+        barrier.wait()
+        seen.append(Toy().run.__func__)
+
+    threads = [threading.Thread(target=look_up) for _ in range(16)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(seen) == 16 and len({id(f) for f in seen}) == 1
+    assert seen[0] is Toy.__dict__["run"] and inlined_source(seen[0]) is not None  # the generated one
+    assert Toy().run(0.5, 0.25, iter([2.0, 3.0])) == (*clamp_sign(0.5, 0.25), square_plus(2.0, 3.0))

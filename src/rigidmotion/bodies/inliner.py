@@ -50,6 +50,7 @@ import inspect
 import itertools
 import linecache
 import textwrap
+import threading
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
@@ -58,6 +59,8 @@ from ..errors import InvalidValueError
 __all__ = ["inline_calls", "inlined", "inlined_source", "source_of"]
 
 _counter = itertools.count()
+#: Held while a decorated method is generated on its first look-up (see :class:`inlined`).
+_GENERATING = threading.RLock()
 
 
 def inlined(*kernels: Callable[..., Any]) -> Callable[[Callable[..., Any]], Any]:
@@ -87,9 +90,13 @@ class _LazyInlined:
         self.owner, self.name = owner, name
 
     def __get__(self, obj: Any, objtype: Any = None) -> Any:
-        generated = inline_calls(self.function, self.kernels)
-        if self.owner is not None:
-            setattr(self.owner, self.name, generated)  # (two threads may both generate: equal functions)
+        with _GENERATING:  # one generation, whichever thread looks it up first
+            if self.owner is not None and self.owner.__dict__.get(self.name) is not self:
+                generated = self.owner.__dict__[self.name]  # another thread's, while this one waited
+            else:
+                generated = inline_calls(self.function, self.kernels)
+                if self.owner is not None:
+                    setattr(self.owner, self.name, generated)
         return generated.__get__(obj, objtype)
 
 
@@ -386,7 +393,9 @@ class _Inliner:
             value = getattr(builtins, name)
         else:
             raise InvalidValueError(f"cannot inline {kernel.__qualname__}: global {name!r} is not defined")
-        if type(value) in (float, int):
+        if type(value) in (float, int) and value >= 0 and value != float("inf"):
+            # Written as its value: a number >= 0, finite (ast.unparse writes a negative number as
+            # `-1.0`, which `-1.0 ** 2` would read as -(1.0 ** 2); inf and nan have no literal).
             return ast.Constant(value=value)
         closure = f"_inline_{name}"
         if closure in self.free and self.free[closure] is not value:
@@ -469,10 +478,12 @@ class _Fold(ast.NodeTransformer):
         self.known: dict[tuple[str, str], Any] = {}
         for key, value in known.items():
             base, _, attribute = key.partition(".")
-            if base not in params or not attribute.isidentifier() or type(value) not in _KNOWN_TYPES:
+            negative = type(value) is int and value < 0  # unparsed as -1, which `-1 ** 2` would misread
+            kind_ok = type(value) in _KNOWN_TYPES and not negative
+            if base not in params or not attribute.isidentifier() or not kind_ok:
                 raise InvalidValueError(
                     f"cannot specialize {function.__qualname__}: known {key!r}: {value!r} must be a "
-                    f"parameter's attribute ('self.name') with a value None, a bool, an int or a str"
+                    f"parameter's attribute ('self.name') with a value None, a bool, an int >= 0 or a str"
                 )
             self.known[base, attribute] = value
 
