@@ -145,16 +145,47 @@ def source_of(function: Callable[..., Any]) -> str | None:
     None when there is no source file, or when the file has changed since the function
     was compiled (an edited install): the file is compiled again and the function's
     bytecode, constants and names compared with those of the function defined at its line.
+    The function's lines are found in the file's syntax tree (parsed once per file), from
+    its first decorator to its last statement: ``inspect.getsource`` would tokenize the
+    file, about 10 times slower, which a process's first body waited for.
     """
+    code = getattr(function, "__code__", None)
     try:
-        source = textwrap.dedent(inspect.getsource(function))  # (reads the file as it is now)
         filename = inspect.getsourcefile(function)
-    except (OSError, TypeError):
+    except TypeError:
         return None
-    module = _compiled_file(filename, "".join(linecache.getlines(filename)))
-    code = function.__code__
+    if code is None or filename is None:
+        return None
+    linecache.checkcache(filename)  # the file as it is now, not as first read
+    text = "".join(linecache.getlines(filename))
+    module = _compiled_file(filename, text)
     found = None if module is None else _code_at(module, code.co_name, code.co_firstlineno)
-    return source if found is not None and _same_code(found, code) else None
+    if found is None or not _same_code(found, code):
+        return None
+    key = code.co_name, code.co_firstlineno
+    node = _definitions(filename, text).get(key) or _nested_definition(_parsed_file(filename, text), key)
+    if node is None:
+        return None
+    lines = text.splitlines(True)[code.co_firstlineno - 1 : node.end_lineno]
+    return textwrap.dedent("".join(lines))
+
+
+@functools.lru_cache(maxsize=8)
+def _definitions(filename: str, text: str) -> dict[tuple[str, int], Any]:
+    """The file's module-level functions and methods by (name, first line: of the first decorator,
+    as in code objects); a nested function is looked for only when asked (:func:`_nested_definition`:
+    walking the whole tree costs more than the rest of a generation)."""
+    found = {}
+    tree = _parsed_file(filename, text)
+    scopes = [tree.body] if tree is not None else []
+    for body in scopes:
+        for node in body:
+            if isinstance(node, ast.ClassDef):
+                scopes.append(node.body)
+            elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                first = min([node.lineno, *(d.lineno for d in node.decorator_list)])
+                found[node.name, first] = node
+    return found
 
 
 def _same_code(a: Any, b: Any) -> bool:
@@ -167,10 +198,30 @@ def _same_code(a: Any, b: Any) -> bool:
     )
 
 
+def _nested_definition(tree: Any, key: tuple[str, int]) -> Any:
+    """The function definition ``key`` (name, first line) anywhere in ``tree``, or None."""
+    for node in ast.walk(tree) if tree is not None else ():
+        functional = isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
+        if functional and (node.name, min([node.lineno, *(d.lineno for d in node.decorator_list)])) == key:
+            return node
+    return None
+
+
+@functools.lru_cache(maxsize=8)
+def _parsed_file(filename: str, text: str) -> Any:
+    """The syntax tree of a file's text, None if it does not parse."""
+    try:
+        return ast.parse(text, filename)
+    except (SyntaxError, ValueError):
+        return None
+
+
 @functools.lru_cache(maxsize=8)
 def _compiled_file(filename: str, text: str) -> Any:
+    """The code of a file's text (compiled from its tree), None if it does not compile."""
+    tree = _parsed_file(filename, text)
     try:
-        return compile(text, filename, "exec", dont_inherit=True)
+        return None if tree is None else compile(tree, filename, "exec", dont_inherit=True)
     except (SyntaxError, ValueError):
         return None
 
